@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.20)
+project(vfsd_testbed VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Reference implementation and comparison bench for volume-preserving shape deformation")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(VFSD_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(VFSD_BUILD_BENCH "Build the Google Benchmark suites" ON)
+option(VFSD_WITH_GL "Build the GLSL backend and the renderer (OSMesa / EGL)" ON)
+option(VFSD_STRICT "Treat warnings as errors" OFF)
+option(VFSD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(VfsdDependencies)
+include(VfsdTarget)
+
+add_subdirectory(src)
+if(VFSD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VFSD_BUILD_BENCH AND EXISTS ${CMAKE_SOURCE_DIR}/experiments/bench/CMakeLists.txt)
+  add_subdirectory(experiments/bench)
+endif()
+if(EXISTS ${CMAKE_SOURCE_DIR}/datasets_gen/CMakeLists.txt)
+  add_subdirectory(datasets_gen)
+endif()

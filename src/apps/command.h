@@ -1,0 +1,27 @@
+#pragma once
+/// \file command.h
+/// The shape of one `vfsd` subcommand and the exit-code policy of DESIGN.md: 0 success, 1 a failure
+/// of the work, 2 bad usage or bad input; one line on stderr naming the file, key or value at fault.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace vfsd::app {
+
+enum ExitCode : int { kOk = 0, kWorkFailed = 1, kBadInput = 2 };
+
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;  ///< returns the exit code; exceptions are mapped by run_guarded
+};
+
+/// Runs `body`, mapping InvalidInput/IoError (on input) and CLI errors to 2, everything else to 1,
+/// printing "vfsd <command>: <message>" on stderr.
+int run_guarded(const std::string& command, const std::function<int()>& body);
+
+Command add_deform_command(CLI::App& root);
+Command add_regions_command(CLI::App& root);
+Command add_info_command(CLI::App& root);
+
+}  // namespace vfsd::app

@@ -1,0 +1,93 @@
+#include "apps/report.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "mesh/validate.h"
+
+namespace vfsd::app {
+
+using nlohmann::json;
+
+json make_report(const Problem& problem, const Deformer& deformer, double amount, const DeformResult& result) {
+  json r;
+  r["scenario"] = problem.name;
+  r["method"] = deformer.method();
+  r["backend"] = deformer.backend();
+  r["amount"] = amount;
+  r["vertices"] = problem.rest.num_vertices();
+  r["faces"] = problem.rest.num_faces();
+  json regions;
+  for (Region reg : {Region::Handle, Region::InnerBand, Region::Support, Region::OuterBand, Region::Fixed})
+    regions[region_name(reg)] = problem.regions.count(reg);
+  r["regions"] = regions;
+  r["timing_ms"] = {{"setup", deformer.setup_ms()},
+                    {"deform", result.deform_ms},
+                    {"normals", result.normals_ms},
+                    {"total", deformer.setup_ms() + result.deform_ms + result.normals_ms}};
+  if (result.integration) {
+    const auto& s = *result.integration;
+    r["integration"] = {{"steps_mean", s.steps_mean},
+                        {"steps_max", s.steps_max},
+                        {"rejected", s.rejected},
+                        {"evaluations", s.evaluations},
+                        {"band_violations", s.band_violations}};
+  } else {
+    r["integration"] = nullptr;
+  }
+  return r;
+}
+
+void add_metrics(json& report, const Problem& problem, const Positions& deformed) {
+  json m = report.contains("metrics") ? report["metrics"] : json::object();
+  const MeshReport mr = analyze_mesh(problem.rest);
+  if (mr.closed()) {
+    const double v0 = signed_volume(problem.rest.V, problem.rest.F);
+    const double v1 = signed_volume(deformed, problem.rest.F);
+    m["volume_rest"] = v0;
+    m["volume_deformed"] = v1;
+    m["volume_change_pct"] = 100.0 * (v1 - v0) / v0;
+  } else {
+    m["volume_rest"] = nullptr;
+    m["volume_deformed"] = nullptr;
+    m["volume_change_pct"] = nullptr;
+    m["volume_null_reason"] = "the rest mesh is not closed (" + std::to_string(mr.boundary_edges) +
+                              " boundary edges, " + std::to_string(mr.non_manifold_edges) + " non-manifold edges)";
+  }
+  report["metrics"] = m;
+}
+
+std::string summarize_report(const json& r) {
+  std::ostringstream os;
+  os.precision(4);
+  os << r["scenario"].get<std::string>() << "  method " << r["method"].get<std::string>() << " ("
+     << r["backend"].get<std::string>() << "), amount " << r["amount"].get<double>() << "\n";
+  os << "  mesh      " << r["vertices"] << " vertices, " << r["faces"] << " faces\n";
+  const auto& g = r["regions"];
+  os << "  regions   handle " << g["handle"] << ", inner_band " << g["inner_band"] << ", support "
+     << g["support"] << ", outer_band " << g["outer_band"] << ", fixed " << g["fixed"] << "\n";
+  const auto& t = r["timing_ms"];
+  os << std::fixed;
+  os.precision(2);
+  os << "  time      setup " << t["setup"].get<double>() << " ms, deform " << t["deform"].get<double>()
+     << " ms, normals " << t["normals"].get<double>() << " ms\n";
+  if (!r["integration"].is_null()) {
+    const auto& s = r["integration"];
+    os << "  integr.   steps mean " << s["steps_mean"].get<double>() << ", max " << s["steps_max"]
+       << ", rejected " << s["rejected"] << ", evaluations " << s["evaluations"] << ", band violations "
+       << s["band_violations"] << "\n";
+  }
+  if (r.contains("metrics")) {
+    const auto& m = r["metrics"];
+    os << std::scientific;
+    os.precision(3);
+    if (!m["volume_change_pct"].is_null())
+      os << "  volume    rest " << m["volume_rest"].get<double>() << ", deformed " << m["volume_deformed"].get<double>()
+         << ", dV/V " << m["volume_change_pct"].get<double>() / 100.0 << "\n";
+    else
+      os << "  volume    n/a: " << m.value("volume_null_reason", std::string("?")) << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace vfsd::app

@@ -1,0 +1,1 @@
+vfsd_library(vfsd_core SOURCES atomic_file.cpp)

@@ -1,0 +1,56 @@
+#pragma once
+/// \file deformer.h
+/// The interface every method implements (VFSD on CPU and GLSL, the Laplacian family, LSE, ARAP):
+/// prepare once per problem (boundaries and regions), deform per amount λ of the motion.
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "deform/problem.h"
+#include "mesh/mesh.h"
+
+namespace vfsd {
+
+/// Path-line statistics of a VFSD deformation (absent for other methods).
+struct IntegrationStats {
+  double steps_mean = 0.0;     ///< accepted steps per support vertex
+  int steps_max = 0;           ///< most accepted steps of one support vertex
+  long long rejected = 0;      ///< rejected steps over all support vertices
+  long long evaluations = 0;   ///< field evaluations over all support vertices
+  int band_violations = 0;     ///< support vertices inside a tube at t = 1 (must be 0)
+};
+
+struct DeformResult {
+  Positions positions;                          ///< #V×3 deformed positions, rest vertex order
+  Positions normals;                            ///< #V×3 unit vertex normals of the deformed mesh
+  std::optional<IntegrationStats> integration;  ///< VFSD only
+  double deform_ms = 0.0;                       ///< the method's per-frame work (integration / solve)
+  double normals_ms = 0.0;                      ///< normal recomputation
+};
+
+class Deformer {
+ public:
+  virtual ~Deformer() = default;
+  /// The method name of DESIGN.md ("vfsd", "membrane", ...).
+  virtual std::string method() const = 0;
+  /// "cpu" or "glsl".
+  virtual std::string backend() const { return "cpu"; }
+  /// Once per problem: whatever can be reused across amounts (factorisations, field set-up).
+  /// \throw InvalidInput when the problem does not suit the method; SolverFailure on numerical failure.
+  virtual void prepare(std::shared_ptr<const Problem> problem) = 0;
+  /// Deforms the rest mesh by amount λ of the motion (λ = 1: the full motion).
+  /// \pre prepare() succeeded.
+  virtual DeformResult deform(double amount) = 0;
+  /// Wall time of the last prepare(), in milliseconds.
+  double setup_ms() const { return setup_ms_; }
+
+ protected:
+  double setup_ms_ = 0.0;
+};
+
+/// Throws SolverFailure naming `method` if any position is NaN or infinite (the final check before
+/// anything is written).
+void require_finite_result(const DeformResult& result, const std::string& method);
+
+}  // namespace vfsd

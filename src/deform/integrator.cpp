@@ -1,0 +1,15 @@
+#include "deform/integrator.h"
+
+namespace vfsd {
+
+void IntegratorSettings::validate() const {
+  VFSD_CHECK(std::isfinite(atol) && atol > 0, "integration: atol must be > 0, got ", atol);
+  VFSD_CHECK(rk4_steps >= 1, "integration: steps must be >= 1, got ", rk4_steps);
+  VFSD_CHECK(std::isfinite(h_initial) && h_initial > 0, "integration: h_initial must be > 0, got ", h_initial);
+  VFSD_CHECK(std::isfinite(h_max) && h_max > 0, "integration: h_max must be > 0, got ", h_max);
+  VFSD_CHECK(std::isfinite(h_min) && h_min > 0 && h_min <= h_max, "integration: h_min must be in (0, h_max], got ",
+             h_min);
+  VFSD_CHECK(max_steps >= 1, "integration: max_steps must be >= 1, got ", max_steps);
+}
+
+}  // namespace vfsd

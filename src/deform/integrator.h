@@ -1,0 +1,133 @@
+#pragma once
+/// \file integrator.h
+/// Path-line integrators for dx/dt = v(x, t): adaptive Dormand–Prince 5(4) per path line (SPEC §4h)
+/// and fixed-step classic RK4 (the test oracle). Templates on the field callable so the inner loop
+/// inlines; every RK stage is evaluated at its own stage time (the inner tube moves with t).
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.h"
+
+namespace vfsd {
+
+enum class Integrator { Dopri5, Rk4 };
+
+/// Integrator settings. Times are in the normalised motion time t ∈ [0,1].
+struct IntegratorSettings {
+  Integrator method = Integrator::Dopri5;
+  double atol = 1e-7;         ///< DOPRI5 absolute tolerance, in mesh units (scenario tolerance × bbox diagonal)
+  int rk4_steps = 50;         ///< RK4: number of equal steps over [t0, t1]
+  double h_initial = 0.1;     ///< DOPRI5 first step
+  double h_max = 0.25;        ///< DOPRI5 largest step
+  double h_min = 1e-6;        ///< DOPRI5: below this step the integration fails loudly
+  int max_steps = 10000;      ///< DOPRI5: accepted + rejected steps before failing
+
+  /// \throw InvalidInput naming the field for non-positive or non-finite values.
+  void validate() const;
+};
+
+/// Per-path-line counters.
+struct PathStats {
+  int accepted = 0;
+  int rejected = 0;
+  int evaluations = 0;
+};
+
+/// Classic RK4 with `steps` equal steps from t0 to t1.
+template <class Field>
+Eigen::Vector3d integrate_rk4(const Field& v, Eigen::Vector3d x, double t0, double t1, int steps,
+                              PathStats* stats = nullptr) {
+  const double h = (t1 - t0) / steps;
+  for (int i = 0; i < steps; ++i) {
+    const double t = t0 + i * h;
+    const Eigen::Vector3d k1 = v(x, t);
+    const Eigen::Vector3d k2 = v((x + 0.5 * h * k1).eval(), t + 0.5 * h);
+    const Eigen::Vector3d k3 = v((x + 0.5 * h * k2).eval(), t + 0.5 * h);
+    const Eigen::Vector3d k4 = v((x + h * k3).eval(), t + h);
+    x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  if (stats) {
+    stats->accepted += steps;
+    stats->evaluations += 4 * steps;
+  }
+  return x;
+}
+
+/// Thrown by integrate_dopri5 when the step falls below h_min or the step budget runs out.
+class IntegrationFailure : public SolverFailure {
+ public:
+  using SolverFailure::SolverFailure;
+};
+
+/// Dormand–Prince 5(4) with FSAL, max-norm error against `atol`, controller
+/// h ← h·clamp(0.9·err^(−1/5), 0.2, 5), last step clipped to end exactly at t1 (t1 > t0).
+template <class Field>
+Eigen::Vector3d integrate_dopri5(const Field& v, Eigen::Vector3d x, double t0, double t1,
+                                 const IntegratorSettings& s, PathStats* stats = nullptr) {
+  // Butcher tableau (Dormand & Prince 1980).
+  constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
+  constexpr double a21 = 1.0 / 5;
+  constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
+  constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
+  constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
+  constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                   a65 = -5103.0 / 18656;
+  constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784, b6 = 11.0 / 84;
+  // e = b(5th) − b*(4th)
+  constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
+                   e6 = 22.0 / 525, e7 = -1.0 / 40;
+
+  PathStats local;
+  double t = t0;
+  double h = std::min(s.h_initial, s.h_max);
+  Eigen::Vector3d k1 = v(x, t);
+  local.evaluations = 1;
+  const double span = t1 - t0;
+  while (t < t1) {
+    bool last = false;
+    if (t + h >= t1 - 1e-14 * span) {
+      h = t1 - t;
+      last = true;
+    }
+    const Eigen::Vector3d k2 = v((x + h * (a21 * k1)).eval(), t + c2 * h);
+    const Eigen::Vector3d k3 = v((x + h * (a31 * k1 + a32 * k2)).eval(), t + c3 * h);
+    const Eigen::Vector3d k4 = v((x + h * (a41 * k1 + a42 * k2 + a43 * k3)).eval(), t + c4 * h);
+    const Eigen::Vector3d k5 = v((x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4)).eval(), t + c5 * h);
+    const Eigen::Vector3d k6 =
+        v((x + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5)).eval(), t + h);
+    const Eigen::Vector3d x_new = x + h * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
+    const Eigen::Vector3d k7 = v(x_new, t + h);
+    local.evaluations += 6;
+    const Eigen::Vector3d err_vec = h * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7);
+    const double err = err_vec.cwiseAbs().maxCoeff() / s.atol;
+    if (!std::isfinite(err) || !x_new.allFinite())
+      VFSD_THROW(IntegrationFailure, "DOPRI5: non-finite state at t = ", t, " (field singular? tubes touching?)");
+    const double factor = err == 0.0 ? 5.0 : std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0);
+    if (err <= 1.0) {
+      t = last ? t1 : t + h;
+      x = x_new;
+      k1 = k7;  // FSAL
+      ++local.accepted;
+      h = std::min(h * factor, s.h_max);
+    } else {
+      ++local.rejected;
+      h *= std::min(factor, 1.0);
+      if (h < s.h_min)
+        VFSD_THROW(IntegrationFailure, "DOPRI5: step ", h, " below h_min ", s.h_min, " at t = ", t,
+                   " (atol ", s.atol, "): the field is too steep here (tubes nearly touching?)");
+    }
+    if (local.accepted + local.rejected > s.max_steps)
+      VFSD_THROW(IntegrationFailure, "DOPRI5: more than ", s.max_steps, " steps before t = ", t1,
+                 " (stuck at t = ", t, ", atol ", s.atol, ")");
+  }
+  if (stats) {
+    stats->accepted += local.accepted;
+    stats->rejected += local.rejected;
+    stats->evaluations += local.evaluations;
+  }
+  return x;
+}
+
+}  // namespace vfsd

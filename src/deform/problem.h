@@ -1,0 +1,49 @@
+#pragma once
+/// \file problem.h
+/// One deformation problem, shared by every method so all are compared on identical regions:
+/// H ∪ I move rigidly by the motion, O ∪ Fx stay, S is what each method computes (DESIGN.md).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "deform/integrator.h"
+#include "deform/regions.h"
+#include "field/blend.h"
+#include "field/polygon_distance.h"
+#include "field/rigid_motion.h"
+#include "mesh/mesh.h"
+
+namespace vfsd {
+
+/// The two implicit boundaries.
+struct Boundaries {
+  PolygonDistance inner;   ///< inner polygon around the handle (moves with T_t)
+  PolygonDistance outer;   ///< outer polygon around the support (fixed)
+  BlendParams params;      ///< thresholds and weights
+};
+
+struct Problem {
+  std::string name;                              ///< scenario name
+  Mesh rest;                                     ///< rest mesh
+  std::vector<std::vector<int>> adjacency;       ///< vertex one-rings of `rest`
+  double bbox_diagonal = 0.0;                    ///< of the rest mesh
+  Boundaries boundaries;
+  Regions regions;
+  RigidMotion motion;                            ///< the full motion (amount 1)
+  bool quadratic_twist = false;                  ///< support vertices follow the quadratic twist field
+  IntegratorSettings integration;                ///< atol already in mesh units
+
+  /// Target of a vertex under amount λ: T_λ(x) for H ∪ I, x for O ∪ Fx (what constraint-based
+  /// methods impose on their boundary vertices).
+  Eigen::Vector3d rigid_target(int v, double amount) const { return motion.scaled(amount).apply(rest.V.row(v).transpose()); }
+};
+
+/// Builds a problem: adjacency, bbox diagonal and the region classification.
+/// \param integration tolerance relative to the bbox diagonal is converted by the caller.
+/// \throw InvalidInput from classify_regions.
+std::shared_ptr<Problem> make_problem(std::string name, Mesh rest, Boundaries boundaries,
+                                      const Eigen::Vector3d& knob, RigidMotion motion,
+                                      IntegratorSettings integration, bool quadratic_twist = false);
+
+}  // namespace vfsd

@@ -1,0 +1,38 @@
+#pragma once
+/// \file vfsd_deformer.h
+/// The CPU implementation of implicit-boundary VFSD (paper Sec. 3, SPEC §5): H ∪ I move by T_λ in
+/// closed form, every support vertex follows its path line through the blended divergence-free field,
+/// O ∪ Fx stay bit-identical. Parallel over support vertices with TBB; the result does not depend on
+/// the thread count (vertices are independent, statistics are reduced in vertex order).
+
+#include "deform/deformer.h"
+#include "deform/preflight.h"
+
+namespace vfsd {
+
+struct VfsdSettings {
+  int threads = 0;              ///< worker threads; 0 = all hardware threads
+  bool preflight = true;        ///< refuse motions during which the tubes touch (InvalidInput)
+  bool compute_normals = true;  ///< recompute area-weighted vertex normals after deformation
+};
+
+class VfsdDeformer final : public Deformer {
+ public:
+  explicit VfsdDeformer(VfsdSettings settings = {});
+  std::string method() const override { return "vfsd"; }
+  void prepare(std::shared_ptr<const Problem> problem) override;
+  /// \throw InvalidInput when the pre-flight check fails for this amount (message says where and
+  ///        when); SolverFailure when a path line cannot be integrated.
+  DeformResult deform(double amount) override;
+  /// The pre-flight report of the last deform().
+  const PreflightReport& last_preflight() const { return preflight_; }
+
+ private:
+  VfsdSettings settings_;
+  std::shared_ptr<const Problem> problem_;
+  std::vector<int> support_;
+  std::vector<int> rigid_;
+  PreflightReport preflight_;
+};
+
+}  // namespace vfsd

@@ -1,0 +1,10 @@
+# Mesh data structure, validation and procedural meshes: Eigen only.
+vfsd_library(vfsd_mesh
+  SOURCES mesh.cpp validate.cpp builtin.cpp
+  PUBLIC_DEPS vfsd_core Eigen3::Eigen)
+
+# File IO through CGAL: kept in its own target so CGAL headers are compiled in one translation unit.
+vfsd_library(vfsd_mesh_io
+  SOURCES io.cpp
+  PUBLIC_DEPS vfsd_mesh
+  PRIVATE_DEPS CGAL::CGAL)

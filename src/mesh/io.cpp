@@ -1,0 +1,380 @@
+// The only translation unit of the mesh module that includes CGAL (DESIGN.md: heavy headers stay in few
+// TUs). Files are read fully into memory first so that sizes can be checked before CGAL allocates.
+#include "mesh/io.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <CGAL/IO/OBJ.h>
+#include <CGAL/IO/OFF.h>
+#include <CGAL/IO/PLY.h>
+#include <CGAL/IO/STL.h>
+#include <CGAL/Simple_cartesian.h>
+
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "mesh/validate.h"
+
+namespace vfsd {
+
+namespace {
+
+using Kernel = CGAL::Simple_cartesian<double>;
+using Point = Kernel::Point_3;
+
+enum class Format { Off, Obj, Ply, Stl };
+
+/// Far beyond any real polygon; stops a corrupt corner count from allocating gigabytes.
+constexpr std::size_t kMaxPolygonCorners = std::size_t{1} << 20;
+
+struct PolygonTooLarge {
+  std::size_t corners;
+};
+
+/// CGAL's readers size polygons from counts in the file (CGAL::internal::resize calls resize()):
+/// this vector refuses absurd sizes instead of allocating them.
+struct Polygon : std::vector<std::size_t> {
+  using std::vector<std::size_t>::vector;
+  void resize(std::size_t n) {
+    if (n > kMaxPolygonCorners) throw PolygonTooLarge{n};
+    std::vector<std::size_t>::resize(n);
+  }
+};
+
+std::optional<Format> format_of(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".off") return Format::Off;
+  if (ext == ".obj") return Format::Obj;
+  if (ext == ".ply") return Format::Ply;
+  if (ext == ".stl") return Format::Stl;
+  return std::nullopt;
+}
+
+const char* format_name(Format f) {
+  switch (f) {
+    case Format::Off: return "OFF";
+    case Format::Obj: return "OBJ";
+    case Format::Ply: return "PLY";
+    case Format::Stl: return "STL";
+  }
+  return "?";
+}
+
+Format require_format(const std::filesystem::path& path) {
+  const auto f = format_of(path);
+  VFSD_CHECK(f.has_value(), path.string(), ": unknown mesh extension '", path.extension().string(),
+             "' (supported: .off .obj .ply .stl)");
+  return *f;
+}
+
+std::string read_all(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    VFSD_THROW(IoError, path.string(), ": cannot open: is a directory");
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) VFSD_THROW(IoError, path.string(), ": cannot open: ", std::strerror(errno));
+  std::string data;
+  char buffer[1 << 16];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, file)) > 0) data.append(buffer, n);
+  const bool failed = std::ferror(file) != 0;
+  const int err = errno;
+  std::fclose(file);
+  if (failed) VFSD_THROW(IoError, path.string(), ": read failed: ", std::strerror(err));
+  return data;
+}
+
+/// One line of text: CGAL's exception messages span several lines.
+std::string one_line(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  std::replace(s.begin(), s.end(), '\r', ' ');
+  return s;
+}
+
+// ---- OFF guards and diagnostics -------------------------------------------------------------------
+
+/// Rejects a header that announces more elements than the file could hold, before CGAL allocates
+/// one entry per announced vertex and face.
+void guard_off_header(const std::string& data, const std::string& what) {
+  std::istringstream is(data);
+  CGAL::File_header_OFF header(false);
+  is >> header;
+  VFSD_CHECK(!is.fail(), what, ": malformed OFF header");
+  const double nv = static_cast<double>(header.size_of_vertices());
+  const double nf = static_cast<double>(header.size_of_facets());
+  // Smallest encodings: ASCII "0 0 0\n" (≥ 5 bytes) and "3 a b c" (≥ 2 bytes counted generously);
+  // binary: 3 floats per vertex, at least one int per face.
+  const double need = header.binary() ? 12.0 * nv + 4.0 * nf : 5.0 * nv + 2.0 * nf;
+  VFSD_CHECK(need <= static_cast<double>(data.size()) + 1.0, what, ": OFF header announces ",
+             header.size_of_vertices(), " vertices and ", header.size_of_facets(), " faces, more than the ",
+             data.size(), " bytes of the file can hold");
+}
+
+std::vector<std::vector<std::string>> off_content_lines(const std::string& data) {
+  std::vector<std::vector<std::string>> lines;
+  std::istringstream is(data);
+  std::string line;
+  while (std::getline(is, line)) {
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    std::istringstream ls(line);
+    std::vector<std::string> tokens;
+    std::string tok;
+    while (ls >> tok) tokens.push_back(tok);
+    if (!tokens.empty()) lines.push_back(std::move(tokens));
+  }
+  return lines;
+}
+
+bool parse_double_token(const std::string& tok, double& value) {
+  char* end = nullptr;
+  value = std::strtod(tok.c_str(), &end);
+  return end != tok.c_str() && *end == '\0';
+}
+
+bool parse_long_token(const std::string& tok, long long& value) {
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtoll(tok.c_str(), &end, 10);
+  return end != tok.c_str() && *end == '\0' && errno == 0;
+}
+
+/// Explains why CGAL rejected an ASCII OFF file (CGAL only says "failed"). Returns "" if it cannot tell.
+std::string diagnose_ascii_off(const std::string& data) {
+  const auto lines = off_content_lines(data);
+  if (lines.empty()) return "no content";
+  std::size_t row = 0;
+  std::vector<std::string> counts = lines[0];
+  if (counts[0].find("OFF") != std::string::npos) {
+    counts.erase(counts.begin());
+    if (counts.empty()) {
+      if (lines.size() < 2) return "truncated: missing the vertex/face count line";
+      counts = lines[1];
+      row = 2;
+    } else {
+      row = 1;
+    }
+  } else {
+    row = 1;
+  }
+  long long nv = 0, nf = 0;
+  if (counts.size() < 2 || !parse_long_token(counts[0], nv) || !parse_long_token(counts[1], nf) || nv < 0 ||
+      nf < 0)
+    return "malformed header: expected vertex and face counts";
+  for (long long v = 0; v < nv; ++v, ++row) {
+    if (row >= lines.size())
+      return detail::concat("truncated: header announces ", nv, " vertices and ", nf, " faces, file ends after ",
+                            v, " vertices");
+    if (lines[row].size() < 3) return detail::concat("vertex ", v, ": expected 3 coordinates");
+    for (int c = 0; c < 3; ++c) {
+      double x = 0.0;
+      if (!parse_double_token(lines[row][c], x))
+        return detail::concat("vertex ", v, ": cannot parse coordinate '", lines[row][c], "'");
+      if (!std::isfinite(x))
+        return detail::concat("vertex ", v, ": coordinate '", lines[row][c], "' is not a finite number");
+    }
+  }
+  for (long long f = 0; f < nf; ++f, ++row) {
+    if (row >= lines.size())
+      return detail::concat("truncated: header announces ", nf, " faces, file ends after ", f, " faces");
+    long long n = 0;
+    if (!parse_long_token(lines[row][0], n) || n < 0)
+      return detail::concat("face ", f, ": cannot parse corner count '", lines[row][0], "'");
+    if (static_cast<long long>(lines[row].size()) < n + 1)
+      return detail::concat("face ", f, ": announces ", n, " corners, lists ", lines[row].size() - 1);
+    for (long long j = 1; j <= n; ++j) {
+      long long id = 0;
+      if (!parse_long_token(lines[row][static_cast<std::size_t>(j)], id))
+        return detail::concat("face ", f, ": cannot parse vertex index '", lines[row][static_cast<std::size_t>(j)],
+                              "'");
+      if (id < 0 || id >= nv)
+        return detail::concat("face ", f, ": vertex index ", id, " out of range [0, ", nv, ")");
+    }
+  }
+  return "";
+}
+
+bool looks_binary_off(const std::string& data) {
+  std::istringstream is(data);
+  CGAL::File_header_OFF header(false);
+  is >> header;
+  return !is.fail() && header.binary();
+}
+
+// ---- reading --------------------------------------------------------------------------------------
+
+bool cgal_read(Format format, const std::string& data, std::vector<Point>& points,
+               std::vector<Polygon>& polygons) {
+  std::istringstream is(data, std::ios::in | std::ios::binary);
+  const auto np = CGAL::parameters::verbose(false);
+  switch (format) {
+    case Format::Off: return CGAL::IO::read_OFF(is, points, polygons, np);
+    case Format::Obj: return CGAL::IO::read_OBJ(is, points, polygons, np);
+    case Format::Ply:
+      CGAL::IO::set_mode(is, CGAL::IO::BINARY);
+      return CGAL::IO::read_PLY(is, points, polygons, np);
+    case Format::Stl: {
+      // STL stores triangles with their own corners; CGAL's reader merges exactly equal points
+      // (std::map on the coordinates), so shared vertices come back shared and the mesh connected.
+      CGAL::IO::set_mode(is, CGAL::IO::BINARY);
+      return CGAL::IO::read_STL(is, points, polygons, np.use_binary_mode(true));
+    }
+  }
+  return false;
+}
+
+Mesh soup_to_mesh(const std::vector<Point>& points, const std::vector<Polygon>& polygons,
+                  const std::string& what) {
+  Mesh mesh;
+  mesh.V.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    mesh.V.row(static_cast<Eigen::Index>(i)) << points[i].x(), points[i].y(), points[i].z();
+  std::size_t triangles = 0;
+  for (std::size_t f = 0; f < polygons.size(); ++f) {
+    VFSD_CHECK(polygons[f].size() >= 3, what, ": face ", f, " has ", polygons[f].size(),
+               " corners, need at least 3");
+    for (std::size_t id : polygons[f])
+      VFSD_CHECK(id < points.size(), what, ": face ", f, ": vertex index ", id, " out of range [0, ",
+                 points.size(), ")");
+    triangles += polygons[f].size() - 2;
+  }
+  VFSD_CHECK(triangles <= static_cast<std::size_t>(std::numeric_limits<int>::max()) &&
+                 points.size() <= static_cast<std::size_t>(std::numeric_limits<int>::max()),
+             what, ": mesh too large for 32-bit indices");
+  mesh.F.resize(static_cast<Eigen::Index>(triangles), 3);
+  Eigen::Index row = 0;
+  for (const auto& poly : polygons)
+    for (std::size_t j = 1; j + 1 < poly.size(); ++j)  // fan around the first corner
+      mesh.F.row(row++) << static_cast<int>(poly[0]), static_cast<int>(poly[j]), static_cast<int>(poly[j + 1]);
+  return mesh;
+}
+
+// ---- writing --------------------------------------------------------------------------------------
+
+void check_writable(const std::filesystem::path& path, const Mesh& mesh) {
+  const std::string what = path.string();
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    VFSD_CHECK(mesh.V.row(v).allFinite(), what, ": cannot write: vertex ", v, " has a non-finite coordinate");
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c)
+      VFSD_CHECK(mesh.F(f, c) >= 0 && mesh.F(f, c) < mesh.num_vertices(), what, ": cannot write: face ", f,
+                 " has vertex index ", mesh.F(f, c), " outside [0, ", mesh.num_vertices(), ")");
+}
+
+}  // namespace
+
+bool is_supported_mesh_extension(const std::filesystem::path& path) { return format_of(path).has_value(); }
+
+Mesh read_mesh(const std::filesystem::path& path) {
+  const std::string what = path.string();
+  const Format format = require_format(path);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    VFSD_THROW(IoError, what, ": cannot open: No such file or directory");
+  const std::string data = read_all(path);
+  VFSD_CHECK(std::any_of(data.begin(), data.end(), [](unsigned char c) { return !std::isspace(c); }), what,
+             ": empty file");
+
+  std::vector<Point> points;
+  std::vector<Polygon> polygons;
+  bool ok = false;
+  try {
+    if (format == Format::Off) guard_off_header(data, what);
+    ok = cgal_read(format, data, points, polygons);
+  } catch (const InvalidInput&) {
+    throw;
+  } catch (const PolygonTooLarge& e) {
+    std::string why;
+    if (format == Format::Off && !looks_binary_off(data)) why = diagnose_ascii_off(data);
+    if (why.empty()) why = detail::concat("a face announces ", e.corners, " corners");
+    VFSD_THROW(InvalidInput, what, ": malformed ", format_name(format), " file: ", why);
+  } catch (const std::bad_alloc&) {
+    VFSD_THROW(InvalidInput, what, ": malformed ", format_name(format),
+               " file: announced sizes exceed available memory");
+  } catch (const std::exception& e) {
+    VFSD_THROW(InvalidInput, what, ": malformed ", format_name(format), " file: ", one_line(e.what()));
+  }
+  if (!ok) {
+    std::string why;
+    if (format == Format::Off && !looks_binary_off(data)) why = diagnose_ascii_off(data);
+    if (why.empty()) why = "the reader could not parse it (truncated or corrupt?)";
+    VFSD_THROW(InvalidInput, what, ": malformed ", format_name(format), " file: ", why);
+  }
+  VFSD_CHECK(!points.empty() && !polygons.empty(), what, ": empty mesh (", points.size(), " vertices, ",
+             polygons.size(), " faces)");
+  Mesh mesh = soup_to_mesh(points, polygons, what);
+  validate_mesh(mesh, what);
+  return mesh;
+}
+
+void write_mesh(const std::filesystem::path& path, const Mesh& mesh) {
+  const Format format = require_format(path);
+  check_writable(path, mesh);
+  std::vector<Point> points;
+  points.reserve(static_cast<std::size_t>(mesh.num_vertices()));
+  for (int v = 0; v < mesh.num_vertices(); ++v) points.emplace_back(mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2));
+  std::vector<std::array<std::size_t, 3>> triangles(static_cast<std::size_t>(mesh.num_faces()));
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c) triangles[static_cast<std::size_t>(f)][c] = static_cast<std::size_t>(mesh.F(f, c));
+
+  const std::string what = path.string();
+  write_file_atomically(
+      path,
+      [&](std::ostream& os) {
+        const auto np = CGAL::parameters::stream_precision(17);
+        bool ok = false;
+        switch (format) {
+          case Format::Off: ok = CGAL::IO::write_OFF(os, points, triangles, np); break;
+          case Format::Obj: ok = CGAL::IO::write_OBJ(os, points, triangles, np); break;
+          case Format::Ply:
+            CGAL::IO::set_mode(os, CGAL::IO::ASCII);  // ASCII with 17 digits: exact and diffable
+            ok = CGAL::IO::write_PLY(os, points, triangles, np);
+            break;
+          case Format::Stl:
+            CGAL::IO::set_mode(os, CGAL::IO::BINARY);  // the common STL flavour; float precision
+            ok = CGAL::IO::write_STL(os, points, triangles, np);
+            break;
+        }
+        if (!ok) VFSD_THROW(IoError, what, ": write failed");
+      },
+      format == Format::Stl);
+}
+
+void write_colored_ply(const std::filesystem::path& path, const Mesh& mesh,
+                       const std::vector<std::array<unsigned char, 3>>& vertex_colors) {
+  const std::string what = path.string();
+  VFSD_CHECK(format_of(path) == Format::Ply, what, ": colored meshes are written as .ply, got '",
+             path.extension().string(), "'");
+  VFSD_CHECK(vertex_colors.size() == static_cast<std::size_t>(mesh.num_vertices()), what, ": ",
+             vertex_colors.size(), " vertex colours for ", mesh.num_vertices(), " vertices");
+  check_writable(path, mesh);
+  write_file_atomically(path, [&](std::ostream& os) {
+    os.precision(17);
+    os << "ply\nformat ascii 1.0\nelement vertex " << mesh.num_vertices()
+       << "\nproperty double x\nproperty double y\nproperty double z\n"
+          "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face "
+       << mesh.num_faces() << "\nproperty list uchar int vertex_indices\nend_header\n";
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+      const auto& c = vertex_colors[static_cast<std::size_t>(v)];
+      os << mesh.V(v, 0) << ' ' << mesh.V(v, 1) << ' ' << mesh.V(v, 2) << ' ' << int(c[0]) << ' ' << int(c[1])
+         << ' ' << int(c[2]) << '\n';
+    }
+    for (int f = 0; f < mesh.num_faces(); ++f)
+      os << "3 " << mesh.F(f, 0) << ' ' << mesh.F(f, 1) << ' ' << mesh.F(f, 2) << '\n';
+  });
+}
+
+}  // namespace vfsd

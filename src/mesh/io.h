@@ -1,0 +1,31 @@
+#pragma once
+/// \file io.h
+/// Mesh files through CGAL's IO (OFF, OBJ, PLY, STL) behind a plain interface. CGAL stays in io.cpp.
+
+#include <array>
+#include <filesystem>
+#include <vector>
+
+#include "mesh/mesh.h"
+
+namespace vfsd {
+
+/// Reads a polygon mesh; polygons with more than three corners are triangulated (fan, after checking
+/// planarity is not required). The format is chosen by the extension (.off .obj .ply .stl, any case).
+/// \throw IoError when the file is missing or unreadable;
+///        InvalidInput (message names the file) for an unknown extension, a malformed file, an empty
+///        mesh, non-finite coordinates or out-of-range indices.
+Mesh read_mesh(const std::filesystem::path& path);
+
+/// Writes `mesh` atomically with 17 significant digits, keeping the vertex order. Format by extension.
+/// \throw InvalidInput for an unknown extension or non-finite coordinates; IoError on write failure.
+void write_mesh(const std::filesystem::path& path, const Mesh& mesh);
+
+/// Writes positions/faces with per-vertex RGB colours (0..255) as an ASCII PLY, atomically.
+void write_colored_ply(const std::filesystem::path& path, const Mesh& mesh,
+                       const std::vector<std::array<unsigned char, 3>>& vertex_colors);
+
+/// True if the extension names a supported mesh format.
+bool is_supported_mesh_extension(const std::filesystem::path& path);
+
+}  // namespace vfsd

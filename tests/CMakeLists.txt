@@ -1,0 +1,5 @@
+foreach(module core mesh field deform scenario metrics baselines gpu render experiments apps)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
