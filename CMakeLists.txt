@@ -12,6 +12,7 @@ option(VFSD_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VFSD_BUILD_BENCH "Build the Google Benchmark suites" ON)
 option(VFSD_WITH_GL "Build the GLSL backend and the renderer (OSMesa / EGL)" ON)
 option(VFSD_STRICT "Treat warnings as errors" OFF)
+set(VFSD_SKIP_MODULES "" CACHE STRING "Modules (src/ folder names) to leave out of the build, e.g. \"render;gpu\"")
 option(VFSD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)

@@ -38,17 +38,20 @@ BlendValue blend(const DistanceValue& inner, const DistanceValue& outer, const B
   out.b = small ? 1.0 / (1.0 + rho) : sigma / (1.0 + sigma);
   const double denom = small ? (1.0 + rho) * (1.0 + rho) : (1.0 + sigma) * (1.0 + sigma);
   out.beta = small ? rho / denom : sigma / denom;
+  // Written through the bounded ratio q = δ_i/δ_o (q ≤ r^(−1/3) when ρ ≤ 1, 1/q < r^(1/3) otherwise) so
+  // that no intermediate power of δ over- or underflows unless both δ are tiny:
+  //   ρ ≤ 1: r q^(3−a) δ_o^(−a−c) / (1+ρ)²,   ρ > 1: r⁻¹ q^(−(3−c)) δ_i^(−a−c) / (1+σ)².
   auto scaled = [&](int a, int c) {
     if (small) {
-      // r δ_i^(3−a) δ_o^(−3−c) / (1+ρ)²
       double v = r / denom;
-      for (int i = 0; i < 3 - a; ++i) v *= di;
-      for (int i = 0; i < 3 + c; ++i) v /= dd;
+      for (int i = 0; i < 3 - a; ++i) v *= q;
+      for (int i = 0; i < a + c; ++i) v /= dd;
       return v;
     }
+    const double qinv = dd / di;
     double v = 1.0 / (r * denom);
-    for (int i = 0; i < 3 - c; ++i) v *= dd;
-    for (int i = 0; i < 3 + a; ++i) v /= di;
+    for (int i = 0; i < 3 - c; ++i) v *= qinv;
+    for (int i = 0; i < a + c; ++i) v /= di;
     return v;
   };
   const double bi = scaled(1, 0), bo = scaled(0, 1);

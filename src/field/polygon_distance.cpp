@@ -52,6 +52,7 @@ double PolygonDistance::value(const Eigen::Vector3d& x) const {
   double m = std::numeric_limits<double>::infinity();
   for (size_t j = 0; j < n; ++j) {
     ls[j] = segment_offset(segments_[j], x).norm();
+    if (!(ls[j] > std::max(segments_[j].on_curve_tol, 1e-300))) return 0.0;  // on the curve, as evaluate()
     m = std::min(m, ls[j]);
   }
   if (!(m > 1e-300)) return 0.0;

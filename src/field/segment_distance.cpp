@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace vfsd {
 
@@ -12,6 +13,7 @@ Segment make_segment(const Eigen::Vector3d& P, const Eigen::Vector3d& Q) {
   const double len2 = seg.s.squaredNorm();
   const double scale = std::max(1.0, P.norm());
   seg.degenerate = !(len2 > 1e-24 * scale * scale);
+  seg.on_curve_tol = 16.0 * std::numeric_limits<double>::epsilon() * (P.norm() + Q.norm());
   if (!seg.degenerate) {
     seg.inv_len2 = 1.0 / len2;
     seg.s_hat = seg.s / std::sqrt(len2);
@@ -24,7 +26,7 @@ DistanceValue segment_distance(const Segment& seg, const Eigen::Vector3d& x, boo
   bool interior = false;
   const Eigen::Vector3d r = segment_offset(seg, x, &interior);
   const double l = r.norm();
-  if (!(l > 1e-300)) {
+  if (!(l > std::max(seg.on_curve_tol, 1e-300))) {
     out.on_curve = true;
     return out;
   }

@@ -22,6 +22,8 @@ struct Segment {
   Eigen::Vector3d s_hat = Eigen::Vector3d::Zero();  ///< s/|s| (0 when degenerate)
   double inv_len2 = 0.0;                            ///< 1/|s|² (0 when degenerate)
   bool degenerate = true;                           ///< |s| below 1e-12 × max(1, |P|): treated as the point P
+  /// Distances at or below this are rounding noise of a point on the segment (16ε(|P|+|Q|)): on the curve.
+  double on_curve_tol = 0.0;
 };
 
 /// Builds the segment P→Q.
@@ -45,7 +47,8 @@ inline Eigen::Vector3d segment_offset(const Segment& seg, const Eigen::Vector3d&
 
 /// Distance l(x) to the segment, ∇l = (x − X*)/l and, if `with_hessian`,
 /// H_l = (I − ŝŝᵀ − nnᵀ)/l inside the segment's slab and (I − nnᵀ)/l in the end-cap zones.
-/// Below l = 1e-300 the point is on the segment: value 0, zero derivatives, on_curve = true.
+/// For l ≤ max(seg.on_curve_tol, 1e-300) the point is on the segment (a point computed on it in floating
+/// point lies ~ε|x| off it, with a meaningless direction r/l): value 0, zero derivatives, on_curve = true.
 DistanceValue segment_distance(const Segment& seg, const Eigen::Vector3d& x, bool with_hessian);
 
 }  // namespace vfsd

@@ -214,6 +214,141 @@ bool looks_binary_off(const std::string& data) {
   return !is.fail() && header.binary();
 }
 
+// ---- PLY guard ---------------------------------------------------------------------------------------
+
+/// Walks the PLY body once (tokens for ASCII, bytes for binary) to check that every element and every
+/// list fits in the file. CGAL's reader resizes lists to the count found in the file, so a corrupt
+/// count would otherwise allocate (and loop over) billions of entries. Returns "" when the layout fits.
+std::string check_ply_layout(const std::string& data) {
+  struct Property {
+    bool list = false;
+    int count_size = 0;  // list only
+    int value_size = 0;
+    bool count_signed = false;
+  };
+  struct Element {
+    std::string name;
+    unsigned long long count = 0;
+    std::vector<Property> properties;
+  };
+  const auto type_size = [](const std::string& t) -> int {
+    if (t == "char" || t == "int8" || t == "uchar" || t == "uint8") return 1;
+    if (t == "short" || t == "int16" || t == "ushort" || t == "uint16") return 2;
+    if (t == "int" || t == "int32" || t == "uint" || t == "uint32" || t == "float" || t == "float32") return 4;
+    if (t == "double" || t == "float64") return 8;
+    return 0;
+  };
+  std::istringstream is(data);
+  std::string line;
+  if (!std::getline(is, line) || line.rfind("ply", 0) != 0) return "missing 'ply' magic line";
+  std::string format;
+  std::vector<Element> elements;
+  bool ended = false;
+  while (std::getline(is, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream ls(line);
+    std::string word;
+    if (!(ls >> word) || word == "comment" || word == "obj_info") continue;
+    if (word == "end_header") {
+      ended = true;
+      break;
+    }
+    if (word == "format") {
+      ls >> format;
+    } else if (word == "element") {
+      Element e;
+      std::string count;
+      if (!(ls >> e.name >> count)) return "malformed element line '" + line + "'";
+      char* end = nullptr;
+      errno = 0;
+      e.count = std::strtoull(count.c_str(), &end, 10);
+      if (*end != '\0' || errno != 0 || count[0] == '-') return "malformed element count '" + count + "'";
+      elements.push_back(e);
+    } else if (word == "property") {
+      if (elements.empty()) return "property before any element";
+      Property p;
+      std::string type;
+      ls >> type;
+      if (type == "list") {
+        std::string count_type, value_type;
+        ls >> count_type >> value_type;
+        p.list = true;
+        p.count_size = type_size(count_type);
+        p.value_size = type_size(value_type);
+        p.count_signed = count_type == "char" || count_type == "int8" || count_type == "short" ||
+                         count_type == "int16" || count_type == "int" || count_type == "int32";
+        if (p.count_size == 0 || p.value_size == 0 || count_type == "float" || count_type == "float32" ||
+            count_type == "double" || count_type == "float64")
+          return "unsupported list types in '" + line + "'";
+      } else {
+        p.value_size = type_size(type);
+        if (p.value_size == 0) return "unknown property type in '" + line + "'";
+      }
+      elements.back().properties.push_back(p);
+    } else {
+      return "unknown header line '" + line + "'";
+    }
+  }
+  if (!ended) return "header has no 'end_header'";
+  const bool ascii = format == "ascii";
+  const bool little = format == "binary_little_endian";
+  if (!ascii && !little && format != "binary_big_endian") return "unknown format '" + format + "'";
+
+  const std::size_t body = static_cast<std::size_t>(is.tellg() < 0 ? data.size() : std::size_t(is.tellg()));
+  const double remaining_bytes = static_cast<double>(data.size() - std::min(body, data.size()));
+  // Every item needs at least one token (ASCII: ≥ 2 bytes) or its scalar bytes (binary): bound counts
+  // before walking, so the walk itself is bounded by the file size.
+  for (const Element& e : elements) {
+    double item_bytes = ascii ? 2.0 * std::max<std::size_t>(e.properties.size(), 1) : 0.0;
+    if (!ascii)
+      for (const Property& p : e.properties) item_bytes += p.list ? p.count_size : p.value_size;
+    if (static_cast<double>(e.count) * std::max(item_bytes, 1.0) > remaining_bytes + 1.0)
+      return detail::concat("header announces ", e.count, " '", e.name, "' elements, more than the file can hold");
+  }
+  if (ascii) {
+    std::istringstream body_stream(data.substr(std::min(body, data.size())));
+    std::string tok;
+    for (const Element& e : elements)
+      for (unsigned long long i = 0; i < e.count; ++i)
+        for (const Property& p : e.properties) {
+          if (!(body_stream >> tok)) return detail::concat("truncated in element '", e.name, "' ", i);
+          if (!p.list) continue;
+          char* end = nullptr;
+          const double n = std::strtod(tok.c_str(), &end);
+          if (*end != '\0' || !(n >= 0) || n != std::floor(n) || n > remaining_bytes)
+            return detail::concat("element '", e.name, "' ", i, ": bad list size '", tok, "'");
+          for (double k = 0; k < n; ++k)
+            if (!(body_stream >> tok)) return detail::concat("truncated in element '", e.name, "' ", i);
+        }
+    return "";
+  }
+  std::size_t pos = body;
+  const auto read_count = [&](const Property& p, double& n) {
+    if (pos + static_cast<std::size_t>(p.count_size) > data.size()) return false;
+    unsigned long long v = 0;
+    for (int b = 0; b < p.count_size; ++b) {
+      const auto byte = static_cast<unsigned char>(data[pos + static_cast<std::size_t>(little ? b : p.count_size - 1 - b)]);
+      v |= static_cast<unsigned long long>(byte) << (8 * b);
+    }
+    pos += static_cast<std::size_t>(p.count_size);
+    const bool negative = p.count_signed && (v >> (8 * p.count_size - 1)) != 0;
+    n = negative ? -1.0 : static_cast<double>(v);
+    return true;
+  };
+  for (const Element& e : elements)
+    for (unsigned long long i = 0; i < e.count; ++i)
+      for (const Property& p : e.properties) {
+        double n = 1.0;
+        if (p.list && !read_count(p, n)) return detail::concat("truncated in element '", e.name, "' ", i);
+        if (n < 0) return detail::concat("element '", e.name, "' ", i, ": negative list size");
+        const double bytes = n * p.value_size;
+        if (static_cast<double>(pos) + bytes > static_cast<double>(data.size()))
+          return detail::concat("truncated in element '", e.name, "' ", i);
+        pos += static_cast<std::size_t>(bytes);
+      }
+  return "";
+}
+
 // ---- reading --------------------------------------------------------------------------------------
 
 bool cgal_read(Format format, const std::string& data, std::vector<Point>& points,
@@ -293,6 +428,10 @@ Mesh read_mesh(const std::filesystem::path& path) {
   bool ok = false;
   try {
     if (format == Format::Off) guard_off_header(data, what);
+    if (format == Format::Ply) {
+      const std::string why = check_ply_layout(data);
+      VFSD_CHECK(why.empty(), what, ": malformed PLY file: ", why);
+    }
     ok = cgal_read(format, data, points, polygons);
   } catch (const InvalidInput&) {
     throw;
@@ -310,6 +449,8 @@ Mesh read_mesh(const std::filesystem::path& path) {
   if (!ok) {
     std::string why;
     if (format == Format::Off && !looks_binary_off(data)) why = diagnose_ascii_off(data);
+    if (why.empty() && points.empty() && polygons.empty() && format == Format::Obj)
+      why = "no vertices or faces could be read";
     if (why.empty()) why = "the reader could not parse it (truncated or corrupt?)";
     VFSD_THROW(InvalidInput, what, ": malformed ", format_name(format), " file: ", why);
   }

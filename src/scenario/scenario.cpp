@@ -208,6 +208,12 @@ Scenario parse_scenario(const std::string& json_text, const std::filesystem::pat
     const auto colon = what.find(": ");
     const std::string detail_text = colon == std::string::npos ? what : what.substr(colon + 2);
     VFSD_THROW(InvalidInput, file, ": JSON parse error at byte ", e.byte, ": ", detail_text);
+  } catch (const json::exception& e) {
+    // e.g. out_of_range.406 "number overflow parsing '1e999'": not finite, so not a valid number.
+    std::string what = e.what();
+    const auto bracket = what.find("] ");
+    VFSD_THROW(InvalidInput, file, ": JSON parse error: ",
+               bracket == std::string::npos ? what : what.substr(bracket + 2));
   }
   const Reader r(file);
   if (!root.is_object()) VFSD_THROW(InvalidInput, file, ": expected a JSON object at the top level, got ",

@@ -209,7 +209,9 @@ TEST(Blend, FiniteForExtremeDeltas) {
 void expect_converging(const std::vector<double>& q, double tol, const char* what) {
   for (size_t i = 0; i < q.size(); ++i) {
     EXPECT_TRUE(std::isfinite(q[i]) && q[i] > 0) << what << " level " << i << " = " << q[i];
-    if (i > 0) EXPECT_NEAR(q[i] / q[i - 1], 1.0, tol) << what << " levels " << i - 1 << "," << i;
+    if (i > 0) {
+      EXPECT_NEAR(q[i] / q[i - 1], 1.0, tol) << what << " levels " << i - 1 << "," << i;
+    }
   }
 }
 
@@ -237,7 +239,9 @@ TEST(Blend, VanishingDerivativesAtBothTubesSynthetic) {
       // Exact relation 1 − b = ρ/(1+ρ): relative deviation from ρ is ρ/(1+ρ) (≤ 3e-6 at 1e-2,
       // ≤ 3e-9 at 1e-3) plus rounding 1e-14; hence also "matches ρ to 1e-6" for δ_i ≤ 1e-3.
       EXPECT_NEAR(one_minus_b / rho, 1.0, 1.01 * rho + 1e-14);
-      if (eps <= 1e-3) EXPECT_NEAR(one_minus_b / rho, 1.0, 1e-6);
+      if (eps <= 1e-3) {
+        EXPECT_NEAR(one_minus_b / rho, 1.0, 1e-6);
+      }
       // Direct 1.0 − b: b = 1/(1+ρ) is rounded by ≤ 1.1e-16 absolute, i.e. 1.1e-16/ρ relative in 1 − b.
       EXPECT_NEAR((1.0 - bv.b) / rho, 1.0, 3e-16 / rho + 1.01 * rho);
       q1.push_back(one_minus_b / std::pow(eps, 3));

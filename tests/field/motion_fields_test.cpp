@@ -107,7 +107,9 @@ TEST(MotionFields, InnerVelocityNormalisation) {
     EXPECT_LT((v_raw - 2.0 * Vec::UnitX().cross(y)).norm(), 1e-14 * (1 + y.norm()));
     // Angular speed about â of the raw field: |v|/|y⊥| = 2 rad/unit time.
     const Vec yp(0, y.y(), y.z());
-    if (yp.norm() > 0.1) EXPECT_NEAR(v_raw.norm() / yp.norm(), 2.0, 1e-14);
+    if (yp.norm() > 0.1) {
+      EXPECT_NEAR(v_raw.norm() / yp.norm(), 2.0, 1e-14);
+    }
   }
 }
 
@@ -169,9 +171,11 @@ TEST(MotionFields, WithUKeepsTranslation) {
     const MotionField g = f.with_u(random_vec(rng, -1, 1));
     EXPECT_EQ(g.direction, f.direction);
     EXPECT_EQ(g.magnitude, f.magnitude);
-    EXPECT_NEAR(g.u.norm(), 1.0, 1e-15);
-    EXPECT_NEAR(g.u.dot(g.direction), 0.0, 1e-15);
-    EXPECT_LT((g.u.cross(g.w) - g.direction).norm(), 1e-15);
+    // Projecting a random vector onto d̂⊥ and normalising: error ε|u_new|/|u_new⊥|, a few 1e-16 for
+    // these draws; 1e-14.
+    EXPECT_NEAR(g.u.norm(), 1.0, 1e-14);
+    EXPECT_NEAR(g.u.dot(g.direction), 0.0, 1e-14);
+    EXPECT_LT((g.u.cross(g.w) - g.direction).norm(), 1e-14);
     const ScalarPair p = evaluate_scalar_pair(g, random_vec(rng, -2, 4));
     EXPECT_LT((p.grad_e.cross(p.grad_f) - kD).norm(), 1e-15);
   }

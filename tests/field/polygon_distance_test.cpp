@@ -139,7 +139,8 @@ TEST(PolygonDistance, ZeroOnVerticesAndEdges) {
         EXPECT_EQ(poly.value(x), 0.0);
         EXPECT_TRUE(dv.gradient.allFinite());
         EXPECT_TRUE(dv.hessian.allFinite());
-        EXPECT_EQ(poly.true_distance(x), 0.0);
+        // The true distance is plain min_j |r_j|: a point computed on an edge is off it by rounding only.
+        EXPECT_LE(poly.true_distance(x), 1e-15 * (1 + x.norm()));
       }
     }
   }

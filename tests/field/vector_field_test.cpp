@@ -7,6 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <string>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -34,7 +37,7 @@ Mat skew(const Vec& a) {
   return S;
 }
 
-struct Setup {
+struct Rig {
   PolygonDistance inner{ring(1.0, 3.4), 2};
   PolygonDistance outer{ring(1.0, 0.6), 2};
   BlendParams params{};
@@ -76,13 +79,27 @@ double cross_scale(const ScalarPair& ef, const BlendValue& b) {
   return gp.norm() * gq.norm();
 }
 
-Vec rigid_velocity(const Setup& s, const DeformationField& f, const Vec& x) {
+Vec rigid_velocity(const Rig& s, const DeformationField& f, const Vec& x) {
   if (&f == &s.dtra) return s.tra.offset;
   return s.rot.angle * s.rot.axis.cross(x - s.rot.centre);
 }
-Mat rigid_jacobian(const Setup& s, const DeformationField& f) {
+Mat rigid_jacobian(const Rig& s, const DeformationField& f) {
   if (&f == &s.dtra) return Mat::Zero();
   return s.rot.angle * skew(s.rot.axis);
+}
+
+std::string sci(double v) {
+  std::ostringstream os;
+  os << std::scientific << std::setprecision(3) << v;
+  return os.str();
+}
+std::string kind_name(const DeformationField& f) {
+  switch (f.field().kind) {
+    case FieldKind::Rotation: return "rotation";
+    case FieldKind::Translation: return "translation";
+    case FieldKind::QuadraticTwist: return "twist";
+  }
+  return "?";
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -94,7 +111,7 @@ double percentile(std::vector<double> v, double p) {
 // §8.11: the closed forms equal the brute-force ∇p×∇q to 1e-14 relative (to |∇p||∇q|), and so does
 // the generic expanded form, for rotation, translation and the quadratic twist.
 TEST(VectorField, ClosedFormsEqualBruteForce) {
-  const Setup s;
+  const Rig s;
   for (const DeformationField* f : {&s.drot, &s.dtra, &s.dtwist}) {
     double worst = 0;
     for (const Sample& p : support_samples(*f, 2000, 601)) {
@@ -118,14 +135,14 @@ TEST(VectorField, ClosedFormsEqualBruteForce) {
       // DeformationField::velocity dispatches to the same closed forms.
       EXPECT_LT((f->velocity(p.x, p.t) - brute).norm(), 1e-14 * scale);
     }
-    RecordProperty("worst_relative_error", std::to_string(worst));
+    RecordProperty(kind_name(*f) + "_worst_relative_error", sci(worst));
   }
 }
 
 // §8.15: the translation field does not depend on the choice of û about d̂: two random û give the
 // same v through the generic form (1e-14 relative to |∇p||∇q|), and both equal the closed form.
 TEST(VectorField, TranslationIndependentOfU) {
-  const Setup s;
+  const Rig s;
   std::mt19937_64 rng(602);
   std::normal_distribution<double> n(0, 1);
   for (const Sample& p : support_samples(s.dtra, 1000, 603)) {
@@ -143,7 +160,7 @@ TEST(VectorField, TranslationIndependentOfU) {
 
 // §8.12 (analytic): tr J_v = 0 up to round-off, < 1e-12·‖J_v‖.
 TEST(VectorField, AnalyticTraceVanishes) {
-  const Setup s;
+  const Rig s;
   for (const DeformationField* f : {&s.drot, &s.dtra, &s.dtwist}) {
     for (const Sample& p : support_samples(*f, 2000, 604)) {
       const Mat J = f->jacobian(p.x, p.t);
@@ -157,7 +174,7 @@ TEST(VectorField, AnalyticTraceVanishes) {
 // Also J_v equals the finite-difference Jacobian of the closed-form v: median relative error tiny,
 // 99th percentile < 1e-5.
 TEST(VectorField, FiniteDifferenceDivergenceAndJacobian) {
-  const Setup s;
+  const Rig s;
   const double h = 1e-5;  // scale of the model is 1
   for (const DeformationField* f : {&s.drot, &s.dtra, &s.dtwist}) {
     const auto samples = support_samples(*f, 2500, 605);
@@ -176,9 +193,10 @@ TEST(VectorField, FiniteDifferenceDivergenceAndJacobian) {
       rel.push_back((J_fd - J).norm() / J.norm());
     }
     const double div999 = percentile(div, 0.999), med = percentile(rel, 0.5), rel99 = percentile(rel, 0.99);
-    RecordProperty("div_p999_over_maxJ", std::to_string(div999 / max_J));
-    RecordProperty("jac_rel_median", std::to_string(med));
-    RecordProperty("jac_rel_p99", std::to_string(rel99));
+    RecordProperty(kind_name(*f) + "_div_p999_over_maxJ", sci(div999 / max_J));
+    RecordProperty(kind_name(*f) + "_max_J", sci(max_J));
+    RecordProperty(kind_name(*f) + "_jac_rel_median", sci(med));
+    RecordProperty(kind_name(*f) + "_jac_rel_p99", sci(rel99));
     EXPECT_LT(div999, 1e-6 * max_J) << "kind " << static_cast<int>(f->field().kind);
     // Truncation h²|∇³v|/6 relative to ‖J‖ is ~1e-9 at typical points; 1e-7 as "small".
     EXPECT_LT(med, 1e-7) << "kind " << static_cast<int>(f->field().kind);
@@ -187,7 +205,7 @@ TEST(VectorField, FiniteDifferenceDivergenceAndJacobian) {
 }
 
 // Points with δ_i(x,t) ≤ 0: rest points near the inner ring mapped by T_t.
-std::vector<Sample> inner_tube_samples(const Setup& s, const RigidMotion& m, int count, unsigned seed) {
+std::vector<Sample> inner_tube_samples(const Rig& s, const RigidMotion& m, int count, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-0.12, 0.12), ut(0, 1), ua(0, 2 * std::numbers::pi);
   std::vector<Sample> out;
@@ -204,7 +222,7 @@ std::vector<Sample> inner_tube_samples(const Setup& s, const RigidMotion& m, int
 // §8.13: v is exactly the rigid velocity for δ_i ≤ 0 (rotation θ â×(x−c); translation D), with
 // J_v = θ[â]× (resp. 0); v = 0 and J_v = 0 exactly for δ_o ≤ 0.
 TEST(VectorField, RigidInsideInnerTubeZeroInsideOuterTube) {
-  const Setup s;
+  const Rig s;
   for (const Sample& p : inner_tube_samples(s, s.rot, 500, 606)) {
     const FieldState st = s.drot.evaluate(p.x, p.t);
     ASSERT_LE(st.delta_inner, 0.0);
@@ -272,7 +290,7 @@ const std::vector<std::pair<Vec, Vec>>& outer_rays() {
 // §8.13: v → rigid velocity as δ_i → 0⁺ (|v − v_rigid| = O(δ_i²), J_v − J_rigid = O(δ_i)) and v, J_v → 0 as
 // δ_o → 0⁺ (O(δ_o²) and O(δ_o)), checked at δ = 1e-2, 1e-3, 1e-4 at t = 0 and t = 0.6.
 TEST(VectorField, LimitsAtTubeSurfaces) {
-  const Setup s;
+  const Rig s;
   for (const DeformationField* f : {&s.drot, &s.dtra}) {
     for (double t : {0.0, 0.6}) {
       auto di = [&](const Vec& x) { return f->inner_distance(x, t, false).value - s.params.t_inner; };
@@ -323,7 +341,7 @@ TEST(VectorField, LimitsAtTubeSurfaces) {
 // value theorem; sup over the two sides, ×1.5 for the segment in between), and ΔJ ≤ K·ε with a
 // constant K that does not grow as ε shrinks (checked as ΔJ(ε)/ε ≤ 2·ΔJ(10ε)/(10ε) + slack).
 TEST(VectorField, ContinuityAcrossTubeSurfaces) {
-  const Setup s;
+  const Rig s;
   for (const DeformationField* f : {&s.drot, &s.dtra}) {
     for (double t : {0.0, 0.35, 1.0}) {
       auto di = [&](const Vec& x) { return f->inner_distance(x, t, false).value - s.params.t_inner; };
@@ -357,7 +375,7 @@ TEST(VectorField, ContinuityAcrossTubeSurfaces) {
 
 // The zone clamps propagate: blended_velocity with b = 1, ∇b = 0 is ∇e×∇f; with b = 0 it is 0.
 TEST(VectorField, ClampedBlendGivesInnerAndZeroFields) {
-  const Setup s;
+  const Rig s;
   BlendValue one;
   one.b = 1.0;
   one.zone = BlendZone::InnerTube;

@@ -219,7 +219,7 @@ TEST(IoBadInput, EmptyFiles) {
   expect_read_error<InvalidInput>(dir.write("blank.off", "  \n\n"), "empty file");
   // Valid headers with nothing in them.
   expect_read_error<InvalidInput>(dir.write("zero.off", "OFF\n0 0 0\n"), "empty");
-  expect_read_error<InvalidInput>(dir.write("comments.obj", "# nothing\n"), "");
+  expect_read_error<InvalidInput>(dir.write("comments.obj", "# nothing\n"), "no vertices or faces");
 }
 
 TEST(IoBadInput, TruncatedOff) {
@@ -247,6 +247,25 @@ TEST(IoBadInput, OffHugeHeaderCounts) {
   expect_read_error<InvalidInput>(dir.write("huge.off", "OFF\n999999999 999999999 0\n"), "announces 999999999");
   expect_read_error<InvalidInput>(dir.write("huge2.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2000000000 0 1 2\n"),
                                   "face 0");
+}
+
+TEST(IoBadInput, PlyHugeCounts) {
+  TempDir dir;
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uint int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+  expect_read_error<InvalidInput>(dir.write("list.ply", header + "4000000000 0 1 2\n"), "bad list size");
+  expect_read_error<InvalidInput>(
+      dir.write("elem.ply", "ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty float x\nend_header\n"),
+      "99999999999");
+  // Binary PLY whose face list announces 2^32 - 1 corners.
+  std::string bin =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uint int vertex_indices\nend_header\n";
+  bin.append(36, '\0');
+  bin.append(4, '\xff');
+  bin.append(12, '\0');
+  expect_read_error<InvalidInput>(dir.write("bin.ply", bin), "truncated");
 }
 
 TEST(IoBadInput, BinaryGarbage) {

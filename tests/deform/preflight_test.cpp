@@ -1,0 +1,86 @@
+// SPEC §8 item 10 (contact during the motion) and the tube-radius bound of §4b.
+#include "deform/preflight.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "deform/vfsd_deformer.h"
+#include "support/scenarios.h"
+
+namespace vfsd {
+namespace {
+
+std::vector<Eigen::Vector3d> ring(double z, int n = 8) {
+  std::vector<Eigen::Vector3d> p;
+  for (int j = 0; j < n; ++j) p.emplace_back(std::cos(2 * M_PI * j / n), std::sin(2 * M_PI * j / n), z);
+  return p;
+}
+
+TEST(Preflight, TubeRadiusBoundsEveryTubePoint) {
+  // Random points with d ≤ t must lie within the estimated radius of the polygon.
+  const PolygonDistance poly(ring(0.0), 2);
+  for (double t : {0.05, 0.1, 0.2}) {
+    const double r = tube_radius(poly, t);
+    EXPECT_GT(r, 1.4 * t);                      // SPEC §4b: ≈1.42–1.56·t at the vertices
+    EXPECT_LE(r, std::sqrt(8.0) * t * 1.0201);  // d ≥ n^(−1/k)·min l_j
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int inside = 0;
+    for (int i = 0; i < 200000; ++i) {
+      const Eigen::Vector3d x(1.3 * u(rng), 1.3 * u(rng), 0.6 * u(rng));
+      if (poly.value(x) <= t) {
+        ++inside;
+        EXPECT_LE(poly.true_distance(x), r);
+      }
+    }
+    EXPECT_GT(inside, 100);
+  }
+}
+
+TEST(Preflight, SegmentSegmentDistanceMatchesSampling) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+    Eigen::Vector3d c(u(rng), u(rng), u(rng)), d(u(rng), u(rng), u(rng));
+    if (i % 10 == 0) d = c + 2.0 * (b - a);  // parallel
+    if (i % 17 == 0) d = c;                  // degenerate
+    double brute = 1e300;
+    for (int p = 0; p <= 400; ++p)
+      for (int q = 0; q <= 400; ++q)
+        brute = std::min(brute, ((a + (b - a) * (p / 400.0)) - (c + (d - c) * (q / 400.0))).norm());
+    const double exact = segment_segment_distance(a, b, c, d);
+    EXPECT_LE(exact, brute + 1e-12);
+    EXPECT_GT(exact, brute - 0.01);  // sampling resolution 1/400 of segments of length ≤ 3.5
+  }
+}
+
+TEST(Preflight, AcceptsSeparatedRingsAndRefusesTouchingOnes) {
+  // The SPEC's passing 90° setup (rings at 0.6 and 3.4, joint midway) and its failing one (1 and 3).
+  const auto motion = RigidMotion::rotation(Eigen::Vector3d::UnitX(), M_PI / 2, Eigen::Vector3d(0, 0, 2));
+  const PreflightReport ok = preflight_tubes(PolygonDistance(ring(3.4), 2), 0.1, PolygonDistance(ring(0.6), 2), 0.1, motion);
+  EXPECT_TRUE(ok.ok) << ok.message;
+  const PreflightReport bad = preflight_tubes(PolygonDistance(ring(3.0), 2), 0.1, PolygonDistance(ring(1.0), 2), 0.1, motion);
+  EXPECT_FALSE(bad.ok);
+  EXPECT_THAT(bad.message, ::testing::HasSubstr("touch"));
+  EXPECT_GT(bad.time_of_min_gap, 0.5);  // they meet late in the motion, not at rest
+}
+
+TEST(Preflight, DeformerRefusesTouchingTubesWithAMessage) {
+  const auto P = test::cylinder_problem({.z_inner = 3.0, .z_outer = 1.0});
+  VfsdDeformer d;
+  d.prepare(P);
+  try {
+    d.deform(1.0);
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("pre-flight"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("at t = "));
+  }
+  EXPECT_NO_THROW(d.deform(0.3));  // a smaller bend keeps them apart
+}
+
+}  // namespace
+}  // namespace vfsd
