@@ -7,6 +7,7 @@
 #include "apps/report.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "deform/tube_fatness.h"
 #include "mesh/io.h"
 #include "scenario/problem_builder.h"
 
@@ -43,6 +44,8 @@ Command add_deform_command(CLI::App& root) {
             VFSD_CHECK(std::isfinite(opt->amount), "--amount: must be finite, got ", opt->amount);
             const Scenario scenario = load_scenario(opt->scenario);
             auto problem = build_problem(scenario);
+            const auto& bd = problem->boundaries;
+            if (const std::string w = fat_tube_warning(bd.inner, bd.params.t_inner, bd.outer, bd.params.t_outer); !w.empty()) std::cerr << "vfsd deform: " << opt->scenario << ": warning: " << w << "\n";
             MethodOptions mo;
             mo.threads = opt->threads;
             mo.backend = opt->backend;

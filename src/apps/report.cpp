@@ -4,6 +4,10 @@
 #include <sstream>
 
 #include "mesh/validate.h"
+#ifdef VFSD_HAVE_METRICS
+#include "metrics/report.h"
+#include "metrics/vfsd_space_map.h"
+#endif
 
 namespace vfsd::app {
 
@@ -38,8 +42,22 @@ json make_report(const Problem& problem, const Deformer& deformer, double amount
   return r;
 }
 
-void add_metrics(json& report, const Problem& problem, const Positions& deformed) {
+void add_metrics(json& report, const Problem& problem, const Positions& deformed, const SpaceMapFn* space_map) {
   json m = report.contains("metrics") ? report["metrics"] : json::object();
+#ifdef VFSD_HAVE_METRICS
+  // VFSD is a space deformation: unless the caller passes a map, build it from the problem so the
+  // field distortion samples the true φ (same field and integrator) instead of an extension.
+  SpaceMapFn vfsd_map;
+  if (!space_map && report.contains("method") && report["method"].is_string() &&
+      report["method"].get<std::string>().rfind("vfsd", 0) == 0 && report.contains("amount") &&
+      report["amount"].is_number()) {
+    vfsd_map = make_vfsd_space_map(problem, report["amount"].get<double>());
+    space_map = &vfsd_map;
+  }
+  const MetricsReport mr = evaluate_metrics(problem.rest, deformed, &problem.regions, MetricsSettings{}, space_map);
+  for (const auto& [key, value] : metrics_to_json(mr).items()) m[key] = value;
+#else
+  (void)space_map;
   const MeshReport mr = analyze_mesh(problem.rest);
   if (mr.closed()) {
     const double v0 = signed_volume(problem.rest.V, problem.rest.F);
@@ -54,6 +72,7 @@ void add_metrics(json& report, const Problem& problem, const Positions& deformed
     m["volume_null_reason"] = "the rest mesh is not closed (" + std::to_string(mr.boundary_edges) +
                               " boundary edges, " + std::to_string(mr.non_manifold_edges) + " non-manifold edges)";
   }
+#endif
   report["metrics"] = m;
 }
 

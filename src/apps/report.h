@@ -2,6 +2,8 @@
 /// \file report.h
 /// The deformation report of DESIGN.md ("Report (JSON) keys") as JSON.
 
+#include <Eigen/Core>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -13,9 +15,15 @@ namespace vfsd::app {
 nlohmann::json make_report(const Problem& problem, const Deformer& deformer, double amount,
                            const DeformResult& result);
 
+/// A space deformation φ (rest → deformed space), see metrics/field_distortion.h.
+using SpaceMapFn = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
+
 /// Fills report["metrics"] from the rest and deformed positions (volume always; the full metrics
-/// when the metrics module is built in).
-void add_metrics(nlohmann::json& report, const Problem& problem, const Positions& deformed);
+/// when the metrics module is built in). `space_map`, when given, is sampled for the field
+/// distortion; when null and report["method"] is a VFSD method, the VFSD space map of `problem` at
+/// report["amount"] is used; otherwise the harmonic extension of the vertex displacements.
+void add_metrics(nlohmann::json& report, const Problem& problem, const Positions& deformed,
+                 const SpaceMapFn* space_map = nullptr);
 
 /// A one-screen human summary of a report.
 std::string summarize_report(const nlohmann::json& report);

@@ -1,5 +1,6 @@
 #include "field/polygon_distance.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <map>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "core/errors.h"
@@ -187,6 +188,165 @@ Mesh make_box(const BoxSettings& s) {
   return m;
 }
 
+namespace {
+
+Mesh mesh_from_lists(const std::vector<std::array<double, 3>>& points, const std::vector<std::array<int, 3>>& tris) {
+  Mesh m;
+  m.V.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    m.V.row(static_cast<Eigen::Index>(i)) << points[i][0], points[i][1], points[i][2];
+  m.F.resize(static_cast<Eigen::Index>(tris.size()), 3);
+  for (std::size_t f = 0; f < tris.size(); ++f)
+    m.F.row(static_cast<Eigen::Index>(f)) << tris[f][0], tris[f][1], tris[f][2];
+  return m;
+}
+
+struct CapsuleLayout {
+  int hemisphere_rows = 1;  // latitude steps pole → equator
+  int cylinder_steps = 0;   // row steps along the cylindrical part
+};
+
+CapsuleLayout capsule_layout(const CapsuleSettings& s) {
+  const double h = 2.0 * std::numbers::pi * s.radius / s.segments;
+  CapsuleLayout l;
+  l.hemisphere_rows = std::max(1, static_cast<int>(std::lround(0.5 * std::numbers::pi * s.radius / h)));
+  l.cylinder_steps = s.length > 0 ? std::max(1, static_cast<int>(std::lround(s.length / h))) : 0;
+  return l;
+}
+
+void check_capsule(const CapsuleSettings& s, const std::string& what) {
+  VFSD_CHECK(std::isfinite(s.radius) && s.radius > 0, what, ": key 'radius': must be > 0, got ", s.radius);
+  VFSD_CHECK(std::isfinite(s.length) && s.length >= 0, what, ": key 'length': must be >= 0, got ", s.length);
+  VFSD_CHECK(s.segments >= 3, what, ": key 'segments': must be >= 3, got ", s.segments);
+  VFSD_CHECK(s.segments <= 100000 && s.length / (2.0 * std::numbers::pi * s.radius / s.segments) < 1e6, what,
+             ": key 'segments': capsule too large (limit 20000000 vertices)");
+  const CapsuleLayout l = capsule_layout(s);
+  const double rows = 2.0 * l.hemisphere_rows - 1.0 + l.cylinder_steps;
+  VFSD_CHECK(rows * s.segments + 2.0 <= kMaxBuiltinVertices, what, ": key 'segments': capsule would have ",
+             rows * s.segments + 2.0, " vertices (limit 20000000)");
+}
+
+struct CombCells {
+  int nx, ny_spine, ny_teeth, nz, width, gap, margin;
+  bool filled(int x, int y, int z) const {
+    if (x < 0 || x >= nx || z < 0 || z >= nz || y >= ny_spine || y < -ny_teeth) return false;
+    if (y >= 0) return true;
+    if (x < margin || x >= nx - margin) return false;
+    return (x - margin) % (width + gap) < width;
+  }
+};
+
+CombCells comb_cells(const CombSettings& s) {
+  const auto cells = [&](double v) { return static_cast<int>(std::lround(v * s.resolution)); };
+  return {std::max(1, cells(s.length)),     std::max(1, cells(s.spine_height)), std::max(0, cells(s.tooth_length)),
+          std::max(1, cells(s.thickness)),  std::max(1, cells(s.tooth_width)),  std::max(1, cells(s.tooth_gap)),
+          std::max(0, cells(s.margin))};
+}
+
+void check_comb(const CombSettings& s, const std::string& what) {
+  const std::pair<const char*, double> positive[] = {{"length", s.length},           {"spine_height", s.spine_height},
+                                                     {"thickness", s.thickness},     {"tooth_width", s.tooth_width},
+                                                     {"tooth_gap", s.tooth_gap}};
+  for (const auto& [key, v] : positive)
+    VFSD_CHECK(std::isfinite(v) && v > 0, what, ": key '", key, "': must be > 0, got ", v);
+  VFSD_CHECK(std::isfinite(s.tooth_length) && s.tooth_length >= 0, what, ": key 'tooth_length': must be >= 0, got ",
+             s.tooth_length);
+  VFSD_CHECK(std::isfinite(s.margin) && s.margin >= 0, what, ": key 'margin': must be >= 0, got ", s.margin);
+  VFSD_CHECK(s.resolution >= 1, what, ": key 'resolution': must be >= 1, got ", s.resolution);
+  const double r = s.resolution;
+  const double cells = (s.length * r + 1) * ((s.spine_height + s.tooth_length) * r + 1) * (s.thickness * r + 1);
+  VFSD_CHECK(cells <= 1e9, what, ": key 'resolution': comb would have about ", cells,
+             " lattice cells (limit 1e9); lower resolution");
+  VFSD_CHECK(2.0 * std::max(0, static_cast<int>(std::lround(s.margin * r))) < std::lround(s.length * r), what,
+             ": key 'margin': no room for teeth (2·margin ≥ length)");
+}
+
+}  // namespace
+
+Mesh make_capsule(const CapsuleSettings& s) {
+  check_capsule(s, "capsule");
+  const CapsuleLayout l = capsule_layout(s);
+  const int segs = s.segments;
+  const double step = 2.0 * std::numbers::pi / segs;
+  // Rows bottom → top as (z, ring radius).
+  std::vector<std::pair<double, double>> rows;
+  for (int k = 1; k <= l.hemisphere_rows; ++k) {
+    const double phi = 0.5 * std::numbers::pi * k / l.hemisphere_rows;
+    rows.emplace_back(s.radius - s.radius * std::cos(phi), s.radius * std::sin(phi));
+  }
+  for (int j = 1; j <= l.cylinder_steps; ++j) rows.emplace_back(s.radius + s.length * j / l.cylinder_steps, s.radius);
+  for (int k = l.hemisphere_rows - 1; k >= 1; --k) {
+    const double phi = 0.5 * std::numbers::pi * k / l.hemisphere_rows;
+    rows.emplace_back(s.radius + s.length + s.radius * std::cos(phi), s.radius * std::sin(phi));
+  }
+  std::vector<std::array<double, 3>> points;
+  points.push_back({0.0, 0.0, 0.0});
+  for (const auto& [z, rho] : rows)
+    for (int i = 0; i < segs; ++i) points.push_back({rho * std::cos(i * step), rho * std::sin(i * step), z});
+  const int top = static_cast<int>(points.size());
+  points.push_back({0.0, 0.0, s.length + 2.0 * s.radius});
+  const auto at = [&](int row, int i) { return 1 + row * segs + (i % segs); };
+  const int nrows = static_cast<int>(rows.size());
+  std::vector<std::array<int, 3>> tris;
+  for (int i = 0; i < segs; ++i) tris.push_back({0, at(0, i + 1), at(0, i)});
+  for (int j = 0; j + 1 < nrows; ++j)
+    for (int i = 0; i < segs; ++i) {
+      const int a = at(j, i), b = at(j, i + 1), c = at(j + 1, i + 1), d = at(j + 1, i);
+      tris.push_back({a, b, c});
+      tris.push_back({a, c, d});
+    }
+  for (int i = 0; i < segs; ++i) tris.push_back({top, at(nrows - 1, i), at(nrows - 1, i + 1)});
+  return mesh_from_lists(points, tris);
+}
+
+Mesh make_comb(const CombSettings& s) {
+  check_comb(s, "comb");
+  const CombCells c = comb_cells(s);
+  const double h = 1.0 / s.resolution;
+  const std::array<int, 3> lo{0, -c.ny_teeth, 0};
+  const std::array<int, 3> n{c.nx + 1, c.ny_spine + c.ny_teeth + 1, c.nz + 1};
+  std::unordered_map<std::uint64_t, int> index_of;
+  std::vector<std::array<double, 3>> points;
+  const auto vertex = [&](std::array<int, 3> p) {
+    const std::uint64_t key = (std::uint64_t(p[0] - lo[0]) * std::uint64_t(n[1]) + std::uint64_t(p[1] - lo[1])) *
+                                  std::uint64_t(n[2]) + std::uint64_t(p[2] - lo[2]);
+    const auto [it, inserted] = index_of.emplace(key, static_cast<int>(points.size()));
+    if (inserted) points.push_back({p[0] * h, p[1] * h, p[2] * h});
+    return it->second;
+  };
+  std::vector<std::array<int, 3>> tris;
+  for (int x = 0; x < c.nx; ++x)
+    for (int y = -c.ny_teeth; y < c.ny_spine; ++y)
+      for (int z = 0; z < c.nz; ++z) {
+        if (!c.filled(x, y, z)) continue;
+        const std::array<int, 3> cell{x, y, z};
+        for (int axis = 0; axis < 3; ++axis)
+          for (int dir = 0; dir < 2; ++dir) {
+            std::array<int, 3> nb = cell;
+            nb[axis] += dir == 0 ? -1 : 1;
+            if (c.filled(nb[0], nb[1], nb[2])) continue;
+            // Face quad at cell[axis] (+1 for dir 1); (u, v, axis) right-handed, CCW seen from +axis.
+            const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+            std::array<int, 3> p0 = cell;
+            p0[axis] += dir;
+            std::array<int, 3> p1 = p0, p2 = p0, p3 = p0;
+            p1[u] += 1;
+            p2[u] += 1;
+            p2[v] += 1;
+            p3[v] += 1;
+            const int a = vertex(p0), b = vertex(p1), cc = vertex(p2), d = vertex(p3);
+            if (dir == 1) {
+              tris.push_back({a, b, cc});
+              tris.push_back({a, cc, d});
+            } else {
+              tris.push_back({a, cc, b});
+              tris.push_back({a, d, cc});
+            }
+          }
+      }
+  return mesh_from_lists(points, tris);
+}
+
 bool is_builtin_spec(const std::string& spec) { return spec.rfind("builtin:", 0) == 0; }
 
 namespace {
@@ -220,6 +380,8 @@ Mesh make_builtin_mesh(const std::string& spec) {
   std::map<std::string, std::function<void(std::string_view)>> setters;
   CylinderSettings cyl;
   BoxSettings box;
+  CapsuleSettings cap;
+  CombSettings comb;
   if (name == "cylinder") {
     setters["radius"] = [&](std::string_view t) { cyl.radius = parse_double(t, spec, "radius"); };
     setters["height"] = [&](std::string_view t) { cyl.height = parse_double(t, spec, "height"); };
@@ -233,8 +395,21 @@ Mesh make_builtin_mesh(const std::string& spec) {
     setters["nx"] = [&](std::string_view t) { box.nx = parse_int(t, spec, "nx"); };
     setters["ny"] = [&](std::string_view t) { box.ny = parse_int(t, spec, "ny"); };
     setters["nz"] = [&](std::string_view t) { box.nz = parse_int(t, spec, "nz"); };
+  } else if (name == "capsule") {
+    setters["radius"] = [&](std::string_view t) { cap.radius = parse_double(t, spec, "radius"); };
+    setters["length"] = [&](std::string_view t) { cap.length = parse_double(t, spec, "length"); };
+    setters["segments"] = [&](std::string_view t) { cap.segments = parse_int(t, spec, "segments"); };
+  } else if (name == "comb") {
+    setters["length"] = [&](std::string_view t) { comb.length = parse_double(t, spec, "length"); };
+    setters["spine_height"] = [&](std::string_view t) { comb.spine_height = parse_double(t, spec, "spine_height"); };
+    setters["thickness"] = [&](std::string_view t) { comb.thickness = parse_double(t, spec, "thickness"); };
+    setters["tooth_length"] = [&](std::string_view t) { comb.tooth_length = parse_double(t, spec, "tooth_length"); };
+    setters["tooth_width"] = [&](std::string_view t) { comb.tooth_width = parse_double(t, spec, "tooth_width"); };
+    setters["tooth_gap"] = [&](std::string_view t) { comb.tooth_gap = parse_double(t, spec, "tooth_gap"); };
+    setters["margin"] = [&](std::string_view t) { comb.margin = parse_double(t, spec, "margin"); };
+    setters["resolution"] = [&](std::string_view t) { comb.resolution = parse_int(t, spec, "resolution"); };
   } else {
-    VFSD_THROW(InvalidInput, spec, ": unknown builtin mesh '", name, "' (known: cylinder, box)");
+    VFSD_THROW(InvalidInput, spec, ": unknown builtin mesh '", name, "' (known: cylinder, box, capsule, comb)");
   }
 
   std::vector<std::string> seen;
@@ -263,6 +438,14 @@ Mesh make_builtin_mesh(const std::string& spec) {
   if (name == "cylinder") {
     check_cylinder(cyl, spec);
     return make_cylinder(cyl);
+  }
+  if (name == "capsule") {
+    check_capsule(cap, spec);
+    return make_capsule(cap);
+  }
+  if (name == "comb") {
+    check_comb(comb, spec);
+    return make_comb(comb);
   }
   check_box(box, spec);
   return make_box(box);

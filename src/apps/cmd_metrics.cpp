@@ -1,0 +1,90 @@
+// vfsd metrics REST DEFORMED [--scenario S] [--json OUT.json] [--vdb DIR] [--voxel-size H]
+//                            [--export-intersections F.ply]
+#include <iostream>
+#include <memory>
+
+#include "apps/command.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "mesh/builtin.h"
+#include "mesh/io.h"
+#include "metrics/report.h"
+#include "scenario/problem_builder.h"
+
+namespace vfsd::app {
+
+namespace {
+struct MetricsOptions {
+  std::string rest, deformed, scenario, json, vdb, export_ply;
+  double voxel_size = 0.0;
+  bool quiet = false;
+  bool no_field = false;
+};
+
+Mesh load_any(const std::string& spec) { return is_builtin_spec(spec) ? make_builtin_mesh(spec) : read_mesh(spec); }
+}  // namespace
+
+Command add_metrics_command(CLI::App& root) {
+  auto opt = std::make_shared<MetricsOptions>();
+  CLI::App* app = root.add_subcommand("metrics", "Measure a deformation: volume, self-intersections, region checks, "
+                                                 "surface and field distortion (DESIGN.md report keys)");
+  app->add_option("rest", opt->rest, "rest mesh (.off .ply .obj .stl or builtin:...)")->required();
+  app->add_option("deformed", opt->deformed, "deformed mesh with the same vertices in the same order and the same faces")
+      ->required();
+  app->add_option("--scenario,-s", opt->scenario, "scenario JSON: its regions enable the handle/fixed checks and support statistics");
+  app->add_option("--json,-o", opt->json, "write the metrics JSON here (atomically)");
+  app->add_option("--vdb", opt->vdb, "write det_F.vdb, conformal.vdb and isometric.vdb into this folder");
+  app->add_option("--voxel-size", opt->voxel_size, "field voxel size in mesh units (default: bbox diagonal / 100)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--export-intersections", opt->export_ply,
+                  "write a PLY of the deformed mesh with intersecting faces coloured (new red, at rest orange)");
+  app->add_flag("--no-field", opt->no_field, "skip the OpenVDB field distortion");
+  app->add_flag("--quiet,-q", opt->quiet, "print nothing on success");
+  return {app, [opt] {
+            if (!opt->export_ply.empty())
+              VFSD_CHECK(std::filesystem::path(opt->export_ply).extension() == ".ply", "--export-intersections '",
+                         opt->export_ply, "': must end in .ply");
+            const Mesh rest = load_any(opt->rest);
+            const Mesh deformed = load_any(opt->deformed);
+            VFSD_CHECK(deformed.num_vertices() == rest.num_vertices(), opt->deformed, ": ", deformed.num_vertices(),
+                       " vertices, but ", opt->rest, " has ", rest.num_vertices(),
+                       " (the deformed mesh must keep the rest vertex order)");
+            VFSD_CHECK(deformed.num_faces() == rest.num_faces(), opt->deformed, ": ", deformed.num_faces(),
+                       " faces, but ", opt->rest, " has ", rest.num_faces());
+            for (int f = 0; f < rest.num_faces(); ++f)
+              VFSD_CHECK(deformed.F.row(f) == rest.F.row(f), opt->deformed, ": face ", f, " is (", deformed.F(f, 0), ", ",
+                         deformed.F(f, 1), ", ", deformed.F(f, 2), "), but in ", opt->rest, " it is (", rest.F(f, 0),
+                         ", ", rest.F(f, 1), ", ", rest.F(f, 2), ") (vertex order or connectivity differs)");
+            std::shared_ptr<Problem> problem;
+            if (!opt->scenario.empty()) problem = build_problem(load_scenario(opt->scenario), rest);
+            MetricsSettings settings;
+            settings.field_distortion = !opt->no_field;
+            settings.field.voxel_size = opt->voxel_size;
+            settings.field.vdb_dir = opt->vdb;
+            settings.intersections.keep_pairs = !opt->export_ply.empty();
+            const MetricsReport report =
+                evaluate_metrics(rest, deformed.V, problem ? &problem->regions : nullptr, settings);
+            nlohmann::json j = metrics_to_json(report);
+            nlohmann::json doc = {{"rest", opt->rest},
+                                  {"deformed", opt->deformed},
+                                  {"scenario", opt->scenario.empty() ? nlohmann::json(nullptr) : nlohmann::json(opt->scenario)},
+                                  {"vertices", rest.num_vertices()},
+                                  {"faces", rest.num_faces()},
+                                  {"metrics", j}};
+            if (!opt->export_ply.empty() && report.self_intersections && report.self_intersections->available) {
+              const ColoredMesh cm = intersection_highlight_mesh(rest.F, deformed.V, *report.self_intersections);
+              write_colored_ply(opt->export_ply, cm.mesh, cm.vertex_colors);
+            }
+            if (!opt->json.empty()) write_text_atomically(opt->json, doc.dump(2) + "\n");
+            if (!opt->quiet) {
+              std::cout << opt->rest << " -> " << opt->deformed << "  (" << rest.num_vertices() << " vertices, "
+                        << rest.num_faces() << " faces)\n"
+                        << summarize_metrics(j);
+              if (!opt->export_ply.empty() && !(report.self_intersections && report.self_intersections->available))
+                std::cout << "  (no intersection PLY written: self-intersections unavailable)\n";
+            }
+            return static_cast<int>(kOk);
+          }};
+}
+
+}  // namespace vfsd::app

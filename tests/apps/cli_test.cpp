@@ -1,0 +1,150 @@
+// The `vfsd` tool end to end: exit codes 0/1/2, one-line messages naming the fault, outputs written
+// only on success.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string out;  // stdout + stderr
+};
+
+CliRun vfsd(const std::string& args) {
+  const std::string cmd = std::string(VFSD_BINARY) + " " + args + " 2>&1";
+  CliRun r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path temp_dir() {
+  static const fs::path d = [] {
+    auto p = fs::temp_directory_path() / ("vfsd_cli_test_" + std::to_string(::getpid()));
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+std::string scenario_dir() { return std::string(VFSD_SOURCE_DIR) + "/experiments/scenarios/"; }
+
+fs::path write(const std::string& name, const std::string& text) {
+  const fs::path p = temp_dir() / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string octagon(double z) {
+  std::ostringstream os;
+  os << "[";
+  for (int j = 0; j < 8; ++j)
+    os << (j ? "," : "") << "[" << std::cos(2 * M_PI * j / 8) << "," << std::sin(2 * M_PI * j / 8) << "," << z << "]";
+  return os.str() + "]";
+}
+
+std::string cylinder(double zi, double zo, const std::string& extra_motion = R"("axis":[1,0,0],"angle_deg":90)") {
+  return R"({"name":"c","mesh":"builtin:cylinder?segments=32&rings=40","boundaries":{"inner":{"points":)" + octagon(zi) +
+         R"(,"threshold":0.1},"outer":{"points":)" + octagon(zo) +
+         R"(,"threshold":0.1}},"handle":{"knob":[0,0,4],"joint":[0,0,2]},"motion":{"type":"rotate",)" + extra_motion + "}}";
+}
+
+TEST(Cli, HelpExitsZero) {
+  EXPECT_EQ(vfsd("--help").code, 0);
+  EXPECT_EQ(vfsd("deform --help").code, 0);
+  EXPECT_EQ(vfsd("regions --help").code, 0);
+  EXPECT_EQ(vfsd("info --help").code, 0);
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(vfsd("").code, 2);
+  EXPECT_EQ(vfsd("frobnicate").code, 2);
+  const CliRun r = vfsd("deform");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("scenario"));
+}
+
+TEST(Cli, DeformWritesMeshAndReport) {
+  const fs::path mesh = temp_dir() / "out.off", report = temp_dir() / "out.json";
+  const CliRun r = vfsd("deform " + scenario_dir() + "box_bend90.json -o " + mesh.string() + " --report " + report.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("dV/V"));
+  EXPECT_TRUE(fs::exists(mesh));
+  std::ifstream in(report);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  for (const char* key : {"\"scenario\"", "\"method\"", "\"backend\"", "\"amount\"", "\"regions\"", "\"timing_ms\"",
+                          "\"integration\"", "\"band_violations\"", "\"metrics\"", "\"volume_change_pct\""})
+    EXPECT_THAT(ss.str(), HasSubstr(key));
+}
+
+TEST(Cli, MissingScenarioFileExitsTwoNamingIt) {
+  const CliRun r = vfsd("deform /nonexistent/scenario.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("/nonexistent/scenario.json"));
+}
+
+TEST(Cli, UnknownKeyExitsTwoNamingIt) {
+  std::string text = cylinder(3.4, 0.6);
+  text.insert(text.size() - 1, R"(,"colour":"red")");
+  const fs::path s = write("unknown_key.json", text);
+  const CliRun r = vfsd("deform " + s.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("colour"));
+}
+
+TEST(Cli, TouchingTubesExitTwoAndWriteNothing) {
+  const fs::path s = write("touching.json", cylinder(3.0, 1.0));
+  const fs::path mesh = temp_dir() / "touching.off";
+  const CliRun r = vfsd("deform " + s.string() + " -o " + mesh.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("touch"));
+  EXPECT_FALSE(fs::exists(mesh));
+}
+
+TEST(Cli, BadOutputExtensionAndUnknownMethodExitTwo) {
+  const std::string s = scenario_dir() + "box_bend90.json";
+  CliRun r = vfsd("deform " + s + " -o " + (temp_dir() / "x.xyz").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("x.xyz"));
+  r = vfsd("deform " + s + " --method nosuch");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("nosuch"));
+}
+
+TEST(Cli, RegionsCsvHasOneRowPerVertex) {
+  const fs::path csv = temp_dir() / "labels.csv";
+  const CliRun r = vfsd("regions " + write("regions.json", cylinder(3.4, 0.6)).string() + " -o " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(csv);
+  std::string line;
+  int rows = 0;
+  std::getline(in, line);
+  EXPECT_EQ(line, "vertex,label");
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, 32 * 41 + 2 * (1 + 32 * 9));  // builtin:cylinder 32×40 with 9 cap rings
+}
+
+TEST(Cli, InfoReportsBuiltinMesh) {
+  const CliRun r = vfsd("info 'builtin:box?nx=2&ny=2&nz=2'");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("vertices              26"));
+  EXPECT_THAT(r.out, HasSubstr("closed                yes"));
+  EXPECT_EQ(vfsd("info 'builtin:nosuch'").code, 2);
+}
+
+}  // namespace
