@@ -11,6 +11,7 @@ PACKAGES=(
   libosmesa6-dev libegl-dev libgl-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libpng-dev
+  libcgal-demo
 )
 
 missing=()

@@ -18,6 +18,7 @@ struct DeformOptions {
   std::string scenario;
   std::string method = "vfsd";
   std::string backend = "cpu";
+  std::string precision = "float";
   double amount = 1.0;
   int threads = 0;
   std::string output;
@@ -33,6 +34,7 @@ Command add_deform_command(CLI::App& root) {
   app->add_option("--method,-m", opt->method, "method: vfsd, vfsd-glsl, membrane, thin-plate, minimal-variation, lse, arap, sr-arap, spokes-rims")
       ->capture_default_str();
   app->add_option("--backend", opt->backend, "vfsd backend: cpu or glsl")->capture_default_str();
+  app->add_option("--precision", opt->precision, "glsl backend: float or double (needs fp64)")->capture_default_str();
   app->add_option("--amount,-a", opt->amount, "amount λ of the motion (1 = full)")->capture_default_str();
   app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(CLI::NonNegativeNumber);
   app->add_option("--output,-o", opt->output, "deformed mesh (.off .ply .obj .stl), written atomically");
@@ -49,6 +51,7 @@ Command add_deform_command(CLI::App& root) {
             MethodOptions mo;
             mo.threads = opt->threads;
             mo.backend = opt->backend;
+            mo.precision = opt->precision;
             auto deformer = make_deformer(opt->method, mo);
             deformer->prepare(problem);
             const DeformResult result = deformer->deform(opt->amount);

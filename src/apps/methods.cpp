@@ -28,7 +28,7 @@ std::unique_ptr<Deformer> make_deformer(const std::string& name, const MethodOpt
     if (backend == "cpu")
       return std::make_unique<VfsdDeformer>(VfsdSettings{.threads = options.threads, .preflight = options.preflight});
 #ifdef VFSD_HAVE_GPU
-    if (backend == "glsl") return make_glsl_deformer(options.preflight);
+    if (backend == "glsl") return make_glsl_deformer(options.preflight, options.precision);
 #endif
 #ifdef VFSD_HAVE_GPU
     const char* valid_backends = "cpu, glsl";

@@ -15,6 +15,7 @@ struct MethodOptions {
   int threads = 0;            ///< worker threads (0 = all)
   std::string backend = "cpu";///< vfsd: "cpu" or "glsl"
   bool preflight = true;      ///< vfsd: refuse motions whose tubes touch
+  std::string precision = "float";  ///< vfsd glsl backend: "float" or "double"
 };
 
 /// Every method name this build knows, in the order `vfsd compare` runs them.

@@ -29,6 +29,12 @@ json make_report(const Problem& problem, const Deformer& deformer, double amount
                     {"deform", result.deform_ms},
                     {"normals", result.normals_ms},
                     {"total", deformer.setup_ms() + result.deform_ms + result.normals_ms}};
+  for (const auto& [key, ms] : deformer.timing_split_ms()) r["timing_ms"]["split_" + key] = ms;
+  const auto info = deformer.backend_info();
+  if (!info.empty()) {
+    r["backend_info"] = json::object();
+    for (const auto& [key, value] : info) r["backend_info"][key] = value;
+  }
   if (result.integration) {
     const auto& s = *result.integration;
     r["integration"] = {{"steps_mean", s.steps_mean},

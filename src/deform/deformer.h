@@ -6,6 +6,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "deform/problem.h"
 #include "mesh/mesh.h"
@@ -42,6 +44,11 @@ class Deformer {
   /// Deforms the rest mesh by amount λ of the motion (λ = 1: the full motion).
   /// \pre prepare() succeeded.
   virtual DeformResult deform(double amount) = 0;
+  /// Backend facts for the report's "backend_info" (e.g. GL_RENDERER, GL_VERSION); empty for CPU methods.
+  virtual std::vector<std::pair<std::string, std::string>> backend_info() const { return {}; }
+  /// A finer split of the last deform()'s time in milliseconds (e.g. upload, dispatch, readback,
+  /// normals), merged into the report's "timing_ms"; empty for CPU methods.
+  virtual std::vector<std::pair<std::string, double>> timing_split_ms() const { return {}; }
   /// Wall time of the last prepare(), in milliseconds.
   double setup_ms() const { return setup_ms_; }
 

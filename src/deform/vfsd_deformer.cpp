@@ -4,9 +4,13 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <optional>
+
 #include "core/errors.h"
 #include "core/timer.h"
+#include "deform/path_line_batch.h"
 #include "field/deformation_field.h"
+#include "field/field_kernel.h"
 
 namespace vfsd {
 
@@ -53,7 +57,15 @@ DeformResult VfsdDeformer::deform(double amount) {
     const int ns = static_cast<int>(support_.size());
     std::vector<PathStats> per_vertex(ns);
     std::vector<unsigned char> violation(ns, 0);
+    const bool batched = settings_.vectorized && is.method == Integrator::Dopri5 && FieldKernel::supports(field);
+    std::optional<FieldKernel> kernel;
+    if (batched) kernel.emplace(field);
     auto work = [&](const tbb::blocked_range<int>& range) {
+      if (batched) {
+        integrate_path_lines(*kernel, is, P.rest.V, support_, range.begin(), range.end(), result.positions, per_vertex,
+                             violation);
+        return;
+      }
       for (int i = range.begin(); i != range.end(); ++i) {
         const int v = support_[i];
         const Eigen::Vector3d x0 = P.rest.V.row(v).transpose();

@@ -14,6 +14,9 @@ struct VfsdSettings {
   int threads = 0;              ///< worker threads; 0 = all hardware threads
   bool preflight = true;        ///< refuse motions during which the tubes touch (InvalidInput)
   bool compute_normals = true;  ///< recompute area-weighted vertex normals after deformation
+  /// Integrate DOPRI5 path lines kLanes at a time through the vectorised FieldKernel (translation and
+  /// rotation fields); false, RK4 and the quadratic twist use the scalar DeformationField path.
+  bool vectorized = true;
 };
 
 class VfsdDeformer final : public Deformer {

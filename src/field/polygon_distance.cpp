@@ -63,14 +63,51 @@ double PolygonDistance::value(const Eigen::Vector3d& x) const {
 }
 
 DistanceValue PolygonDistance::evaluate(const Eigen::Vector3d& x, bool with_hessian) const {
+  if (with_hessian) return evaluate_with_hessian(x);
+  // Value and gradient only: offsets r_j and lengths l_j, nothing else (the hot path of the scalar field).
   const size_t n = segments_.size();
-  DistanceValue parts_small[32];
-  std::vector<DistanceValue> heap;
-  DistanceValue* parts = parts_small;
-  if (n > 32) { heap.resize(n); parts = heap.data(); }
+  double l_small[64];
+  Eigen::Vector3d r_small[64];
+  std::vector<double> l_heap;
+  std::vector<Eigen::Vector3d> r_heap;
+  double* ls = l_small;
+  Eigen::Vector3d* rs = r_small;
+  if (n > 64) {
+    l_heap.resize(n);
+    r_heap.resize(n);
+    ls = l_heap.data();
+    rs = r_heap.data();
+  }
   double m = std::numeric_limits<double>::infinity();
   for (size_t j = 0; j < n; ++j) {
-    parts[j] = segment_distance(segments_[j], x, with_hessian);
+    rs[j] = segment_offset(segments_[j], x);
+    ls[j] = rs[j].norm();
+    if (!(ls[j] > std::max(segments_[j].on_curve_tol, 1e-300))) {
+      DistanceValue out;
+      out.on_curve = true;
+      return out;
+    }
+    m = std::min(m, ls[j]);
+  }
+  double sum = 0.0;
+  for (size_t j = 0; j < n; ++j) sum += ratio_pow(m / ls[j], k_);
+  DistanceValue out;
+  out.value = k_ == 2 ? m / std::sqrt(sum) : m * std::pow(sum, -1.0 / k_);
+  const double d = out.value;
+  for (size_t j = 0; j < n; ++j) {
+    // (d/l_j)^(k+1) ∇l_j with ∇l_j = r_j/l_j, rounded exactly as in evaluate_with_hessian().
+    const double w = ratio_pow(d / ls[j], k_) * (d / ls[j]);
+    out.gradient += w * (rs[j] / ls[j]);
+  }
+  return out;
+}
+
+DistanceValue PolygonDistance::evaluate_with_hessian(const Eigen::Vector3d& x) const {
+  const size_t n = segments_.size();
+  std::vector<DistanceValue> parts(n);
+  double m = std::numeric_limits<double>::infinity();
+  for (size_t j = 0; j < n; ++j) {
+    parts[j] = segment_distance(segments_[j], x, true);
     if (parts[j].on_curve) {
       DistanceValue out;
       out.on_curve = true;
@@ -86,11 +123,10 @@ DistanceValue PolygonDistance::evaluate(const Eigen::Vector3d& x, bool with_hess
   for (size_t j = 0; j < n; ++j) {
     const double w = ratio_pow(d / parts[j].value, k_) * (d / parts[j].value);  // (d/l_j)^(k+1)
     out.gradient += w * parts[j].gradient;
-    if (with_hessian)
-      out.hessian += w * (parts[j].hessian -
-                          (k_ + 1) * parts[j].gradient * parts[j].gradient.transpose() / parts[j].value);
+    out.hessian += w * (parts[j].hessian -
+                        (k_ + 1) * parts[j].gradient * parts[j].gradient.transpose() / parts[j].value);
   }
-  if (with_hessian) out.hessian += (k_ + 1) * out.gradient * out.gradient.transpose() / d;
+  out.hessian += (k_ + 1) * out.gradient * out.gradient.transpose() / d;
   return out;
 }
 

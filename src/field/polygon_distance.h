@@ -35,6 +35,8 @@ class PolygonDistance {
   Eigen::Vector3d barycenter() const;
 
  private:
+  DistanceValue evaluate_with_hessian(const Eigen::Vector3d& x) const;
+
   std::vector<Eigen::Vector3d> points_;
   std::vector<Segment> segments_;
   int k_ = 2;

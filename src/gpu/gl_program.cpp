@@ -55,7 +55,7 @@ GlProgram::GlProgram(const GlFunctions& gl, const std::string& name, const std::
     gl_.DeleteShader(shader);
     const std::string quoted = quote_log_lines(log, body);
     throw GlShaderError(
-        detail::concat(name, ": GLSL compile error:\n", log, quoted.empty() ? "" : "\nat:\n", quoted), log);
+        vfsd::detail::concat(name, ": GLSL compile error:\n", log, quoted.empty() ? "" : "\nat:\n", quoted), log);
   }
   warnings_ = shader_log();
   program_ = gl_.CreateProgram();
@@ -71,7 +71,7 @@ GlProgram::GlProgram(const GlFunctions& gl, const std::string& name, const std::
     while (!log.empty() && (log.back() == '\0' || log.back() == '\n')) log.pop_back();
     gl_.DeleteProgram(program_);
     program_ = 0;
-    throw GlShaderError(detail::concat(name, ": GLSL link error:\n", log), log);
+    throw GlShaderError(vfsd::detail::concat(name, ": GLSL link error:\n", log), log);
   }
   build_ms_ = watch.elapsed_ms();
 }

@@ -1,12 +1,13 @@
 #include "mesh/validate.h"
 
 #include <algorithm>
-#include <Eigen/Geometry>
 #include <cstdint>
 #include <numeric>
 #include <unordered_map>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "core/errors.h"
 

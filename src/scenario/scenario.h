@@ -57,7 +57,10 @@ Scenario parse_scenario(const std::string& json_text, const std::filesystem::pat
 /// Reads and parses a scenario file. \throw IoError if unreadable, InvalidInput if malformed.
 Scenario load_scenario(const std::filesystem::path& path);
 
-/// Serialises a scenario back to JSON text (round-trips through parse_scenario).
+/// Serialises a scenario back to JSON text (round-trips through parse_scenario). A mesh path that was
+/// resolved against `scenario.source`'s folder is written relative to that folder again, so
+/// parse_scenario(scenario_to_json(s), s.source) reproduces `s`; builtin specs and absolute paths are
+/// written as they are.
 std::string scenario_to_json(const Scenario& scenario);
 
 }  // namespace vfsd

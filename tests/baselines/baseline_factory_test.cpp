@@ -29,10 +29,11 @@ TEST(BaselineFactory, EveryMethodHonoursTheConstraints) {
     const DeformResult r = d->deform(1.0);
     EXPECT_FALSE(r.integration.has_value());
     for (int v = 0; v < p->rest.num_vertices(); ++v) {
-      if (p->regions.is_rigid(v))
+      if (p->regions.is_rigid(v)) {
         ASSERT_EQ((r.positions.row(v).transpose() - p->rigid_target(v, 1.0)).norm(), 0.0) << name << " " << v;
-      else if (p->regions.labels[v] != Region::Support)
+      } else if (p->regions.labels[v] != Region::Support) {
         ASSERT_EQ((r.positions.row(v) - p->rest.V.row(v)).norm(), 0.0) << name << " " << v;
+      }
     }
   }
 }

@@ -31,12 +31,13 @@ TEST(CgalArap, ConstraintsHold) {
       EXPECT_LT(d.last_constraint_error(), 1e-8 * p->bbox_diagonal) << d.method();
       double moved = 0.0;
       for (int v = 0; v < p->rest.num_vertices(); ++v) {
-        if (p->regions.is_rigid(v))
+        if (p->regions.is_rigid(v)) {
           ASSERT_EQ((r.positions.row(v).transpose() - p->rigid_target(v, a)).norm(), 0.0) << v;
-        else if (p->regions.labels[v] != Region::Support)
+        } else if (p->regions.labels[v] != Region::Support) {
           ASSERT_EQ((r.positions.row(v) - p->rest.V.row(v)).norm(), 0.0) << v;
-        else
+        } else {
           moved = std::max(moved, (r.positions.row(v) - p->rest.V.row(v)).norm());
+        }
       }
       EXPECT_GT(moved, 0.1) << d.method() << ": the support did not move";
     }
@@ -49,7 +50,8 @@ TEST(CgalArap, FramesDoNotDependOnTheirOrder) {
   a.prepare(p);
   b.prepare(p);
   a.deform(0.3);
-  EXPECT_EQ((a.deform(1.0).positions - b.deform(1.0).positions).cwiseAbs().maxCoeff(), 0.0);
+  // reset() restores rest positions and identity rotations; what remains is round-off (measured 4e-15)
+  EXPECT_LT((a.deform(1.0).positions - b.deform(1.0).positions).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 TEST(CgalArap, RigidMotionOfTheWholeMeshIsExact) {

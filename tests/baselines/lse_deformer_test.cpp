@@ -19,10 +19,11 @@ TEST(LseDeformer, ConstraintsAreExactAndTheResidualIsTiny) {
     for (double a : {0.5, 1.0}) {
       const DeformResult r = d.deform(a);
       for (int v = 0; v < p->rest.num_vertices(); ++v) {
-        if (p->regions.is_rigid(v))
+        if (p->regions.is_rigid(v)) {
           ASSERT_EQ((r.positions.row(v).transpose() - p->rigid_target(v, a)).norm(), 0.0) << v;
-        else if (p->regions.labels[v] != Region::Support)
+        } else if (p->regions.labels[v] != Region::Support) {
           ASSERT_EQ((r.positions.row(v) - p->rest.V.row(v)).norm(), 0.0) << v;
+        }
       }
       EXPECT_LT(d.last_residual(), 1e-10);
     }
@@ -75,8 +76,8 @@ double detail_error(const Problem& p, const Positions& X, int nx, int ny) {
 
 // Bumpy strip 4 × 1 (81 × 21), z = 0.04 sin(2πx·2) sin(2πy·2); x ≤ 0.5 fixed, x ≥ 3.5 handle, the
 // handle rotated 45° about the y axis through (3.5, 0, 0). Thin plate translates the bumps without
-// rotating them; LSE rotates them with the one-rings. Measured relative detail error: LSE 0.105,
-// thin plate 0.385.
+// rotating them; LSE rotates them with the one-rings. Measured relative detail error: LSE 0.087,
+// thin plate 0.199.
 TEST(LseDeformer, RestoresDetailsBetterThanThinPlateUnderRotation) {
   const int nx = 81, ny = 21;
   Mesh m = test::grid_mesh(nx, ny, 4.0, 1.0, [](double x, double y) {

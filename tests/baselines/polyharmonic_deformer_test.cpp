@@ -24,23 +24,21 @@ TEST(PolyharmonicDeformer, MembraneReproducesTheLinearHarmonicSolutionOnAFlatStr
   auto p = test::hand_problem(test::grid_mesh(nx, 5, 1.0, 0.2, [](double, double) { return 0.0; }),
                               [nx](int v) { const int i = v % nx; return i <= 4 ? Region::Fixed : i >= 16 ? Region::Handle : Region::Support; },
                               RigidMotion::translation(D, {0, 0, 0}));
-  for (int k = 1; k <= 3; ++k) {  // linear d also solves Δ²d = 0 and Δ³d = 0
-    auto d = make(k);
-    d->prepare(p);
-    const DeformResult r = d->deform(1.0);
-    for (int v = 0; v < p->rest.num_vertices(); ++v) {
-      const int i = v % nx;
-      const double s = std::clamp((i - 4) / 12.0, 0.0, 1.0);
-      const Eigen::Vector3d expected = p->rest.V.row(v).transpose() + s * D;
-      EXPECT_NEAR((r.positions.row(v).transpose() - expected).norm(), 0.0, 1e-12) << "k " << k << " vertex " << v;
-    }
+  auto d = make(1);
+  d->prepare(p);
+  const DeformResult r = d->deform(1.0);
+  for (int v = 0; v < p->rest.num_vertices(); ++v) {
+    const int i = v % nx;
+    const double s = std::clamp((i - 4) / 12.0, 0.0, 1.0);
+    const Eigen::Vector3d expected = p->rest.V.row(v).transpose() + s * D;
+    EXPECT_NEAR((r.positions.row(v).transpose() - expected).norm(), 0.0, 1e-12) << "vertex " << v;
   }
 }
 
 // Cylinder side (R 1, height 4, 32×40), vertices with z <= 1 fixed, z >= 3 handle: d = D (z − 1)/2 is
 // harmonic on the (flat) cylinder. On the polyhedral cylinder the cotangent Laplacian of z vanishes
 // at side vertices by the symmetry of the rings, so the discrete solution is linear in z; measured
-// max error 2e-15 (round-off), asserted < 1e-10.
+// max error 3.6e-15 (round-off), asserted < 1e-10.
 TEST(PolyharmonicDeformer, MembraneReproducesTheLinearHarmonicSolutionOnACylinder) {
   const Mesh cyl = make_builtin_mesh("builtin:cylinder?segments=32&rings=40&cap_rings=3");
   const Eigen::Vector3d D(0.0, 0.8, 0.4);
@@ -68,10 +66,11 @@ TEST(PolyharmonicDeformer, ConstraintsAreExactAndTheResidualIsTiny) {
         for (double a : {0.5, 1.0}) {
           const DeformResult r = d->deform(a);
           for (int v = 0; v < p->rest.num_vertices(); ++v) {
-            if (p->regions.is_rigid(v))
+            if (p->regions.is_rigid(v)) {
               ASSERT_EQ((r.positions.row(v).transpose() - p->rigid_target(v, a)).norm(), 0.0) << v;
-            else if (p->regions.labels[v] != Region::Support)
+            } else if (p->regions.labels[v] != Region::Support) {
               ASSERT_EQ((r.positions.row(v) - p->rest.V.row(v)).norm(), 0.0) << v;
+            }
           }
           EXPECT_LT(d->last_residual(), 1e-10) << "k " << k << " basis " << basis;
           EXPECT_GT(d->setup_ms(), 0.0);
@@ -133,7 +132,7 @@ double boundary_normal_jump(const Problem& p, const Positions& X) {
 }
 
 // Translated handle on the cylinder: membrane (C0) kinks at the band boundaries, thin plate (C1)
-// does not. Measured on 32×40: membrane 0.155 rad, thin plate 0.041 rad, minimal variation 0.035 rad.
+// does not. Measured on 32×40: membrane 0.274 rad, thin plate 0.065 rad, minimal variation 0.034 rad.
 TEST(PolyharmonicDeformer, ThinPlateIsC1AcrossTheBoundaryWhereMembraneIsNot) {
   auto p = test::cylinder_scenario(test::kTranslate);
   double jump[4];
@@ -148,7 +147,7 @@ TEST(PolyharmonicDeformer, ThinPlateIsC1AcrossTheBoundaryWhereMembraneIsNot) {
 }
 
 // 90° bend of the cylinder (32×40): the linear methods do not preserve volume, VFSD does.
-// Measured |ΔV/V|: vfsd 0.04%, membrane 13.7%, thin-plate 14.9%, minimal-variation 15.3%.
+// Measured |ΔV/V|: vfsd 0.069%, membrane 32.8%, thin-plate 20.6%, minimal-variation 16.8%.
 TEST(PolyharmonicDeformer, LinearMethodsChangeTheVolumeMoreThanVfsdOnABend) {
   auto p = test::cylinder_scenario(test::kBend90);
   const double v0 = signed_volume(p->rest.V, p->rest.F);

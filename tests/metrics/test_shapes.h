@@ -5,6 +5,7 @@
 #include <map>
 #include <utility>
 
+#include "core/errors.h"
 #include "mesh/builtin.h"
 #include "mesh/mesh.h"
 

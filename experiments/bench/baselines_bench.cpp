@@ -1,0 +1,102 @@
+// Setup and per-frame cost of every method (vfsd and the seven baselines) on the builtin cylinder
+// bend at about 10k, 50k and 100k vertices (STYLE.md R11: phases timed separately).
+//   BM_Setup/<method>/<size>: Deformer::prepare (factorisation, CGAL preprocess; vfsd: region lists)
+//   BM_Frame/<method>/<size>: Deformer::deform(1) after one prepare (basis product, back-substitution,
+//                             ARAP iterations, VFSD path lines), normals included; counter solve_ms is
+//                             the method's own deform_ms without normals.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "baselines/baseline_factory.h"
+#include "deform/vfsd_deformer.h"
+#include "scenario/problem_builder.h"
+#include "scenario/scenario.h"
+
+namespace {
+
+using namespace vfsd;
+
+// (segments, rings) giving about 10k, 50k and 100k vertices with square-ish side cells.
+constexpr int kSizes[3][2] = {{104, 66}, {232, 148}, {328, 209}};
+
+std::string octagon(double z) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "[";
+  for (int j = 0; j < 8; ++j) {
+    const double a = 2.0 * M_PI * j / 8;
+    os << (j ? "," : "") << "[" << std::cos(a) << "," << std::sin(a) << "," << z << "]";
+  }
+  return os.str() + "]";
+}
+
+std::shared_ptr<const Problem> cylinder(int size) {
+  static std::map<int, std::shared_ptr<const Problem>> cache;
+  auto& p = cache[size];
+  if (!p) {
+    std::ostringstream os;
+    os << R"({"name":"cylinder_bend90","mesh":"builtin:cylinder?segments=)" << kSizes[size][0] << "&rings="
+       << kSizes[size][1] << R"(","boundaries":{"k":2,"inner":{"points":)" << octagon(3.4)
+       << R"(,"threshold":0.1},"outer":{"points":)" << octagon(0.6)
+       << R"(,"threshold":0.1}},"handle":{"knob":[0,0,4],"joint":[0,0,2]},)"
+       << R"("motion":{"type":"rotate","axis":[1,0,0],"angle_deg":90}})";
+    p = build_problem(parse_scenario(os.str(), ""));
+  }
+  return p;
+}
+
+std::unique_ptr<Deformer> make(const std::string& method) {
+  if (method == "vfsd") return std::make_unique<VfsdDeformer>();
+  return make_baseline_deformer(method, 0);
+}
+
+void counters(benchmark::State& state, const Problem& p) {
+  state.counters["V"] = p.rest.num_vertices();
+  state.counters["F"] = p.rest.num_faces();
+  state.counters["support"] = p.regions.count(Region::Support);
+}
+
+void BM_Setup(benchmark::State& state, std::string method, int size) {
+  const auto problem = cylinder(size);
+  for (auto _ : state) {
+    auto d = make(method);
+    d->prepare(problem);
+    benchmark::DoNotOptimize(d.get());
+  }
+  counters(state, *problem);
+}
+
+void BM_Frame(benchmark::State& state, std::string method, int size) {
+  const auto problem = cylinder(size);
+  auto d = make(method);
+  d->prepare(problem);
+  double solve_ms = 0.0;
+  for (auto _ : state) {
+    DeformResult r = d->deform(1.0);
+    solve_ms += r.deform_ms;
+    benchmark::DoNotOptimize(r.positions.data());
+  }
+  counters(state, *problem);
+  state.counters["solve_ms"] = benchmark::Counter(solve_ms, benchmark::Counter::kAvgIterations);
+  state.counters["setup_ms"] = d->setup_ms();
+}
+
+const int registered = [] {
+  std::vector<std::string> methods = {"vfsd"};
+  for (const auto& m : baseline_method_names()) methods.push_back(m);
+  const char* labels[3] = {"10k", "50k", "100k"};
+  for (int size = 0; size < 3; ++size)
+    for (const auto& m : methods) {
+      benchmark::RegisterBenchmark(("BM_Setup/" + m + "/" + labels[size]).c_str(), BM_Setup, m, size)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_Frame/" + m + "/" + labels[size]).c_str(), BM_Frame, m, size)
+          ->Unit(benchmark::kMillisecond);
+    }
+  return 0;
+}();
+
+}  // namespace

@@ -1,0 +1,149 @@
+// vfsd experiment EXPERIMENT.json -o DIR [--shard i/n] [--resume] [--threads N] [--report-only]
+// A sweep over (scenario, method, amount) cells: one JSON record and one CSV row per cell as soon as
+// it finishes, summary.md (and table1.md / scaling.md when the file asks) at the end. SIGINT/SIGTERM
+// stop after the running cell is either recorded or discarded; exit code 130/143.
+#include <unistd.h>
+
+#include <algorithm>
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+
+#include "apps/command.h"
+#include "apps/methods.h"
+#include "apps/report.h"
+#include "core/errors.h"
+#include "experiments/cells.h"
+#include "experiments/experiment_spec.h"
+#include "experiments/reports.h"
+#include "experiments/runner.h"
+#ifdef VFSD_HAVE_METRICS
+#include "metrics/report.h"
+#include "metrics/vfsd_space_map.h"
+#endif
+
+namespace vfsd::app {
+
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void on_stop_signal(int sig) { g_signal = sig; }
+
+/// Installs one-shot handlers: the first SIGINT/SIGTERM sets the flag, a second one kills at once
+/// (what is on disk stays consistent: every write is atomic).
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+struct ExperimentOptions {
+  std::string file;
+  std::string output;
+  std::string shard = "0/1";
+  bool resume = false;
+  int threads = 0;
+  bool report_only = false;
+  bool allow_debug = false;
+  bool quiet = false;
+};
+
+/// The metrics callback: the DESIGN.md report plus the metrics named in the experiment file.
+nlohmann::json experiment_report(const Problem& problem, const Deformer& deformer, double amount,
+                                 const DeformResult& result, const std::vector<std::string>& metrics) {
+  nlohmann::json report = make_report(problem, deformer, amount, result);
+#ifdef VFSD_HAVE_METRICS
+  auto wants = [&](const char* m) { return std::find(metrics.begin(), metrics.end(), m) != metrics.end(); };
+  MetricsSettings ms;
+  ms.volume = wants("volume");
+  ms.self_intersections = wants("self_intersections");
+  ms.surface_distortion = wants("distortion");
+  ms.field_distortion = wants("field_distortion");
+  ms.field.levelset_volumes = ms.field_distortion;
+  SpaceMapFn vfsd_map;
+  const SpaceMapFn* space_map = nullptr;
+  if (ms.field_distortion && deformer.method().rfind("vfsd", 0) == 0) {
+    vfsd_map = make_vfsd_space_map(problem, amount);
+    space_map = &vfsd_map;
+  }
+  const MetricsReport mr = evaluate_metrics(problem.rest, result.positions, &problem.regions, ms, space_map);
+  report["metrics"] = metrics_to_json(mr);
+#else
+  (void)metrics;
+  add_metrics(report, problem, result.positions);  // volume only without the metrics module
+#endif
+  return report;
+}
+
+}  // namespace
+
+Command add_experiment_command(CLI::App& root) {
+  auto opt = std::make_shared<ExperimentOptions>();
+  CLI::App* app = root.add_subcommand("experiment", "Run a sweep of (scenario, method, amount) cells; CSV + JSON + summary");
+  app->add_option("experiment", opt->file, "experiment JSON file")->required();
+  app->add_option("--output,-o", opt->output, "output folder (default: the file's \"output\")");
+  app->add_option("--shard", opt->shard, "run the cells with index ≡ i (mod n)")->capture_default_str();
+  app->add_flag("--resume", opt->resume, "skip cells whose record is complete and finish the sweep");
+  app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app->add_flag("--report-only", opt->report_only, "only (re)write summary.md and the file's reports from the records");
+  app->add_flag("--allow-debug", opt->allow_debug, "run on a Debug build anyway (timings are then meaningless)");
+  app->add_flag("--quiet,-q", opt->quiet, "no progress output");
+  return {app, [opt] {
+            using namespace vfsd::experiments;
+            const ExperimentSpec spec = load_experiment(opt->file);
+            const Shard shard = parse_shard(opt->shard);
+            std::filesystem::path dir = opt->output;
+            if (dir.empty()) {
+              VFSD_CHECK(spec.output.has_value(), opt->file, ": no output folder: pass -o DIR or set \"output\"");
+              dir = *spec.output;
+            }
+            const int total = static_cast<int>(enumerate_cells(spec).size());
+            if (opt->report_only) {
+              VFSD_CHECK(std::filesystem::is_directory(dir), "-o '", dir.string(), "': no such folder");
+              for (const auto& p : write_reports(spec, dir, total)) std::cout << "wrote " << p.string() << "\n";
+              return static_cast<int>(kOk);
+            }
+            const std::string build = compiled_build_type();
+            if (build == "Debug" && !opt->allow_debug)
+              VFSD_THROW(InvalidInput, "this is a Debug build: its timings are meaningless; rebuild with "
+                                       "-DCMAKE_BUILD_TYPE=Release (scripts/build.sh) or pass --allow-debug");
+            if (build != "Release" && build != "RelWithDebInfo")
+              std::cerr << "vfsd experiment: WARNING: build type '" << (build.empty() ? "(none)" : build)
+                        << "': timings are not from a Release build\n";
+
+            install_stop_handlers();
+            RunnerSettings rs;
+            rs.output_dir = dir;
+            rs.resume = opt->resume;
+            rs.shard = shard;
+            const int threads = opt->threads;
+            rs.make_method = [threads](const std::string& name) {
+              MethodOptions mo;
+              mo.threads = threads;
+              return make_deformer(name, mo);
+            };
+            rs.make_report = experiment_report;
+            rs.cancelled = [] { return g_signal != 0; };
+            rs.log = opt->quiet ? nullptr : &std::cerr;
+            rs.tty_progress = ::isatty(STDERR_FILENO) && std::getenv("CI") == nullptr;
+            rs.build_type = build;
+            const RunResult r = run_experiment(spec, rs);
+            for (const auto& p : write_reports(spec, dir, total))
+              if (!opt->quiet) std::cerr << "wrote " << p.string() << "\n";
+            if (!opt->quiet)
+              std::cerr << "vfsd experiment: " << spec.name << ": " << r.ran << " cells run (" << r.failed
+                        << " failed), " << r.resumed << " resumed, " << r.unavailable << " unavailable, of "
+                        << r.total + r.unavailable << " in shard " << shard.index << "/" << shard.count << " in "
+                        << r.elapsed_s << " s" << (r.interrupted ? "; INTERRUPTED (run again with --resume)" : "")
+                        << "\n";
+            if (r.interrupted || g_signal != 0) return 128 + (g_signal != 0 ? static_cast<int>(g_signal) : SIGINT);
+            return static_cast<int>(kOk);  // failed cells are results, recorded with their error
+          }};
+}
+
+}  // namespace vfsd::app

@@ -1,0 +1,252 @@
+#include "experiments/reports.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "experiments/cells.h"
+#include "experiments/runner.h"
+
+namespace vfsd::experiments {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+double num(const json& j, std::initializer_list<const char*> path) {
+  const json* cur = &j;
+  for (const char* k : path) {
+    if (!cur->is_object() || !cur->contains(k)) return std::nan("");
+    cur = &(*cur)[k];
+  }
+  return cur->is_number() ? cur->get<double>() : std::nan("");
+}
+
+std::string fmt(double v, const char* f = "%.3g") {
+  if (!std::isfinite(v)) return "–";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+/// 1234567 → "1,234,567" (the paper's style).
+std::string thousands(double v) {
+  if (!std::isfinite(v)) return "–";
+  std::string s = std::to_string(std::llround(v));
+  for (int i = static_cast<int>(s.size()) - 3; i > 0; i -= 3) s.insert(static_cast<std::size_t>(i), ",");
+  return s;
+}
+
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string label_of(const json& r) { return r["cell"]["scenario"].get<std::string>(); }
+std::string method_of(const json& r) { return r["cell"]["method"].get<std::string>(); }
+bool ok(const json& r) { return r.value("status", "") == "ok"; }
+
+}  // namespace
+
+std::vector<json> load_records(const ExperimentSpec& spec, const fs::path& dir) {
+  std::vector<json> out;
+  for (const auto& c : enumerate_cells(spec)) {
+    json r = read_complete_record(dir, c);
+    if (!r.is_null()) out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::string describe_machine() {
+  std::string model;
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) model = line.substr(colon + 1);
+      while (!model.empty() && model.front() == ' ') model.erase(model.begin());
+      break;
+    }
+  if (model.empty()) model = "unknown CPU";
+  std::ostringstream os;
+  os << model << ", " << std::thread::hardware_concurrency() << " logical cores, build type "
+     << (*compiled_build_type() ? compiled_build_type() : "(none)");
+  return os.str();
+}
+
+double fit_exponent(const std::vector<double>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+    if (!(x[i] > 0) || !(y[i] > 0) || !std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
+    const double lx = std::log(x[i]), ly = std::log(y[i]);
+    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly, ++n;
+  }
+  if (n < 2) return std::nan("");
+  const double den = n * sxx - sx * sx;
+  return den > 0 ? (n * sxy - sx * sy) / den : std::nan("");
+}
+
+std::string summary_markdown(const ExperimentSpec& spec, const std::vector<json>& records, int total_cells) {
+  std::ostringstream os;
+  os << "# " << spec.name << ": summary\n\n";
+  if (!spec.description.empty()) os << spec.description << "\n\n";
+  os << "Machine: " << describe_machine() << ". Amounts: ";
+  for (std::size_t i = 0; i < spec.amounts.size(); ++i) os << (i ? ", " : "") << spec.amounts[i];
+  os << "; " << spec.repetitions << " timed repetitions per cell.\n\n";
+  if (static_cast<int>(records.size()) < total_cells)
+    os << "**Partial:** " << records.size() << " of " << total_cells << " cells have finished records.\n\n";
+  os << "Per scenario × method, over its amounts: the largest |volume change|, the most new self-intersecting "
+        "face pairs, the largest conformal distortion (95th percentile), flipped faces; setup time and the median "
+        "of the cells' median deform times.\n\n";
+  os << "| scenario | method | cells ok / failed | max \\|ΔV/V\\| % | new self-int. (max) | flipped (max) | "
+        "conformal p95 (max) | setup ms | deform ms (median) |\n";
+  os << "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& sc : spec.scenarios)
+    for (const auto& m : spec.methods) {
+      int n_ok = 0, n_fail = 0;
+      double dv = std::nan(""), si = std::nan(""), fl = std::nan(""), cp = std::nan("");
+      std::vector<double> setup, deform;
+      std::string first_error;
+      auto maxf = [](double a, double b) { return std::isfinite(b) ? (std::isfinite(a) ? std::max(a, b) : b) : a; };
+      for (const auto& r : records) {
+        if (label_of(r) != sc.label || method_of(r) != m.name) continue;
+        if (!ok(r)) {
+          ++n_fail;
+          if (first_error.empty() && r["error"].is_string()) first_error = r["error"].get<std::string>();
+          continue;
+        }
+        ++n_ok;
+        dv = maxf(dv, std::fabs(num(r, {"report", "metrics", "volume_change_pct"})));
+        si = maxf(si, num(r, {"report", "metrics", "self_intersections_new"}));
+        fl = maxf(fl, num(r, {"report", "metrics", "flipped_faces"}));
+        cp = maxf(cp, num(r, {"report", "metrics", "surface_distortion", "conformal_p95"}));
+        setup.push_back(num(r, {"timing", "setup_ms"}));
+        deform.push_back(num(r, {"timing", "deform_ms", "median"}));
+      }
+      if (n_ok + n_fail == 0) continue;
+      os << "| " << sc.label << " | " << m.name << " | " << n_ok << " / " << n_fail << " | " << fmt(dv, "%.3g")
+         << " | " << fmt(si, "%.0f") << " | " << fmt(fl, "%.0f") << " | " << fmt(cp, "%.4g") << " | "
+         << fmt(median(setup), "%.1f") << " | " << fmt(median(deform), "%.1f") << " |\n";
+      if (!first_error.empty()) {
+        std::string e = first_error.substr(0, 200);
+        std::replace(e.begin(), e.end(), '|', '/');
+        std::replace(e.begin(), e.end(), '\n', ' ');
+        os << "| | ↳ first error: " << e << " | | | | | | | |\n";
+      }
+    }
+  os << "\nPer-cell figures: `cells.csv` and `cells/*.json`.\n";
+  return os.str();
+}
+
+std::string table1_markdown(const ExperimentSpec& spec, const std::vector<json>& records) {
+  std::ostringstream os;
+  os << "# Table 1: vertices per second (von Funck, Theisel, Seidel)\n\n";
+  os << "Ours: " << describe_machine() << "; median of " << spec.repetitions
+     << " repetitions, range in brackets; all mesh vertices counted, as in the paper. "
+        "Paper: 2.6 GHz Opteron CPU and a GeForce 6800GT (GLSL).\n\n";
+  os << "| shape | vertices (ours / paper) | boundary points | method | amount | v/s integration | paper | "
+        "v/s integration + normals | paper |\n";
+  os << "|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<std::string> skipped;
+  for (const auto& sc : spec.scenarios)
+    for (const auto& m : spec.methods) {
+      bool any = false;
+      for (const auto& r : records) {
+        if (label_of(r) != sc.label || method_of(r) != m.name) continue;
+        any = true;
+        const double V = num(r, {"report", "vertices"});
+        auto paper = [&](const char* k) {
+          const auto it = sc.paper.find(k);
+          return it == sc.paper.end() ? std::string("–") : thousands(it->second);
+        };
+        os << "| " << sc.label << " | " << thousands(V) << " / " << paper("vertices") << " | "
+           << (r["cell"].contains("boundary_points") ? std::to_string(r["cell"]["boundary_points"].get<int>()) : "–")
+           << " | " << m.name << " | " << r["cell"]["amount"].get<double>() << " | ";
+        if (!ok(r)) {
+          std::string e = r["error"].is_string() ? r["error"].get<std::string>().substr(0, 120) : "failed";
+          std::replace(e.begin(), e.end(), '|', '/');
+          os << "failed: " << e << " | " << paper("integration_vps") << " | | " << paper("normals_vps") << " |\n";
+          continue;
+        }
+        const double dmed = num(r, {"timing", "deform_ms", "median"});
+        const double dmin = num(r, {"timing", "deform_ms", "min"}), dmax = num(r, {"timing", "deform_ms", "max"});
+        const double nmed = num(r, {"timing", "normals_ms", "median"});
+        const auto& all_d = r["timing"]["deform_ms"]["all"];
+        const auto& all_n = r["timing"]["normals_ms"]["all"];
+        double tmin = INFINITY, tmax = 0;
+        for (std::size_t i = 0; i < all_d.size() && i < all_n.size(); ++i) {
+          const double t = all_d[i].get<double>() + all_n[i].get<double>();
+          tmin = std::min(tmin, t), tmax = std::max(tmax, t);
+        }
+        os << thousands(V * 1000 / dmed) << " [" << thousands(V * 1000 / dmax) << "–" << thousands(V * 1000 / dmin)
+           << "] | " << paper("integration_vps") << " | " << thousands(V * 1000 / (dmed + nmed)) << " ["
+           << thousands(V * 1000 / tmax) << "–" << thousands(V * 1000 / tmin) << "] | " << paper("normals_vps")
+           << " |\n";
+      }
+      if (!any) skipped.push_back(sc.label + " × " + m.name);
+    }
+  if (!skipped.empty()) {
+    os << "\nNo record (method not in this build, scenario file missing, or not run yet): ";
+    for (std::size_t i = 0; i < skipped.size(); ++i) os << (i ? "; " : "") << skipped[i];
+    os << ".\n";
+  }
+  return os.str();
+}
+
+std::string scaling_markdown(const ExperimentSpec& spec, const std::vector<json>& records) {
+  std::ostringstream os;
+  os << "# Scaling: time versus vertex count\n\n";
+  os << "Machine: " << describe_machine() << ". Times are medians of " << spec.repetitions
+     << " repetitions (setup is timed once per scenario and method). Exponent p: least-squares fit of "
+        "t ≈ c·V^p on log-log axes.\n\n";
+  for (const auto& m : spec.methods) {
+    std::vector<double> V, setup, frame;
+    std::ostringstream rows;
+    for (const auto& sc : spec.scenarios)
+      for (const auto& r : records) {
+        if (label_of(r) != sc.label || method_of(r) != m.name) continue;
+        if (!ok(r)) {
+          rows << "| " << sc.label << " | " << thousands(num(r, {"report", "vertices"})) << " | failed | | |\n";
+          continue;
+        }
+        const double v = num(r, {"report", "vertices"});
+        const double s = num(r, {"timing", "setup_ms"}), f = num(r, {"timing", "deform_ms", "median"});
+        const double fmin = num(r, {"timing", "deform_ms", "min"}), fmax = num(r, {"timing", "deform_ms", "max"});
+        V.push_back(v), setup.push_back(s), frame.push_back(f);
+        rows << "| " << sc.label << " | " << thousands(v) << " | " << fmt(s, "%.1f") << " | " << fmt(f, "%.1f")
+             << " [" << fmt(fmin, "%.1f") << "–" << fmt(fmax, "%.1f") << "] | " << thousands(v * 1000 / f) << " |\n";
+      }
+    if (rows.str().empty()) continue;
+    os << "## " << m.name << "\n\n| scenario | vertices | setup ms | frame ms (median [range]) | vertices/s |\n"
+       << "|---|---|---|---|---|\n"
+       << rows.str() << "\nFitted exponent: setup p = " << fmt(fit_exponent(V, setup), "%.2f")
+       << ", frame p = " << fmt(fit_exponent(V, frame), "%.2f") << " (" << V.size() << " sizes).\n\n";
+  }
+  return os.str();
+}
+
+std::vector<fs::path> write_reports(const ExperimentSpec& spec, const fs::path& dir, int total_cells) {
+  const std::vector<json> records = load_records(spec, dir);
+  std::vector<fs::path> written;
+  auto put = [&](const char* name, const std::string& text) {
+    write_durably(dir / name, text);
+    written.push_back(dir / name);
+  };
+  put("summary.md", summary_markdown(spec, records, total_cells));
+  for (const auto& r : spec.reports) {
+    if (r == "table1") put("table1.md", table1_markdown(spec, records));
+    if (r == "scaling") put("scaling.md", scaling_markdown(spec, records));
+  }
+  return written;
+}
+
+}  // namespace vfsd::experiments

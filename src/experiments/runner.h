@@ -1,0 +1,82 @@
+#pragma once
+/// \file runner.h
+/// Runs the cells of an experiment and writes, as soon as each cell finishes, one JSON record
+/// (DIR/cells/<cell-id>.json, written to a temporary file, fsync'ed and renamed) and one CSV row
+/// (DIR/cells.csv, appended, flushed and fsync'ed). Interrupting (the `cancelled` callback turning
+/// true) stops before the next cell or discards the running one: nothing partial is ever written.
+/// `resume` skips cells whose record is complete and rebuilds cells.csv from the records, so a
+/// resumed sweep ends with exactly the rows of an uninterrupted one.
+///
+/// The runner knows no method or metric: the caller passes a method factory and a report callback
+/// (the `vfsd` tool wires app::make_deformer, app::make_report and the metrics module).
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "deform/deformer.h"
+#include "experiments/cells.h"
+#include "experiments/experiment_spec.h"
+
+namespace vfsd::experiments {
+
+/// Builds the deformer of a method name. Throwing InvalidInput or BackendUnavailable for an entry
+/// marked optional skips its cells (with a warning); any other failure fails its cells.
+using MethodFactory = std::function<std::unique_ptr<Deformer>(const std::string& method)>;
+
+/// The report of one deformation (DESIGN.md keys) including its "metrics" block, computed for the
+/// metric names of the experiment ("volume", "self_intersections", "distortion", "field_distortion").
+using ReportFn = std::function<nlohmann::json(const Problem& problem, const Deformer& deformer, double amount,
+                                              const DeformResult& result, const std::vector<std::string>& metrics)>;
+
+struct RunnerSettings {
+  std::filesystem::path output_dir;      ///< DIR (created if missing)
+  bool resume = false;                   ///< skip cells with a complete record; else DIR must hold none
+  Shard shard;                           ///< default 0/1: all cells
+  MethodFactory make_method;             ///< required
+  ReportFn make_report;                  ///< required
+  std::function<bool()> cancelled;       ///< polled between cells and repetitions (may be empty)
+  std::ostream* log = nullptr;           ///< progress and warnings (nullptr: silent)
+  bool tty_progress = false;             ///< one '\r'-updated line instead of a line per cell
+  std::string build_type;                ///< recorded in every record (e.g. "Release")
+};
+
+struct RunResult {
+  int total = 0;          ///< cells in this shard
+  int ran = 0;            ///< cells run and recorded now (ok or failed)
+  int failed = 0;         ///< of those, failed
+  int resumed = 0;        ///< cells skipped because their record was complete
+  int unavailable = 0;    ///< cells skipped: optional scenario file missing or optional method unknown
+  bool interrupted = false;
+  double elapsed_s = 0.0;
+};
+
+/// Runs the shard's cells. \throw InvalidInput for a DIR that already holds records without
+/// `resume`, a missing required scenario file, IoError when DIR cannot be written. A cell that fails
+/// (bad scenario, solver failure, NaN) is recorded with its error and the sweep continues.
+RunResult run_experiment(const ExperimentSpec& spec, const RunnerSettings& settings);
+
+/// Column names of cells.csv, in order.
+const std::vector<std::string>& csv_columns();
+/// The columns that hold timings (differ between runs; everything else is reproducible).
+const std::vector<std::string>& csv_timing_columns();
+/// One CSV row (no newline) for a record.
+std::string csv_row(const nlohmann::json& record);
+
+/// The path of a cell's record.
+std::filesystem::path record_path(const std::filesystem::path& dir, const Cell& cell);
+/// The record of `cell` if it exists, parses and is complete ("complete": true); otherwise null.
+nlohmann::json read_complete_record(const std::filesystem::path& dir, const Cell& cell);
+
+/// Writes `text` to `path` durably and atomically: temporary file beside it, fsync, rename, fsync of
+/// the folder. \throw IoError.
+void write_durably(const std::filesystem::path& path, const std::string& text);
+
+/// The compiled-in CMAKE_BUILD_TYPE of this library ("" when none was set).
+const char* compiled_build_type();
+
+}  // namespace vfsd::experiments

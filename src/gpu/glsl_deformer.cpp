@@ -1,0 +1,424 @@
+#include "gpu/glsl_deformer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "core/errors.h"
+#include "core/timer.h"
+#include "field/motion_fields.h"
+#include "gpu/gl_context.h"
+#include "gpu/gl_program.h"
+#include "gpu/shader_sources.h"
+
+namespace vfsd::gpu {
+
+namespace {
+
+constexpr int kFieldTranslation = 0, kFieldRotation = 1, kFieldTwist = 2;
+constexpr int kMotionTranslation = 0, kMotionRotation = 1;
+constexpr unsigned kStatusNonFinite = 1, kStatusHmin = 2, kStatusMaxSteps = 3;
+
+// Writes the std140 Params block of vfsd.comp; T is the shader's REAL.
+template <class T>
+class ParamsWriter {
+ public:
+  explicit ParamsWriter(int max_seg) : max_seg_(max_seg), bytes_(size_bytes(max_seg), 0) {}
+  static size_t vec4_bytes() { return 4 * sizeof(T); }
+  static size_t size_bytes(int max_seg) {
+    const size_t n = (4 * static_cast<size_t>(max_seg) + 7) * vec4_bytes() + 2 * 16;
+    return (n + 63) / 64 * 64;
+  }
+  void seg_p(int i, const Eigen::Vector3d& p, double w) { vec4(i, p, w); }
+  void seg_s(int i, const Eigen::Vector3d& s, double w) { vec4(2 * max_seg_ + i, s, w); }
+  // Named VEC4 members follow the two arrays: index 0 = field_centre ... 6 = integ2.
+  void member(int m, const Eigen::Vector3d& v, double w) { vec4(4 * max_seg_ + m, v, w); }
+  void member(int m, double a, double b, double c, double d) { vec4(4 * max_seg_ + m, Eigen::Vector3d(a, b, c), d); }
+  void ivec4(int m, int a, int b, int c, int d) {
+    const int v[4] = {a, b, c, d};
+    std::memcpy(bytes_.data() + (4 * max_seg_ + 7) * vec4_bytes() + 16 * m, v, sizeof v);
+  }
+  const std::vector<unsigned char>& bytes() const { return bytes_; }
+
+ private:
+  void vec4(int slot, const Eigen::Vector3d& v, double w) {
+    const T x[4] = {static_cast<T>(v.x()), static_cast<T>(v.y()), static_cast<T>(v.z()), static_cast<T>(w)};
+    std::memcpy(bytes_.data() + slot * vec4_bytes(), x, sizeof x);
+  }
+  int max_seg_;
+  std::vector<unsigned char> bytes_;
+};
+
+template <class T>
+std::vector<unsigned char> build_params(const Problem& P, const RigidMotion& motion, const MotionField& mf,
+                                        int max_seg) {
+  ParamsWriter<T> w(max_seg);
+  const auto put = [&](const PolygonDistance& poly, int base) {
+    const auto& segs = poly.segments();
+    for (size_t j = 0; j < segs.size(); ++j) {
+      w.seg_p(base + static_cast<int>(j), segs[j].p, segs[j].degenerate ? 0.0 : segs[j].inv_len2);
+      w.seg_s(base + static_cast<int>(j), segs[j].degenerate ? Eigen::Vector3d::Zero().eval() : segs[j].s,
+              segs[j].on_curve_tol);
+    }
+  };
+  put(P.boundaries.inner, 0);
+  put(P.boundaries.outer, max_seg);
+  const BlendParams& bp = P.boundaries.params;
+  const IntegratorSettings& is = P.integration;
+  const bool translation = motion.kind == RigidMotion::Kind::Translation;
+  w.member(0, mf.centre, 0.0);
+  w.member(1, mf.direction, mf.magnitude);
+  w.member(2, motion.centre, translation ? 0.0 : motion.angle);
+  w.member(3, translation ? motion.offset : motion.axis, 0.0);
+  w.member(4, bp.t_inner, bp.t_outer, bp.w_inner, bp.w_outer);
+  w.member(5, is.atol, is.h_initial, is.h_max, is.h_min);
+  const double t_last = 1.0 - 1e-14 * 1.0;  // t1 − 1e−14·span with [t0, t1] = [0, 1]
+  const double tiny = sizeof(T) == sizeof(double) ? 1e-300 : 1e-30;
+  w.member(6, t_last, 1.0 / is.rk4_steps, tiny, 0.0);
+  w.ivec4(0, static_cast<int>(P.boundaries.inner.segments().size()),
+          static_cast<int>(P.boundaries.outer.segments().size()), P.boundaries.inner.k(), is.max_steps);
+  w.ivec4(1, is.method == Integrator::Rk4 ? 1 : 0, is.rk4_steps, 0, 0);
+  return w.bytes();
+}
+
+}  // namespace
+
+struct GlslDeformer::Buffers {
+  const GlFunctions* gl = nullptr;
+  GLuint params = 0, in_pos = 0, out_pos = 0, out_stats = 0, query = 0;
+  size_t params_bytes = 0;
+  ~Buffers() {
+    const GLuint b[4] = {params, in_pos, out_pos, out_stats};
+    gl->DeleteBuffers(4, b);
+    if (query) gl->DeleteQueries(1, &query);
+  }
+};
+
+void GlslSettings::validate() const {
+  VFSD_CHECK(precision == "float" || precision == "double", "glsl: precision must be 'float' or 'double', got '",
+             precision, "'");
+  VFSD_CHECK(work_group_size >= 1 && work_group_size <= 1024, "glsl: work_group_size must be in [1, 1024], got ",
+             work_group_size);
+  VFSD_CHECK(max_chunk_bytes >= 0, "glsl: max_chunk_bytes must be >= 0, got ", max_chunk_bytes);
+  VFSD_CHECK(max_groups_x >= 0, "glsl: max_groups_x must be >= 0, got ", max_groups_x);
+}
+
+GlslDeformer::GlslDeformer(GlslSettings settings) : settings_(std::move(settings)) {
+  settings_.validate();
+  use_double_ = settings_.precision == "double";
+  context_ = make_gl_context(settings_.context);
+  const GlInfo& info = context_->info();
+  if (use_double_ && !info.fp64)
+    VFSD_THROW(BackendUnavailable, "glsl: precision 'double' needs GL_ARB_gpu_shader_fp64, which ", info.renderer,
+               " (", info.version, ") does not offer; use --precision float");
+  if (info.max_group_invocations > 0 && settings_.work_group_size > info.max_group_invocations)
+    VFSD_THROW(InvalidInput, "glsl: work_group_size ", settings_.work_group_size, " exceeds the driver limit ",
+               info.max_group_invocations, " (GL_MAX_COMPUTE_WORK_GROUP_INVOCATIONS)");
+}
+
+GlslDeformer::~GlslDeformer() {
+  if (!context_) return;
+  try {
+    context_->make_current();
+  } catch (...) {
+    return;  // cannot free GL objects without the context; it goes with them
+  }
+  program_.reset();
+  buffers_.reset();
+}
+
+std::string GlslDeformer::renderer() const { return context_->info().renderer; }
+std::string GlslDeformer::gl_version() const { return context_->info().version; }
+std::string GlslDeformer::context_description() const { return context_->description(); }
+
+std::vector<std::pair<std::string, std::string>> GlslDeformer::backend_info() const {
+  const GlInfo& info = context_->info();
+  return {{"gl_context", context_->description()},
+          {"gl_vendor", info.vendor},
+          {"gl_renderer", info.renderer},
+          {"gl_version", info.version},
+          {"glsl_version", info.glsl_version},
+          {"precision", settings_.precision},
+          {"work_group_size", std::to_string(settings_.work_group_size)},
+          {"chunks", std::to_string(chunks_)},
+          {"dispatches", std::to_string(dispatches_)}};
+}
+
+std::vector<std::pair<std::string, double>> GlslDeformer::timing_split_ms() const {
+  return {{"compile", timing_.compile},     {"rest_upload", timing_.rest_upload},
+          {"upload", timing_.upload},       {"dispatch", timing_.dispatch},
+          {"dispatch_gpu", timing_.dispatch_gpu}, {"readback", timing_.readback},
+          {"normals", timing_.normals}};
+}
+
+void GlslDeformer::build_program(int field_kind, int motion_kind) {
+  const int integrator = problem_->integration.method == Integrator::Rk4 ? 1 : 0;
+  const int key = (field_kind * 2 + motion_kind) * 2 + integrator;
+  if (program_ && program_key_ == key) return;
+  std::string preamble = "#version 450 core\n";
+  preamble += "#define VFSD_DOUBLE " + std::string(use_double_ ? "1" : "0") + "\n";
+  preamble += "#define MAX_SEG " + std::to_string(max_seg_) + "\n";
+  preamble += "#define FIELD_KIND " + std::to_string(field_kind) + "\n";
+  preamble += "#define MOTION_KIND " + std::to_string(motion_kind) + "\n";
+  preamble += "#define WG_SIZE " + std::to_string(settings_.work_group_size) + "\n";
+  preamble += "#define INTEGRATOR " + std::to_string(integrator) + "\n";
+  program_.reset();
+  program_ = std::make_unique<GlProgram>(context_->gl(), "vfsd.comp", preamble, shader_source("vfsd.comp"));
+  program_key_ = key;
+  timing_.compile += program_->build_ms();
+}
+
+void GlslDeformer::release_buffers() { buffers_.reset(); }
+
+void GlslDeformer::prepare(std::shared_ptr<const Problem> problem) {
+  Stopwatch watch;
+  VFSD_CHECK(problem != nullptr, "vfsd (glsl): no problem given");
+  context_->make_current();
+  const GlFunctions& gl = context_->gl();
+  const GlInfo& info = context_->info();
+  problem_ = std::move(problem);
+  const Problem& P = *problem_;
+  support_ = P.regions.vertices(Region::Support);
+  rigid_.clear();
+  for (int v = 0; v < P.rest.num_vertices(); ++v)
+    if (P.regions.is_rigid(v)) rigid_.push_back(v);
+  timing_ = {};
+  max_seg_ = static_cast<int>(
+      std::max(P.boundaries.inner.segments().size(), P.boundaries.outer.segments().size()));
+  const size_t params_bytes = use_double_ ? ParamsWriter<double>::size_bytes(max_seg_)
+                                          : ParamsWriter<float>::size_bytes(max_seg_);
+  if (info.max_ubo_bytes > 0 && params_bytes > static_cast<size_t>(info.max_ubo_bytes))
+    VFSD_THROW(InvalidInput, "vfsd (glsl): polygons with ", max_seg_, " points need a ", params_bytes,
+               "-byte uniform block, over the driver limit of ", info.max_ubo_bytes,
+               " bytes (GL_MAX_UNIFORM_BLOCK_SIZE); use fewer boundary points or the cpu backend");
+
+  // The shader variant for this problem's motion (the kind does not change with the amount).
+  program_.reset();
+  program_key_ = -1;
+  if (!P.motion.is_identity()) {
+    const int motion_kind = P.motion.kind == RigidMotion::Kind::Translation ? kMotionTranslation : kMotionRotation;
+    const int field_kind = motion_kind == kMotionTranslation ? kFieldTranslation
+                           : P.quadratic_twist               ? kFieldTwist
+                                                             : kFieldRotation;
+    build_program(field_kind, motion_kind);
+  }
+
+  Stopwatch upload;
+  release_buffers();
+  buffers_ = std::make_unique<Buffers>();
+  Buffers& B = *buffers_;
+  B.gl = &gl;
+  GLuint ids[4];
+  gl.GenBuffers(4, ids);
+  B.params = ids[0];
+  B.in_pos = ids[1];
+  B.out_pos = ids[2];
+  B.out_stats = ids[3];
+  gl.GenQueries(1, &B.query);
+  B.params_bytes = params_bytes;
+  gl.BindBuffer(GL_UNIFORM_BUFFER, B.params);
+  gl.BufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(params_bytes), nullptr, GL_DYNAMIC_DRAW);
+  const size_t ns = support_.size();
+  const size_t vec4 = use_double_ ? 4 * sizeof(double) : 4 * sizeof(float);
+  if (ns > 0) {
+    std::vector<unsigned char> rest(ns * vec4, 0);
+    for (size_t i = 0; i < ns; ++i) {
+      const auto x = P.rest.V.row(support_[i]);
+      if (use_double_) {
+        const double v[4] = {x(0), x(1), x(2), 0.0};
+        std::memcpy(rest.data() + i * vec4, v, sizeof v);
+      } else {
+        const float v[4] = {static_cast<float>(x(0)), static_cast<float>(x(1)), static_cast<float>(x(2)), 0.0f};
+        std::memcpy(rest.data() + i * vec4, v, sizeof v);
+      }
+    }
+    gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, B.in_pos);
+    gl.BufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(rest.size()), rest.data(), GL_STATIC_DRAW);
+    gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, B.out_pos);
+    gl.BufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(ns * vec4), nullptr, GL_STREAM_READ);
+    gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, B.out_stats);
+    gl.BufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(ns * 16), nullptr, GL_STREAM_READ);
+    gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+  }
+  check_gl(gl, "vfsd (glsl): buffer allocation/upload");
+  gl.Finish();
+  timing_.rest_upload = upload.elapsed_ms();
+  setup_ms_ = watch.elapsed_ms();
+}
+
+DeformResult GlslDeformer::deform(double amount) {
+  VFSD_CHECK(problem_ != nullptr, "vfsd (glsl): deform() before prepare()");
+  VFSD_CHECK(std::isfinite(amount), "vfsd (glsl): amount must be finite, got ", amount);
+  const Problem& P = *problem_;
+  DeformResult result;
+  Stopwatch watch;
+  const double compile = timing_.compile, rest_upload = timing_.rest_upload;
+  timing_ = {};
+  timing_.compile = compile;
+  timing_.rest_upload = rest_upload;
+  chunks_ = 0;
+  dispatches_ = 0;
+  result.positions = P.rest.V;  // O ∪ Fx (and everything, for the identity) stay bit-identical
+  const RigidMotion motion = P.motion.scaled(amount);
+  IntegrationStats stats;
+  if (!motion.is_identity()) {
+    if (settings_.preflight) {
+      preflight_ = preflight_tubes(P.boundaries.inner, P.boundaries.params.t_inner, P.boundaries.outer,
+                                   P.boundaries.params.t_outer, motion);
+      if (!preflight_.ok) VFSD_THROW(InvalidInput, "pre-flight (amount ", amount, "): ", preflight_.message);
+    }
+    for (int v : rigid_) result.positions.row(v) = motion.apply(P.rest.V.row(v).transpose()).transpose();
+
+    MotionField mf = MotionField::from_motion(motion);
+    if (P.quadratic_twist) {
+      const double s_h = motion.axis.dot(P.boundaries.inner.barycenter() - motion.centre);
+      mf = MotionField::quadratic_twist(motion, s_h);
+    }
+    const size_t ns = support_.size();
+    if (ns > 0) {
+      context_->make_current();
+      const GlFunctions& gl = context_->gl();
+      const GlInfo& info = context_->info();
+      const int motion_kind = motion.kind == RigidMotion::Kind::Translation ? kMotionTranslation : kMotionRotation;
+      const int field_kind = mf.kind == FieldKind::Translation ? kFieldTranslation
+                             : mf.kind == FieldKind::Rotation  ? kFieldRotation
+                                                               : kFieldTwist;
+      build_program(field_kind, motion_kind);
+      Buffers& B = *buffers_;
+
+      // Upload the parameter block.
+      Stopwatch phase;
+      const std::vector<unsigned char> params = use_double_ ? build_params<double>(P, motion, mf, max_seg_)
+                                                            : build_params<float>(P, motion, mf, max_seg_);
+      gl.BindBuffer(GL_UNIFORM_BUFFER, B.params);
+      gl.BufferSubData(GL_UNIFORM_BUFFER, 0, static_cast<GLsizeiptr>(params.size()), params.data());
+      gl.BindBufferBase(GL_UNIFORM_BUFFER, 0, B.params);
+      gl.UseProgram(program_->id());
+      check_gl(gl, "vfsd (glsl): parameter upload");
+      gl.Finish();
+      timing_.upload = phase.elapsed_ms();
+
+      // Chunks: every bound SSBO range stays within the binding limit; offsets respect the alignment.
+      phase.restart();
+      const size_t vec4 = use_double_ ? 4 * sizeof(double) : 4 * sizeof(float);
+      const long long limit = settings_.max_chunk_bytes > 0
+                                  ? std::min<long long>(settings_.max_chunk_bytes,
+                                                        info.max_ssbo_block_bytes > 0 ? info.max_ssbo_block_bytes
+                                                                                      : settings_.max_chunk_bytes)
+                                  : (info.max_ssbo_block_bytes > 0 ? info.max_ssbo_block_bytes : (128LL << 20));
+      const size_t granule = std::max<size_t>(64, static_cast<size_t>(std::max(1, info.ssbo_offset_alignment)));
+      size_t chunk = static_cast<size_t>(limit) / vec4 / granule * granule;
+      if (chunk == 0)
+        VFSD_THROW(InvalidInput, "vfsd (glsl): SSBO chunk limit of ", limit, " bytes holds fewer than ", granule,
+                   " vertices");
+      const long long max_x = std::max(1, settings_.max_groups_x > 0
+                                              ? std::min(settings_.max_groups_x, std::max(1, info.max_groups[0]))
+                                              : std::max(1, info.max_groups[0]));
+      const long long max_y = std::max(1, info.max_groups[1]);
+      const GLint loc_count = gl.GetUniformLocation(program_->id(), "u_count");
+      const GLint loc_base = gl.GetUniformLocation(program_->id(), "u_base");
+      const long long wg = settings_.work_group_size;
+      gl.BeginQuery(GL_TIME_ELAPSED, B.query);
+      for (size_t start = 0; start < ns; start += chunk) {
+        const size_t count = std::min(chunk, ns - start);
+        gl.BindBufferRange(GL_SHADER_STORAGE_BUFFER, 0, B.in_pos, static_cast<GLintptr>(start * vec4),
+                           static_cast<GLsizeiptr>(count * vec4));
+        gl.BindBufferRange(GL_SHADER_STORAGE_BUFFER, 1, B.out_pos, static_cast<GLintptr>(start * vec4),
+                           static_cast<GLsizeiptr>(count * vec4));
+        gl.BindBufferRange(GL_SHADER_STORAGE_BUFFER, 2, B.out_stats, static_cast<GLintptr>(start * 16),
+                           static_cast<GLsizeiptr>(count * 16));
+        gl.Uniform1ui(loc_count, static_cast<GLuint>(count));
+        check_gl(gl, "vfsd (glsl): binding chunk");
+        ++chunks_;
+        const long long groups = (static_cast<long long>(count) + wg - 1) / wg;
+        for (long long g0 = 0; g0 < groups;) {
+          const long long g = std::min(groups - g0, max_x * max_y);
+          const long long gx = std::min(g, max_x);
+          const long long gy = (g + gx - 1) / gx;
+          gl.Uniform1ui(loc_base, static_cast<GLuint>(g0 * wg));
+          gl.DispatchCompute(static_cast<GLuint>(gx), static_cast<GLuint>(gy), 1);
+          const GLenum e = gl.GetError();
+          if (e != GL_NO_ERROR)
+            VFSD_THROW(BackendUnavailable, "vfsd (glsl): glDispatchCompute(", gx, ", ", gy, ", 1) failed with ",
+                       gl_error_name(e), " (chunk ", chunks_, ", ", count, " vertices, work group ", wg, ")");
+          ++dispatches_;
+          g0 += gx * gy;
+        }
+      }
+      gl.EndQuery(GL_TIME_ELAPSED);
+      gl.MemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
+      gl.Finish();
+      timing_.dispatch = phase.elapsed_ms();
+      GLuint64 ns_elapsed = 0;
+      gl.GetQueryObjectui64v(B.query, GL_QUERY_RESULT, &ns_elapsed);
+      timing_.dispatch_gpu = static_cast<double>(ns_elapsed) * 1e-6;
+
+      // Read back.
+      phase.restart();
+      std::vector<unsigned char> pos(ns * vec4);
+      std::vector<unsigned> st(ns * 4);
+      gl.BindBuffer(GL_COPY_READ_BUFFER, B.out_pos);
+      gl.GetBufferSubData(GL_COPY_READ_BUFFER, 0, static_cast<GLsizeiptr>(pos.size()), pos.data());
+      gl.BindBuffer(GL_COPY_READ_BUFFER, B.out_stats);
+      gl.GetBufferSubData(GL_COPY_READ_BUFFER, 0, static_cast<GLsizeiptr>(st.size() * sizeof(unsigned)), st.data());
+      gl.BindBuffer(GL_COPY_READ_BUFFER, 0);
+      check_gl(gl, "vfsd (glsl): readback");
+      timing_.readback = phase.elapsed_ms();
+
+      long long accepted = 0;
+      for (size_t i = 0; i < ns; ++i) {
+        double x[4];
+        if (use_double_) {
+          std::memcpy(x, pos.data() + i * vec4, sizeof x);
+        } else {
+          float f[4];
+          std::memcpy(f, pos.data() + i * vec4, sizeof f);
+          for (int c = 0; c < 4; ++c) x[c] = f[c];
+        }
+        const unsigned status = st[4 * i + 3] & 0xffu;
+        if (status != 0) {
+          const int v = support_[i];
+          const IntegratorSettings& is = P.integration;
+          if (status == kStatusNonFinite)
+            VFSD_THROW(SolverFailure, "vfsd: DOPRI5: non-finite state at t = ", x[3], " (vertex ", v,
+                       "; field singular? tubes touching?)");
+          if (status == kStatusHmin)
+            VFSD_THROW(SolverFailure, "vfsd: DOPRI5: step below h_min ", is.h_min, " at t = ", x[3], " (vertex ", v,
+                       ", atol ", is.atol, "): the field is too steep here (tubes nearly touching?)");
+          if (status == kStatusMaxSteps)
+            VFSD_THROW(SolverFailure, "vfsd: DOPRI5: more than ", is.max_steps, " steps before t = 1 (stuck at t = ",
+                       x[3], ", vertex ", v, ", atol ", is.atol, ")");
+          VFSD_THROW(SolverFailure, "vfsd (glsl): unknown path-line status ", status, " at vertex ", v);
+        }
+        result.positions.row(support_[i]) << x[0], x[1], x[2];
+        const int acc = static_cast<int>(st[4 * i]);
+        accepted += acc;
+        stats.steps_max = std::max(stats.steps_max, acc);
+        stats.rejected += st[4 * i + 1];
+        stats.evaluations += st[4 * i + 2];
+        stats.band_violations += (st[4 * i + 3] >> 8) & 1u;
+      }
+      stats.steps_mean = static_cast<double>(accepted) / static_cast<double>(ns);
+    }
+  }
+  result.integration = stats;
+  result.deform_ms = watch.elapsed_ms();
+  if (settings_.compute_normals) {
+    watch.restart();
+    result.normals = vertex_normals(result.positions, P.rest.F);
+    result.normals_ms = watch.elapsed_ms();
+    timing_.normals = result.normals_ms;
+  }
+  require_finite_result(result, "vfsd (glsl)");
+  return result;
+}
+
+std::unique_ptr<Deformer> make_glsl_deformer(bool preflight, const std::string& precision) {
+  GlslSettings s;
+  s.preflight = preflight;
+  s.precision = precision;
+  return std::make_unique<GlslDeformer>(s);
+}
+
+}  // namespace vfsd::gpu

@@ -1,0 +1,115 @@
+#pragma once
+/// \file glsl_deformer.h
+/// Implicit-boundary VFSD with the support path lines integrated by a GLSL compute shader
+/// (shaders/vfsd.comp): the same field, moving inner boundary and DOPRI5 (tableau, FSAL, max-norm
+/// error, controller, h0/h_max/h_min, step budget, last-step clipping) as VfsdDeformer, one support
+/// vertex per invocation. H ∪ I (closed-form T_λ), O ∪ Fx (bit-identical), the pre-flight check and
+/// the normals are done on the CPU exactly as VfsdDeformer does them.
+///
+/// Dispatch respects the driver limits: a 2-D grid of at most GL_MAX_COMPUTE_WORK_GROUP_COUNT groups
+/// in x (65535 on llvmpipe, where more is a silent no-op), several dispatches if even that is not
+/// enough, glGetError after each dispatch, and SSBO ranges of at most
+/// GL_MAX_SHADER_STORAGE_BLOCK_SIZE bytes (128 MiB on llvmpipe) per binding.
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "deform/deformer.h"
+#include "deform/preflight.h"
+
+namespace vfsd::gpu {
+
+class GlContext;
+class GlProgram;
+
+struct GlslSettings {
+  std::string precision = "float";  ///< "float" (the paper's choice) or "double" (needs fp64)
+  std::string context;              ///< "osmesa", "egl" or "" / "auto" (then VFSD_GL decides)
+  int work_group_size = 64;         ///< invocations per work group (1 ... driver limit)
+  bool preflight = true;            ///< refuse motions during which the tubes touch (InvalidInput)
+  bool compute_normals = true;      ///< recompute area-weighted vertex normals (CPU)
+  /// Largest SSBO range bound at once, in bytes; 0 = GL_MAX_SHADER_STORAGE_BLOCK_SIZE. Lower it to
+  /// force several chunks on a small mesh (tests).
+  long long max_chunk_bytes = 0;
+  /// Largest group count in x per dispatch; 0 = GL_MAX_COMPUTE_WORK_GROUP_COUNT[0]. Lower it to force
+  /// a 2-D grid (tests).
+  int max_groups_x = 0;
+
+  /// \throw InvalidInput naming the field.
+  void validate() const;
+};
+
+/// The time split of the last deform(), in milliseconds (wall clock; GL work is finished with glFinish).
+struct GlslTiming {
+  double upload = 0.0;        ///< parameter block (and, after prepare(), nothing else) to the GPU
+  double dispatch = 0.0;      ///< all dispatches until glFinish returns
+  double dispatch_gpu = 0.0;  ///< GPU time of the dispatches from GL_TIME_ELAPSED queries (0 if none)
+  double readback = 0.0;      ///< positions and statistics back to the host
+  double normals = 0.0;       ///< CPU vertex normals
+  double compile = 0.0;       ///< shader compile + link (in prepare())
+  double rest_upload = 0.0;   ///< support rest positions (in prepare())
+};
+
+class GlslDeformer final : public Deformer {
+ public:
+  /// Creates the GL context. \throw BackendUnavailable when no context can be created or double
+  /// precision is asked for without GL_ARB_gpu_shader_fp64; InvalidInput for bad settings.
+  explicit GlslDeformer(GlslSettings settings = {});
+  ~GlslDeformer() override;
+
+  std::string method() const override { return "vfsd"; }
+  std::string backend() const override { return "glsl"; }
+  /// Classifies nothing (the problem carries the regions): uploads the support rest positions and
+  /// compiles the shader variant for the problem's motion.
+  void prepare(std::shared_ptr<const Problem> problem) override;
+  /// \throw InvalidInput when the pre-flight check fails; SolverFailure when a path line cannot be
+  ///        integrated (same messages as the CPU deformer); BackendUnavailable on a GL error.
+  DeformResult deform(double amount) override;
+
+  std::vector<std::pair<std::string, std::string>> backend_info() const override;
+  std::vector<std::pair<std::string, double>> timing_split_ms() const override;
+
+  const GlslSettings& settings() const { return settings_; }
+  std::string renderer() const;
+  std::string gl_version() const;
+  std::string context_description() const;
+  const GlslTiming& last_timing() const { return timing_; }
+  /// SSBO chunks and dispatches of the last deform().
+  int last_chunks() const { return chunks_; }
+  int last_dispatches() const { return dispatches_; }
+  const PreflightReport& last_preflight() const { return preflight_; }
+  /// The GL context (tests use it to build programs directly).
+  GlContext& context() { return *context_; }
+
+ private:
+  struct Buffers;
+  void release_buffers();
+  void build_program(int field_kind, int motion_kind);
+
+  GlslSettings settings_;
+  bool use_double_ = false;
+  std::unique_ptr<GlContext> context_;
+  std::unique_ptr<GlProgram> program_;
+  int program_key_ = -1;
+  std::unique_ptr<Buffers> buffers_;
+  std::shared_ptr<const Problem> problem_;
+  std::vector<int> support_;
+  std::vector<int> rigid_;
+  int max_seg_ = 0;
+  PreflightReport preflight_;
+  GlslTiming timing_;
+  int chunks_ = 0;
+  int dispatches_ = 0;
+};
+
+/// The factory methods.cpp calls for `--method vfsd --backend glsl` and `vfsd-glsl`.
+/// \param precision "float" or "double". \throw as GlslDeformer().
+std::unique_ptr<Deformer> make_glsl_deformer(bool preflight, const std::string& precision = "float");
+
+}  // namespace vfsd::gpu
+
+namespace vfsd {
+using gpu::make_glsl_deformer;
+}  // namespace vfsd

@@ -1,0 +1,352 @@
+// vfsd.comp — implicit-boundary VFSD path lines, one support vertex per invocation (SPEC §4a–4e, §4h).
+// The same field, moving inner boundary and DOPRI5 as the CPU deformer (src/field, src/deform/integrator.h).
+// Injected by the host before `#line 1` (see glsl_deformer.cpp):
+//   VFSD_DOUBLE  0 | 1      precision of every computation
+//   MAX_SEG      capacity of each polygon's segment array in the Params block
+//   FIELD_KIND   0 translation | 1 rotation | 2 quadratic twist   (closed forms; generic form for twist)
+//   MOTION_KIND  0 translation | 1 rotation                       (how the inner polygon moves with t)
+//   WG_SIZE      work-group size in x
+//   INTEGRATOR   0 DOPRI5 | 1 classic RK4 (one variant each keeps the JIT-compiled code small)
+#if VFSD_DOUBLE
+#define REAL double
+#define VEC3 dvec3
+#define VEC4 dvec4
+#define MAT3 dmat3
+#else
+#define REAL float
+#define VEC3 vec3
+#define VEC4 vec4
+#define MAT3 mat3
+#endif
+
+layout(local_size_x = WG_SIZE) in;
+
+// Segment j of the inner polygon is seg_p[j], seg_s[j]; of the outer polygon seg_p[MAX_SEG + j].
+// seg_p.xyz = P, seg_p.w = 1/|Q−P|² (0 when degenerate: then seg_s.xyz = 0 and the segment is the point P);
+// seg_s.xyz = Q − P, seg_s.w = on-curve tolerance 16ε(|P|+|Q|).
+layout(std140, binding = 0) uniform Params {
+  VEC4 seg_p[2 * MAX_SEG];
+  VEC4 seg_s[2 * MAX_SEG];
+  VEC4 field_centre;   // xyz: c (y = x − c)
+  VEC4 field_dir;      // xyz: d̂ (translation) or â (rotation, twist); w: L, θ or β
+  VEC4 motion_centre;  // xyz: rotation centre of T_t; w: angle θ of T_1
+  VEC4 motion_vec;     // xyz: rotation axis â or translation offset D of T_1
+  VEC4 blend_params;   // t_i, t_o, ω_i, ω_o
+  VEC4 integ;          // atol, h_initial, h_max, h_min
+  VEC4 integ2;         // x: 1 − 1e−14 (last-step threshold), y: RK4 step 1/N, z: on-curve floor
+  ivec4 counts;        // n_inner, n_outer, k, max_steps
+  ivec4 modes;         // x: 0 DOPRI5 | 1 RK4 (as INTEGRATOR), y: RK4 steps
+};
+
+layout(std430, binding = 0) readonly buffer InPos { VEC4 in_pos[]; };
+layout(std430, binding = 1) writeonly buffer OutPos { VEC4 out_pos[]; };
+layout(std430, binding = 2) writeonly buffer OutStats { uvec4 out_stats[]; };
+
+uniform uint u_count;  // vertices in the bound chunk
+uniform uint u_base;   // first vertex of this dispatch within the chunk
+
+const uint STATUS_OK = 0u;
+const uint STATUS_NONFINITE = 1u;
+const uint STATUS_HMIN = 2u;
+const uint STATUS_MAX_STEPS = 3u;
+
+REAL ratio_pow(REAL q, int k) {
+  if (k == 2) return q * q;
+  if (k == 1) return q;
+  if (k == 3) return q * q * q;
+  REAL v = q;
+  for (int i = 1; i < k; ++i) v *= q;
+  return v;
+}
+
+// S^(−1/k) for S ≥ 1 (generic exponent k; k = 2 uses sqrt).
+REAL inv_root(REAL S, int k) {
+  REAL y = REAL(pow(float(S), -1.0 / float(k)));
+#if VFSD_DOUBLE
+  for (int it = 0; it < 2; ++it) y = y * (REAL(k + 1) - S * ratio_pow(y, k)) / REAL(k);  // Newton on y^−k = S
+#endif
+  return y;
+}
+
+// The smooth polygon distance of Eq. 6 and its gradient (SPEC §4b), in one pass: the running sums
+// S = Σ (m/l_j)^k and G = Σ (m/l_j)^(k+1) ∇l_j are rescaled whenever the running minimum m drops.
+// Returns false (d = 0, ∇d = 0) when x lies on the polygon, as PolygonDistance::evaluate.
+bool polygon_distance(int base, int n, VEC3 x, out REAL d, out VEC3 grad) {
+  const int k = counts.z;
+  REAL m = REAL(0);
+  REAL S = REAL(0);
+  VEC3 G = VEC3(0);
+  d = REAL(0);
+  grad = VEC3(0);
+  for (int j = 0; j < n; ++j) {
+    const VEC4 P = seg_p[base + j];
+    const VEC4 Sg = seg_s[base + j];
+    const VEC3 xp = x - P.xyz;
+    REAL tau = dot(xp, Sg.xyz) * P.w;
+    if (tau <= REAL(0)) tau = REAL(0);
+    else if (tau >= REAL(1)) tau = REAL(1);
+    const VEC3 r = xp - tau * Sg.xyz;
+    const REAL l = length(r);
+    if (!(l > max(Sg.w, integ2.z))) return false;  // on the curve
+    const VEC3 nj = r / l;
+    if (j == 0) {
+      m = l;
+    } else if (l < m) {
+      const REAL q = l / m;
+      const REAL qk = ratio_pow(q, k);
+      S *= qk;
+      G *= qk * q;
+      m = l;
+    }
+    const REAL q = m / l;
+    const REAL qk = ratio_pow(q, k);
+    S += qk;
+    G += (qk * q) * nj;
+  }
+  d = k == 2 ? m / sqrt(S) : m * inv_root(S, k);
+  const REAL dm = d / m;
+  grad = (ratio_pow(dm, k) * dm) * G;  // Σ (d/l_j)^(k+1) ∇l_j
+  return true;
+}
+
+#if VFSD_DOUBLE
+// sin and cos in double precision (GLSL has none): Cody–Waite reduction by π/2, Taylor on |r| ≤ π/4.
+void sin_cos(double x, out double s, out double c) {
+  const double two_over_pi = 6.36619772367581382433e-01lf;
+  const double pio2_1 = 1.57079632673412561417e+00lf;   // first 33 bits of π/2
+  const double pio2_1t = 6.07710050650619224932e-11lf;  // π/2 − pio2_1
+  const double kq = floor(x * two_over_pi + 0.5lf);
+  const double r = (x - kq * pio2_1) - kq * pio2_1t;
+  const double r2 = r * r;
+  double ps = 2.8114572543455206e-15lf;
+  ps = ps * r2 - 7.647163731819816e-13lf;
+  ps = ps * r2 + 1.6059043836821613e-10lf;
+  ps = ps * r2 - 2.505210838544172e-08lf;
+  ps = ps * r2 + 2.7557319223985893e-06lf;
+  ps = ps * r2 - 1.984126984126984e-04lf;
+  ps = ps * r2 + 8.333333333333333e-03lf;
+  ps = ps * r2 - 1.6666666666666666e-01lf;
+  const double sr = r + r * r2 * ps;
+  double pc = 4.779477332387385e-14lf;
+  pc = pc * r2 - 1.1470745597729725e-11lf;
+  pc = pc * r2 + 2.08767569878681e-09lf;
+  pc = pc * r2 - 2.755731922398589e-07lf;
+  pc = pc * r2 + 2.48015873015873e-05lf;
+  pc = pc * r2 - 1.388888888888889e-03lf;
+  pc = pc * r2 + 4.1666666666666664e-02lf;
+  pc = pc * r2 - 0.5lf;
+  const double cr = 1.0lf + r2 * pc;
+  const int quadrant = int(kq - 4.0lf * floor(kq * 0.25lf));
+  if (quadrant == 0) { s = sr; c = cr; }
+  else if (quadrant == 1) { s = cr; c = -sr; }
+  else if (quadrant == 2) { s = -sr; c = -cr; }
+  else { s = -cr; c = sr; }
+}
+#else
+void sin_cos(float x, out float s, out float c) {
+  s = sin(x);
+  c = cos(x);
+}
+#endif
+
+// R_t = R(â, tθ) as Eigen::AngleAxis::toRotationMatrix builds it.
+MAT3 rotation_at(REAL t) {
+  REAL sn, cs;
+  sin_cos(t * motion_centre.w, sn, cs);
+  const VEC3 a = motion_vec.xyz;
+  const VEC3 sa = sn * a;
+  const VEC3 c1 = (REAL(1) - cs) * a;
+  const REAL r01 = c1.x * a.y - sa.z, r10 = c1.x * a.y + sa.z;
+  const REAL r02 = c1.x * a.z + sa.y, r20 = c1.x * a.z - sa.y;
+  const REAL r12 = c1.y * a.z - sa.x, r21 = c1.y * a.z + sa.x;
+  const REAL r00 = c1.x * a.x + cs, r11 = c1.y * a.y + cs, r22 = c1.z * a.z + cs;
+  return MAT3(r00, r10, r20, r01, r11, r21, r02, r12, r22);  // column-major
+}
+
+// v(x, t) (SPEC §4d–e) with δ_i(x,t) and δ_o(x).
+VEC3 velocity(VEC3 x, REAL t, out REAL delta_i, out REAL delta_o) {
+  REAL di, dd;
+  VEC3 gi, go;
+#if MOTION_KIND == 0
+  polygon_distance(0, counts.x, x - t * motion_vec.xyz, di, gi);   // d_i⁰(x − tD)
+#else
+  const MAT3 R = rotation_at(t);
+  const VEC3 c = motion_centre.xyz;
+  polygon_distance(0, counts.x, transpose(R) * (x - c) + c, di, gi);  // d_i⁰(R_tᵀ(x − c) + c)
+  gi = R * gi;
+#endif
+  polygon_distance(MAX_SEG, counts.y, x, dd, go);
+  delta_i = di - blend_params.x;
+  delta_o = dd - blend_params.y;
+  // Blend of Eq. 7 in closed form (SPEC §4c), overflow-free quotients as in field/blend.cpp.
+  REAL b;
+  VEC3 gb;
+  if (delta_i <= REAL(0)) {
+    b = REAL(1);
+    gb = VEC3(0);
+  } else if (delta_o <= REAL(0)) {
+    b = REAL(0);
+    gb = VEC3(0);
+  } else {
+    const REAL r = blend_params.w / blend_params.z;
+    const REAL q = delta_i / delta_o;
+    const REAL rho = r * q * q * q;
+    REAL bi, bo;
+    if (rho <= REAL(1)) {
+      b = REAL(1) / (REAL(1) + rho);
+      const REAL base = r / ((REAL(1) + rho) * (REAL(1) + rho));
+      bi = base * q * q / delta_o;
+      bo = base * q * q * q / delta_o;
+    } else {
+      const REAL sigma = REAL(1) / rho;
+      b = sigma / (REAL(1) + sigma);
+      const REAL base = REAL(1) / (r * ((REAL(1) + sigma) * (REAL(1) + sigma)));
+      const REAL qinv = delta_o / delta_i;
+      bi = base * qinv * qinv * qinv / delta_i;
+      bo = base * qinv * qinv / delta_i;
+    }
+    gb = REAL(3) * (bo * go - bi * gi);
+  }
+  const VEC3 y = x - field_centre.xyz;
+  const VEC3 a = field_dir.xyz;
+  const REAL mag = field_dir.w;
+#if FIELD_KIND == 0
+  return mag * (b * b * a + b * cross(gb, cross(a, y)));  // L[b² d̂ + b ∇b × (d̂ × y)]
+#elif FIELD_KIND == 1
+  const REAL s = dot(a, y);
+  const VEC3 yp = y - s * a;
+  return mag * (b * b * cross(a, y) + REAL(0.5) * b * cross(gb, REAL(2) * s * yp - dot(yp, yp) * a));
+#else
+  const REAL s = dot(a, y);
+  const VEC3 yp = y - s * a;
+  const REAL e = mag * s * s;
+  const REAL f = dot(yp, yp);
+  const VEC3 ge = (REAL(2) * mag * s) * a;
+  const VEC3 gf = REAL(2) * yp;
+  return b * b * cross(ge, gf) + b * cross(gb, e * gf - f * ge);  // b²(∇e×∇f) + b∇b×(e∇f − f∇e)
+#endif
+}
+
+VEC3 v_at(VEC3 x, REAL t) {
+  REAL a, b;
+  return velocity(x, t, a, b);
+}
+
+// clamp(0.9·err^(−1/5), 0.2, 5) (err > 0). The clamp saturates outside [1e−4, 4000], so pow is only
+// needed in between; double refines the float estimate by Newton on y^−5 = err.
+REAL step_factor(REAL err) {
+  if (err < REAL(1) / REAL(10000)) return REAL(5);
+  if (err > REAL(4000)) return REAL(1) / REAL(5);
+  REAL y = REAL(pow(float(err), -0.2));
+#if VFSD_DOUBLE
+  for (int it = 0; it < 2; ++it) {
+    const REAL y2 = y * y;
+    y = y * (REAL(6) - err * y2 * y2 * y) / REAL(5);
+  }
+#endif
+  return clamp(REAL(9) / REAL(10) * y, REAL(1) / REAL(5), REAL(5));
+}
+
+bool finite3(VEC3 v) { return !any(isnan(v)) && !any(isinf(v)); }
+
+void main() {
+  const uint lid = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * uint(WG_SIZE) +
+                     gl_LocalInvocationIndex;
+  const uint idx = u_base + lid;
+  if (idx >= u_count) return;
+
+  VEC3 x = in_pos[idx].xyz;
+  uint status = STATUS_OK;
+  REAL t = REAL(0);
+  int accepted = 0, rejected = 0, evaluations = 0;
+
+#if INTEGRATOR == 1
+  {
+    // Classic RK4, N equal steps (the test oracle).
+    const int steps = modes.y;
+    const REAL h = integ2.y;
+    for (int i = 0; i < steps; ++i) {
+      const REAL ti = REAL(i) * h;
+      const VEC3 k1 = v_at(x, ti);
+      const VEC3 k2 = v_at(x + REAL(0.5) * h * k1, ti + REAL(0.5) * h);
+      const VEC3 k3 = v_at(x + REAL(0.5) * h * k2, ti + REAL(0.5) * h);
+      const VEC3 k4 = v_at(x + h * k3, ti + h);
+      x += (h / REAL(6)) * (k1 + REAL(2) * k2 + REAL(2) * k3 + k4);
+    }
+    accepted = steps;
+    evaluations = 4 * steps;
+    t = REAL(1);
+  }
+#else
+  {
+    // Dormand–Prince 5(4), FSAL (Dormand & Prince 1980), as integrate_dopri5.
+    const REAL c2 = REAL(1) / REAL(5), c3 = REAL(3) / REAL(10), c4 = REAL(4) / REAL(5), c5 = REAL(8) / REAL(9);
+    const REAL a21 = REAL(1) / REAL(5);
+    const REAL a31 = REAL(3) / REAL(40), a32 = REAL(9) / REAL(40);
+    const REAL a41 = REAL(44) / REAL(45), a42 = REAL(-56) / REAL(15), a43 = REAL(32) / REAL(9);
+    const REAL a51 = REAL(19372) / REAL(6561), a52 = REAL(-25360) / REAL(2187), a53 = REAL(64448) / REAL(6561),
+               a54 = REAL(-212) / REAL(729);
+    const REAL a61 = REAL(9017) / REAL(3168), a62 = REAL(-355) / REAL(33), a63 = REAL(46732) / REAL(5247),
+               a64 = REAL(49) / REAL(176), a65 = REAL(-5103) / REAL(18656);
+    const REAL b1 = REAL(35) / REAL(384), b3 = REAL(500) / REAL(1113), b4 = REAL(125) / REAL(192),
+               b5 = REAL(-2187) / REAL(6784), b6 = REAL(11) / REAL(84);
+    const REAL e1 = REAL(71) / REAL(57600), e3 = REAL(-71) / REAL(16695), e4 = REAL(71) / REAL(1920),
+               e5 = REAL(-17253) / REAL(339200), e6 = REAL(22) / REAL(525), e7 = REAL(-1) / REAL(40);
+    const REAL atol = integ.x, h_max = integ.z, h_min = integ.w, t_last = integ2.x;
+    const int max_steps = counts.w;
+
+    REAL h = min(integ.y, h_max);
+    VEC3 k1 = v_at(x, t);
+    evaluations = 1;
+    while (t < REAL(1)) {
+      bool last = false;
+      if (t + h >= t_last) {
+        h = REAL(1) - t;
+        last = true;
+      }
+      const VEC3 k2 = v_at(x + h * (a21 * k1), t + c2 * h);
+      const VEC3 k3 = v_at(x + h * (a31 * k1 + a32 * k2), t + c3 * h);
+      const VEC3 k4 = v_at(x + h * (a41 * k1 + a42 * k2 + a43 * k3), t + c4 * h);
+      const VEC3 k5 = v_at(x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4), t + c5 * h);
+      const VEC3 k6 = v_at(x + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5), t + h);
+      const VEC3 x_new = x + h * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
+      const VEC3 k7 = v_at(x_new, t + h);
+      evaluations += 6;
+      const VEC3 ev = abs(h * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7));
+      const REAL err = max(ev.x, max(ev.y, ev.z)) / atol;
+      if (isnan(err) || isinf(err) || !finite3(x_new)) {
+        status = STATUS_NONFINITE;
+        break;
+      }
+      const REAL factor = err == REAL(0) ? REAL(5) : step_factor(err);
+      if (err <= REAL(1)) {
+        t = last ? REAL(1) : t + h;
+        x = x_new;
+        k1 = k7;  // FSAL
+        ++accepted;
+        h = min(h * factor, h_max);
+      } else {
+        ++rejected;
+        h *= min(factor, REAL(1));
+        if (h < h_min) {
+          status = STATUS_HMIN;
+          break;
+        }
+      }
+      if (accepted + rejected > max_steps) {
+        status = STATUS_MAX_STEPS;
+        break;
+      }
+    }
+  }
+#endif
+
+  uint violation = 0u;
+  if (status == STATUS_OK) {
+    REAL di, dd;
+    velocity(x, REAL(1), di, dd);
+    violation = (di <= REAL(0) || dd <= REAL(0)) ? 1u : 0u;
+  }
+  out_pos[idx] = VEC4(x, status == STATUS_OK ? REAL(0) : t);
+  out_stats[idx] = uvec4(uint(accepted), uint(rejected), uint(evaluations), status | (violation << 8));
+}

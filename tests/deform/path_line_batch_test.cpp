@@ -1,0 +1,78 @@
+// The lane-batched DOPRI5 against the scalar integrator (issue 8: the optimised path changes no result
+// beyond its tolerance, and is independent of batch composition).
+#include "deform/path_line_batch.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "deform/vfsd_deformer.h"
+#include "field/deformation_field.h"
+#include "support/scenarios.h"
+
+namespace vfsd {
+namespace {
+
+TEST(PathLineBatch, MatchesScalarDeformerWithinTolerance) {
+  for (const char* motion : {R"({"type":"rotate","axis":[1,0,0],"angle_deg":90})", R"({"type":"translate","offset":[0,0.8,0.4]})"}) {
+    const auto P = test::cylinder_problem({.motion = motion});
+    VfsdDeformer scalar({.vectorized = false}), batched({.vectorized = true});
+    scalar.prepare(P);
+    batched.prepare(P);
+    const DeformResult a = scalar.deform(1.0), b = batched.deform(1.0);
+    std::vector<double> diff;
+    for (int v : P->regions.vertices(Region::Support)) diff.push_back((a.positions.row(v) - b.positions.row(v)).norm());
+    std::sort(diff.begin(), diff.end());
+    // The two evaluate the same field with different rounding (1e-14 relative); a flipped accept/reject
+    // decision moves a path line by at most its global error (≤ 150·atol, see integrator_test).
+    EXPECT_LT(diff.back(), 150 * P->integration.atol) << motion;
+    EXPECT_LT(diff[diff.size() / 2], 1e-3 * P->integration.atol) << motion;
+    EXPECT_EQ(b.integration->band_violations, 0);
+    // Rigid and fixed vertices are produced by the same code in both.
+    for (int v = 0; v < P->rest.num_vertices(); ++v)
+      if (P->regions.labels[v] != Region::Support) EXPECT_EQ(a.positions.row(v), b.positions.row(v));
+  }
+}
+
+TEST(PathLineBatch, ResultDoesNotDependOnBatchComposition) {
+  const auto P = test::cylinder_problem();
+  const DeformationField f(P->boundaries.inner, P->boundaries.outer, P->boundaries.params, P->motion,
+                           MotionField::from_motion(P->motion));
+  const FieldKernel kernel(f);
+  const auto support = P->regions.vertices(Region::Support);
+  const int n = static_cast<int>(support.size());
+  Positions whole = P->rest.V, pieces = P->rest.V;
+  std::vector<PathStats> s1(n), s2(n);
+  std::vector<unsigned char> v1(n), v2(n);
+  integrate_path_lines(kernel, P->integration, P->rest.V, support, 0, n, whole, s1, v1);
+  // Odd-sized pieces put every path line into a different lane and with different neighbours.
+  for (int begin = 0; begin < n; begin += 13)
+    integrate_path_lines(kernel, P->integration, P->rest.V, support, begin, std::min(n, begin + 13), pieces, s2, v2);
+  EXPECT_TRUE((whole.array() == pieces.array()).all());
+  for (int i = 0; i < n; ++i) {
+    EXPECT_EQ(s1[i].accepted, s2[i].accepted);
+    EXPECT_EQ(s1[i].evaluations, s2[i].evaluations);
+  }
+}
+
+TEST(PathLineBatch, AccurateAgainstRk4Reference) {
+  // Issue 8's accuracy target: final positions within 1e-5 × bbox diagonal of RK4 with many steps.
+  // The default 1e-7 gives 1.05e-5 on the worst path line (114·atol, on the compressed side of the
+  // bend); 5e-8 meets the target, and is what the speed figures use.
+  const auto P = test::cylinder_problem({.integration = R"({"method":"dopri5","tolerance":5e-8})"});
+  VfsdDeformer d;
+  d.prepare(P);
+  const DeformResult r = d.deform(1.0);
+  const DeformationField f(P->boundaries.inner, P->boundaries.outer, P->boundaries.params, P->motion,
+                           MotionField::from_motion(P->motion));
+  const auto v = [&](const Eigen::Vector3d& x, double t) { return f.velocity(x, t); };
+  double worst = 0;
+  const auto support = P->regions.vertices(Region::Support);
+  for (size_t i = 0; i < support.size(); i += 3)
+    worst = std::max(worst, (integrate_rk4(v, P->rest.V.row(support[i]).transpose(), 0, 1, 2000) -
+                             r.positions.row(support[i]).transpose()).norm());
+  EXPECT_LT(worst, 1e-5 * P->bbox_diagonal);
+}
+
+}  // namespace
+}  // namespace vfsd

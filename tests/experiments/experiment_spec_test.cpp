@@ -1,0 +1,131 @@
+// The experiment file: a good file parses with its defaults; every malformed field is InvalidInput
+// naming the file and the key.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/errors.h"
+#include "experiments/experiment_spec.h"
+
+namespace vfsd::experiments {
+namespace {
+
+using ::testing::HasSubstr;
+
+const char* kGood = R"({
+  "name": "sweep",
+  "description": "test",
+  "scenarios": ["a.json", {"file": "sub/b.json", "label": "bee", "optional": true,
+                           "mesh": "builtin:cylinder?segments=8&rings=4", "methods": ["membrane"],
+                           "paper": {"vertices": 100, "integration_vps": 1000}}],
+  "methods": ["vfsd", {"name": "membrane"}, {"name": "vfsd-glsl", "optional": true}],
+  "amounts": {"from": 0, "to": 1, "steps": 4},
+  "repetitions": 5,
+  "metrics": ["volume"],
+  "reports": ["table1"],
+  "output": "../out"
+})";
+
+TEST(ExperimentSpec, ParsesAGoodFileAndResolvesPaths) {
+  const ExperimentSpec s = parse_experiment(kGood, "/x/exp/e.json");
+  EXPECT_EQ(s.name, "sweep");
+  ASSERT_EQ(s.scenarios.size(), 2u);
+  EXPECT_EQ(s.scenarios[0].file, std::filesystem::path("/x/exp/a.json"));
+  EXPECT_EQ(s.scenarios[0].label, "a");
+  EXPECT_FALSE(s.scenarios[0].optional);
+  EXPECT_EQ(s.scenarios[1].file, std::filesystem::path("/x/exp/sub/b.json"));
+  EXPECT_EQ(s.scenarios[1].label, "bee");
+  EXPECT_TRUE(s.scenarios[1].optional);
+  EXPECT_EQ(*s.scenarios[1].mesh, "builtin:cylinder?segments=8&rings=4");
+  EXPECT_EQ(s.scenarios[1].methods, std::vector<std::string>{"membrane"});
+  EXPECT_EQ(s.scenarios[1].paper.at("integration_vps"), 1000.0);
+  ASSERT_EQ(s.methods.size(), 3u);
+  EXPECT_TRUE(s.methods[2].optional);
+  EXPECT_EQ(s.amounts, (std::vector<double>{0, 0.25, 0.5, 0.75, 1}));
+  EXPECT_EQ(s.repetitions, 5);
+  EXPECT_EQ(s.metrics, std::vector<std::string>{"volume"});
+  EXPECT_EQ(s.reports, (std::vector<std::string>{"summary", "table1"}));
+  EXPECT_EQ(*s.output, std::filesystem::path("/x/out"));
+}
+
+TEST(ExperimentSpec, Defaults) {
+  const ExperimentSpec s = parse_experiment(R"({"name":"n","scenarios":["a.json"],"methods":["vfsd"],"amounts":[1]})", "e.json");
+  EXPECT_EQ(s.repetitions, 3);
+  EXPECT_EQ(s.metrics, (std::vector<std::string>{"volume", "self_intersections", "distortion"}));
+  EXPECT_EQ(s.reports, std::vector<std::string>{"summary"});
+  EXPECT_FALSE(s.output.has_value());
+}
+
+struct BadCase {
+  const char* json;
+  const char* key;  // the key the message must name
+};
+
+class ExperimentSpecErrors : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(ExperimentSpecErrors, NamesFileAndKey) {
+  const BadCase& c = GetParam();
+  try {
+    parse_experiment(c.json, "exp/e.json");
+    FAIL() << "no exception for " << c.json;
+  } catch (const InvalidInput& e) {
+    EXPECT_THAT(e.what(), HasSubstr("exp/e.json"));
+    EXPECT_THAT(e.what(), HasSubstr(std::string("key '") + c.key + "'")) << e.what();
+  }
+}
+
+#define BASE R"("name":"n","scenarios":["a.json"],"methods":["vfsd"],"amounts":[1])"
+INSTANTIATE_TEST_SUITE_P(
+    EveryKey, ExperimentSpecErrors,
+    ::testing::Values(BadCase{"{" BASE R"(,"typo":1})", "typo"},
+                      BadCase{R"({"scenarios":["a.json"],"methods":["vfsd"],"amounts":[1]})", "name"},
+                      BadCase{R"({"name":3,"scenarios":["a.json"],"methods":["vfsd"],"amounts":[1]})", "name"},
+                      BadCase{R"({"name":"n","methods":["vfsd"],"amounts":[1]})", "scenarios"},
+                      BadCase{R"({"name":"n","scenarios":[],"methods":["vfsd"],"amounts":[1]})", "scenarios"},
+                      BadCase{R"({"name":"n","scenarios":[3],"methods":["vfsd"],"amounts":[1]})", "scenarios[0]"},
+                      BadCase{R"({"name":"n","scenarios":[{"label":"x"}],"methods":["vfsd"],"amounts":[1]})", "scenarios[0].file"},
+                      BadCase{R"({"name":"n","scenarios":[{"file":"a.json","opt":true}],"methods":["vfsd"],"amounts":[1]})", "scenarios[0].opt"},
+                      BadCase{R"({"name":"n","scenarios":[{"file":"a.json","optional":1}],"methods":["vfsd"],"amounts":[1]})", "scenarios[0].optional"},
+                      BadCase{R"({"name":"n","scenarios":[{"file":"a.json","label":"a/b"}],"methods":["vfsd"],"amounts":[1]})", "scenarios[0].label"},
+                      BadCase{R"({"name":"n","scenarios":["a.json","x/a.json"],"methods":["vfsd"],"amounts":[1]})", "scenarios[1]"},
+                      BadCase{R"({"name":"n","scenarios":[{"file":"a.json","methods":["arap"]}],"methods":["vfsd"],"amounts":[1]})", "scenarios[0].methods[0]"},
+                      BadCase{R"({"name":"n","scenarios":[{"file":"a.json","paper":{"vps":1}}],"methods":["vfsd"],"amounts":[1]})", "scenarios[0].paper.vps"},
+                      BadCase{R"({"name":"n","scenarios":[{"file":"a.json","mesh":7}],"methods":["vfsd"],"amounts":[1]})", "scenarios[0].mesh"},
+                      BadCase{R"({"name":"n","scenarios":["a.json"],"amounts":[1]})", "methods"},
+                      BadCase{R"({"name":"n","scenarios":["a.json"],"methods":[],"amounts":[1]})", "methods"},
+                      BadCase{R"({"name":"n","scenarios":["a.json"],"methods":["vfsd","vfsd"],"amounts":[1]})", "methods[1]"},
+                      BadCase{R"({"name":"n","scenarios":["a.json"],"methods":[{"name":"vfsd","x":1}],"amounts":[1]})", "methods[0].x"},
+                      BadCase{R"({"name":"n","scenarios":["a.json"],"methods":[{"optional":true}],"amounts":[1]})", "methods[0].name"},
+                      BadCase{R"({"name":"n","scenarios":["a.json"],"methods":["vfsd"]})", "amounts"},
+                      BadCase{R"({"name":"n","scenarios":["a.json"],"methods":["vfsd"],"amounts":[]})", "amounts"},
+                      BadCase{R"({"name":"n","scenarios":["a.json"],"methods":["vfsd"],"amounts":["x"]})", "amounts[0]"},
+                      BadCase{R"({"name":"n","scenarios":["a.json"],"methods":["vfsd"],"amounts":[1,1]})", "amounts[1]"},
+                      BadCase{R"({"name":"n","scenarios":["a.json"],"methods":["vfsd"],"amounts":{"from":0,"to":1}})", "amounts.steps"},
+                      BadCase{R"({"name":"n","scenarios":["a.json"],"methods":["vfsd"],"amounts":{"from":0,"to":1,"steps":0}})", "amounts.steps"},
+                      BadCase{R"({"name":"n","scenarios":["a.json"],"methods":["vfsd"],"amounts":{"from":0,"to":1,"steps":2,"by":1}})", "amounts.by"},
+                      BadCase{R"({"name":"n","scenarios":["a.json"],"methods":["vfsd"],"amounts":3})", "amounts"},
+                      BadCase{"{" BASE R"(,"repetitions":0})", "repetitions"},
+                      BadCase{"{" BASE R"(,"repetitions":1.5})", "repetitions"},
+                      BadCase{"{" BASE R"(,"metrics":["volume","colour"]})", "metrics[1]"},
+                      BadCase{"{" BASE R"(,"metrics":"volume"})", "metrics"},
+                      BadCase{"{" BASE R"(,"reports":["table2"]})", "reports[0]"},
+                      BadCase{"{" BASE R"(,"output":false})", "output"}));
+
+TEST(ExperimentSpec, NotJsonAndMissingFile) {
+  EXPECT_THROW(parse_experiment("{", "e.json"), InvalidInput);
+  EXPECT_THROW(parse_experiment("[1]", "e.json"), InvalidInput);
+  EXPECT_THROW(load_experiment("/nonexistent/e.json"), IoError);
+}
+
+TEST(ExperimentSpec, RepositoryExperimentsParse) {
+  for (const char* f : {"comparison.json", "table1.json", "scaling.json"}) {
+    const auto p = std::filesystem::path(VFSD_SOURCE_DIR) / "experiments" / f;
+    if (!std::filesystem::exists(p)) continue;
+    EXPECT_NO_THROW(load_experiment(p)) << p;
+  }
+}
+
+}  // namespace
+}  // namespace vfsd::experiments

@@ -1,0 +1,135 @@
+// A killed `vfsd experiment` run (issue 9, point 4): SIGINT/SIGTERM keep every finished cell, leave
+// no partial file, exit 130/143; --resume then ends with the rows of an uninterrupted run.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "experiments/cells.h"
+#include "experiments/test_helpers.h"
+#include "support/scenarios.h"
+
+namespace vfsd::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+
+#ifdef VFSD_BINARY
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("vfsd_exp_kill_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// 3 tiny cylinders × vfsd × 8 amounts, 2 repetitions: ~24 cells of a few tens of ms each.
+fs::path write_experiment(const fs::path& dir) {
+  test::CylinderCase c;
+  c.segments = 16;
+  c.rings = 20;
+  std::ofstream(dir / "a.json") << test::cylinder_json(c);
+  c.motion = R"({"type":"rotate","axis":[0,1,0],"angle_deg":60})";
+  std::ofstream(dir / "b.json") << test::cylinder_json(c);
+  c.motion = R"({"type":"twist","angle_deg":90})";
+  std::ofstream(dir / "c.json") << test::cylinder_json(c);
+  std::ofstream(dir / "e.json") << R"({"name":"kill","scenarios":["a.json","b.json","c.json"],"methods":["vfsd"],
+      "amounts":{"from":0.125,"to":1,"steps":7},"repetitions":2,"metrics":["volume"]})";
+  return dir / "e.json";
+}
+
+/// Runs vfsd with `args`; when `signal_after` > 0, sends `sig` once that many records exist.
+int run_vfsd(const std::vector<std::string>& args, const fs::path& out, int signal_after = 0, int sig = SIGINT) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    static std::string bin = VFSD_BINARY;
+    argv.push_back(bin.data());
+    std::vector<std::string> copy = args;
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::setenv("CI", "1", 1);
+    ::execv(bin.c_str(), argv.data());
+    ::_exit(127);
+  }
+  if (signal_after > 0) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (std::chrono::steady_clock::now() < deadline) {
+      std::error_code ec;
+      int n = 0;
+      for (const auto& e : fs::directory_iterator(out / "cells", ec))
+        if (e.path().extension() == ".json" && e.path().filename().string().find(".tmp.") == std::string::npos) ++n;
+      if (n >= signal_after) break;
+      int status;
+      if (::waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    ::kill(pid, sig);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+void expect_no_partial_files(const fs::path& out, const ExperimentSpec& spec, int* records) {
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
+  for (const auto& c : enumerate_cells(spec)) {
+    const fs::path p = record_path(out, c);
+    if (!fs::exists(p)) continue;
+    EXPECT_FALSE(read_complete_record(out, c).is_null()) << "incomplete record " << p;
+    ++n;
+  }
+  // Every finished cell has its row, and only those.
+  EXPECT_EQ(read_lines(out / "cells.csv").size(), static_cast<std::size_t>(n) + 1);
+  *records = n;
+}
+
+void kill_and_resume(int sig, int expected_code) {
+  const fs::path dir = fresh_dir(sig == SIGINT ? "int" : "term");
+  const fs::path file = write_experiment(dir);
+  const ExperimentSpec spec = load_experiment(file);
+  const int total = static_cast<int>(enumerate_cells(spec).size());
+
+  ASSERT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / "whole").string(), "--allow-debug"}, dir / "whole"), 0);
+
+  const fs::path out = dir / "split";
+  const int code = run_vfsd({"experiment", file.string(), "-o", out.string(), "--allow-debug"}, out, 3, sig);
+  EXPECT_EQ(code, expected_code);
+  int records = 0;
+  expect_no_partial_files(out, spec, &records);
+  EXPECT_GE(records, 3);
+  EXPECT_LT(records, total) << "the run finished before the signal; make the sweep longer";
+  EXPECT_TRUE(fs::exists(out / "summary.md"));
+
+  ASSERT_EQ(run_vfsd({"experiment", file.string(), "-o", out.string(), "--resume", "--allow-debug"}, out), 0);
+  expect_no_partial_files(out, spec, &records);
+  EXPECT_EQ(records, total);
+  EXPECT_EQ(rows_without_timings(out / "cells.csv"), rows_without_timings(dir / "whole" / "cells.csv"));
+}
+
+TEST(Interrupt, SigintKeepsFinishedCellsAndResumeCompletes) { kill_and_resume(SIGINT, 130); }
+TEST(Interrupt, SigtermKeepsFinishedCellsAndResumeCompletes) { kill_and_resume(SIGTERM, 143); }
+
+TEST(Interrupt, ExistingFolderWithoutResumeIsRefused) {
+  const fs::path dir = fresh_dir("refuse");
+  const fs::path file = write_experiment(dir);
+  ASSERT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / "o").string(), "--allow-debug", "-q", "--shard", "0/12"}, dir / "o"), 0);
+  EXPECT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / "o").string(), "--allow-debug", "-q", "--shard", "0/12"}, dir / "o"), 2);
+  EXPECT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / "o").string(), "--shard", "12/12"}, dir / "o"), 2);
+}
+
+#else
+TEST(Interrupt, NeedsTheVfsdBinary) { GTEST_SKIP() << "built without the vfsd tool"; }
+#endif
+
+}  // namespace
+}  // namespace vfsd::experiments

@@ -1,0 +1,230 @@
+// The runner in process: records and rows per cell, failures recorded and the sweep continued,
+// interruption discarding nothing finished, resume skipping finished cells with identical results.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/errors.h"
+#include "deform/vfsd_deformer.h"
+#include "experiments/reports.h"
+#include "experiments/runner.h"
+#include "experiments/test_helpers.h"
+#include "support/scenarios.h"
+
+namespace vfsd::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using ::testing::HasSubstr;
+
+/// Leaves the mesh at rest (a deterministic, cheap method).
+class RestDeformer final : public Deformer {
+ public:
+  std::string method() const override { return "rest"; }
+  void prepare(std::shared_ptr<const Problem> p) override { problem_ = std::move(p); }
+  DeformResult deform(double) override {
+    DeformResult r;
+    r.positions = problem_->rest.V;
+    r.normals = Positions::Zero(r.positions.rows(), 3);
+    r.deform_ms = 0.01;
+    return r;
+  }
+
+ private:
+  std::shared_ptr<const Problem> problem_;
+};
+
+/// Fails every deform (a solver failure must be recorded, not abort the sweep).
+class BrokenDeformer final : public Deformer {
+ public:
+  std::string method() const override { return "broken"; }
+  void prepare(std::shared_ptr<const Problem>) override {}
+  DeformResult deform(double) override { VFSD_THROW(SolverFailure, "broken: factorisation failed (test)"); }
+};
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("vfsd_exp_test_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// A 2-scenario experiment on tiny cylinders (16 segments, 20 rings).
+ExperimentSpec tiny_spec(const fs::path& dir, const std::string& methods = R"(["vfsd","rest","broken",{"name":"nope","optional":true}])") {
+  test::CylinderCase c;
+  c.segments = 16;
+  c.rings = 20;
+  std::ofstream(dir / "cyl.json") << test::cylinder_json(c);
+  c.motion = R"({"type":"rotate","axis":[0,1,0],"angle_deg":60})";
+  std::ofstream(dir / "cyl_y.json") << test::cylinder_json(c);
+  const std::string text = R"({"name":"tiny","scenarios":["cyl.json","cyl_y.json",{"file":"missing.json","optional":true}],
+    "methods":)" + methods + R"(,"amounts":[0.5,1],"repetitions":2,"metrics":["volume"]})";
+  std::ofstream(dir / "e.json") << text;
+  return load_experiment(dir / "e.json");
+}
+
+json report_fn(const Problem& p, const Deformer& d, double amount, const DeformResult& r, const std::vector<std::string>&) {
+  json j;
+  j["scenario"] = p.name;
+  j["method"] = d.method();
+  j["backend"] = d.backend();
+  j["amount"] = amount;
+  j["vertices"] = p.rest.num_vertices();
+  j["faces"] = p.rest.num_faces();
+  j["regions"] = {{"support", p.regions.count(Region::Support)}};
+  j["metrics"] = {{"position_sum", r.positions.sum()}};
+  j["integration"] = nullptr;
+  return j;
+}
+
+RunnerSettings settings_for(const fs::path& out) {
+  RunnerSettings s;
+  s.output_dir = out;
+  s.make_method = [](const std::string& m) -> std::unique_ptr<Deformer> {
+    if (m == "vfsd") return std::make_unique<VfsdDeformer>(VfsdSettings{.threads = 1});
+    if (m == "rest") return std::make_unique<RestDeformer>();
+    if (m == "broken") return std::make_unique<BrokenDeformer>();
+    VFSD_THROW(InvalidInput, "unknown method '", m, "'");
+  };
+  s.make_report = report_fn;
+  s.build_type = "test";
+  return s;
+}
+
+/// A record without its timings (what must be reproducible).
+json without_timings(json r) {
+  r.erase("timing");
+  return r;
+}
+
+TEST(Runner, RecordsEveryCellAndContinuesAfterFailures) {
+  const fs::path dir = fresh_dir("full");
+  const ExperimentSpec spec = tiny_spec(dir);
+  const RunResult r = run_experiment(spec, settings_for(dir / "out"));
+  // 2 scenarios × 3 available methods × 2 amounts; "nope" and missing.json are unavailable.
+  EXPECT_EQ(r.ran, 12);
+  EXPECT_EQ(r.failed, 4);
+  EXPECT_EQ(r.unavailable, 2 * 2 + 4 * 2);
+  EXPECT_FALSE(r.interrupted);
+  const auto lines = read_lines(dir / "out" / "cells.csv");
+  ASSERT_EQ(lines.size(), 13u);
+  EXPECT_THAT(lines[0], HasSubstr("index,id,scenario,method"));
+  const auto cells = enumerate_cells(spec);
+  int ok = 0, failed = 0;
+  for (const auto& c : cells) {
+    const json rec = read_complete_record(dir / "out", c);
+    const std::string m = spec.methods[c.method].name;
+    if (m == "nope" || spec.scenarios[c.scenario].label == "missing") {
+      EXPECT_TRUE(rec.is_null()) << c.id;
+      continue;
+    }
+    ASSERT_FALSE(rec.is_null()) << c.id;
+    if (m == "broken") {
+      EXPECT_EQ(rec["status"], "failed");
+      EXPECT_THAT(rec["error"].get<std::string>(), HasSubstr("factorisation failed"));
+      ++failed;
+    } else {
+      EXPECT_EQ(rec["status"], "ok") << rec.dump();
+      EXPECT_EQ(rec["timing"]["deform_ms"]["all"].size(), 2u);
+      ++ok;
+    }
+  }
+  EXPECT_EQ(ok, 8);
+  EXPECT_EQ(failed, 4);
+  // No temporary file is left behind.
+  for (const auto& e : fs::recursive_directory_iterator(dir / "out"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  // Reports.
+  const auto written = write_reports(spec, dir / "out", static_cast<int>(cells.size()));
+  ASSERT_EQ(written.size(), 1u);
+  std::ifstream md(dir / "out" / "summary.md");
+  std::stringstream ss;
+  ss << md.rdbuf();
+  EXPECT_THAT(ss.str(), HasSubstr("| cyl | vfsd | 2 / 0 |"));
+  EXPECT_THAT(ss.str(), HasSubstr("| cyl | broken | 0 / 2 |"));
+}
+
+TEST(Runner, RefusesAnExistingFolderWithoutResume) {
+  const fs::path dir = fresh_dir("refuse");
+  const ExperimentSpec spec = tiny_spec(dir, R"(["rest"])");
+  run_experiment(spec, settings_for(dir / "out"));
+  EXPECT_THROW(run_experiment(spec, settings_for(dir / "out")), InvalidInput);
+}
+
+TEST(Runner, InterruptedThenResumedEqualsUninterrupted) {
+  const fs::path dir = fresh_dir("resume");
+  const ExperimentSpec spec = tiny_spec(dir, R"(["vfsd","rest"])");
+  run_experiment(spec, settings_for(dir / "whole"));
+
+  // Interrupt once 3 cells are written (the flag is polled between cells and repetitions).
+  RunnerSettings s = settings_for(dir / "split");
+  s.cancelled = [&] {
+    const auto n = std::distance(fs::directory_iterator(dir / "split" / "cells"), fs::directory_iterator{});
+    return n >= 3;
+  };
+  const RunResult first = run_experiment(spec, s);
+  EXPECT_TRUE(first.interrupted);
+  EXPECT_EQ(first.ran, 3);
+  EXPECT_EQ(read_lines(dir / "split" / "cells.csv").size(), 4u);
+
+  RunnerSettings s2 = settings_for(dir / "split");
+  s2.resume = true;
+  const RunResult second = run_experiment(spec, s2);
+  EXPECT_FALSE(second.interrupted);
+  EXPECT_EQ(second.resumed, 3);
+  EXPECT_EQ(second.ran, 8 - 3);
+  EXPECT_EQ(rows_without_timings(dir / "split" / "cells.csv"), rows_without_timings(dir / "whole" / "cells.csv"));
+  for (const auto& c : enumerate_cells(spec)) {
+    const json a = read_complete_record(dir / "whole", c), b = read_complete_record(dir / "split", c);
+    ASSERT_FALSE(a.is_null());
+    ASSERT_FALSE(b.is_null());
+    EXPECT_EQ(without_timings(a), without_timings(b)) << c.id;
+  }
+  // Resuming a finished sweep runs nothing and changes nothing.
+  const RunResult third = run_experiment(spec, s2);
+  EXPECT_EQ(third.ran, 0);
+  EXPECT_EQ(third.resumed, 8);
+  EXPECT_EQ(rows_without_timings(dir / "split" / "cells.csv"), rows_without_timings(dir / "whole" / "cells.csv"));
+}
+
+TEST(Runner, ResumeRebuildsTheCsvAndIgnoresIncompleteRecords) {
+  const fs::path dir = fresh_dir("rebuild");
+  const ExperimentSpec spec = tiny_spec(dir, R"(["rest"])");
+  run_experiment(spec, settings_for(dir / "out"));
+  const auto cells = enumerate_cells(spec);
+  // A truncated CSV, a torn temporary file and an incomplete record, as a hard kill could leave.
+  std::ofstream(dir / "out" / "cells.csv") << "index,id\n0,garb";
+  std::ofstream(dir / "out" / "cells" / (cells[1].id + ".json.tmp.123")) << "{";
+  std::ofstream(dir / "out" / "cells" / (cells[2].id + ".json")) << R"({"format":"vfsd-experiment-cell/1","complete":false})";
+  RunnerSettings s = settings_for(dir / "out");
+  s.resume = true;
+  const RunResult r = run_experiment(spec, s);
+  EXPECT_EQ(r.ran, 1);
+  EXPECT_EQ(read_lines(dir / "out" / "cells.csv").size(), 5u);  // header + 2 scenarios × 2 amounts
+  EXPECT_FALSE(fs::exists(dir / "out" / "cells" / (cells[1].id + ".json.tmp.123")));
+}
+
+TEST(Runner, ShardsTogetherCoverTheSweep) {
+  const fs::path dir = fresh_dir("shards");
+  const ExperimentSpec spec = tiny_spec(dir, R"(["rest"])");
+  int ran = 0;
+  for (int i = 0; i < 3; ++i) {
+    RunnerSettings s = settings_for(dir / ("s" + std::to_string(i)));
+    s.shard = {i, 3};
+    ran += run_experiment(spec, s).ran;
+  }
+  EXPECT_EQ(ran, 4);
+}
+
+TEST(Reports, FitExponent) {
+  EXPECT_NEAR(fit_exponent({1e4, 1e5, 1e6}, {2, 20, 200}), 1.0, 1e-12);
+  EXPECT_NEAR(fit_exponent({10, 100}, {3, 300}), 2.0, 1e-12);
+  EXPECT_TRUE(std::isnan(fit_exponent({10}, {3})));
+}
+
+}  // namespace
+}  // namespace vfsd::experiments

@@ -1,0 +1,9 @@
+# GLSL backend: context factory, program errors, GPU-vs-CPU parity, chunking (issue 5).
+if(NOT TARGET vfsd_gpu)
+  return()
+endif()
+vfsd_test(vfsd_gpu_test
+  SOURCES glsl_deformer_test.cpp
+  DEPS vfsd_gpu vfsd_problem
+  LABELS gpu)
+target_include_directories(vfsd_gpu_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -1,0 +1,335 @@
+// Issue 5: the GLSL backend against the CPU deformer. Runs on whatever GL context the machine offers
+// (OSMesa / EGL on llvmpipe in CI, EGL on a GPU); every GL test is skipped, with the reason, only
+// when no context can be created at all.
+#include "gpu/glsl_deformer.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "core/errors.h"
+#include "core/timer.h"
+#include "deform/vfsd_deformer.h"
+#include "gpu/gl_context.h"
+#include "gpu/gl_program.h"
+#include "scenario/problem_builder.h"
+#include "scenario/scenario.h"
+#include "support/scenarios.h"
+
+namespace vfsd::gpu {
+namespace {
+
+// Why no context can be created ("" when one can); probed once per process.
+const std::string& gl_unavailable() {
+  static const std::string why = [] {
+    try {
+      make_gl_context("");
+      return std::string();
+    } catch (const BackendUnavailable& e) {
+      return std::string(e.what());
+    }
+  }();
+  return why;
+}
+
+#define REQUIRE_GL()                                                              \
+  do {                                                                            \
+    if (!gl_unavailable().empty()) GTEST_SKIP() << "no GL context: " << gl_unavailable(); \
+  } while (false)
+
+struct Parity {
+  double max_diff = 0.0;  ///< max over vertices of |x_gpu − x_cpu|
+  double diag = 0.0;
+  DeformResult cpu, gpu;
+};
+
+Parity compare(const std::shared_ptr<Problem>& P, const GlslSettings& s, double amount = 1.0) {
+  Parity p;
+  VfsdDeformer cpu;
+  cpu.prepare(P);
+  p.cpu = cpu.deform(amount);
+  GlslDeformer gpu(s);
+  gpu.prepare(P);
+  p.gpu = gpu.deform(amount);
+  p.diag = P->bbox_diagonal;
+  p.max_diff = (p.gpu.positions - p.cpu.positions).rowwise().norm().maxCoeff();
+  return p;
+}
+
+std::shared_ptr<Problem> box_problem() {
+  return build_problem(load_scenario(std::string(VFSD_SOURCE_DIR) + "/experiments/scenarios/box_bend90.json"));
+}
+
+struct ParityCase {
+  const char* name;
+  std::shared_ptr<Problem> (*problem)();
+};
+
+std::shared_ptr<Problem> cylinder_bend() { return test::cylinder_problem(); }
+std::shared_ptr<Problem> cylinder_translate() {
+  return test::cylinder_problem({.motion = R"({"type":"translate","offset":[0,0.8,0.4]})"});
+}
+std::shared_ptr<Problem> cylinder_twist() {
+  return test::cylinder_problem({.motion = R"({"type":"twist","angle_deg":60,"field":"quadratic"})"});
+}
+std::shared_ptr<Problem> cylinder_rk4() {
+  return test::cylinder_problem({.integration = R"({"method":"rk4","steps":30})"});
+}
+
+const ParityCase kCases[] = {{"cylinder_bend90", &cylinder_bend},
+                             {"box_bend90", &box_problem},
+                             {"cylinder_translate", &cylinder_translate},
+                             {"cylinder_twist_quadratic", &cylinder_twist},
+                             {"cylinder_bend90_rk4", &cylinder_rk4}};
+
+class GlslParity : public ::testing::TestWithParam<std::tuple<int, std::string>> {};
+
+TEST_P(GlslParity, MatchesCpuDeformer) {
+  REQUIRE_GL();
+  const ParityCase& c = kCases[std::get<0>(GetParam())];
+  const std::string precision = std::get<1>(GetParam());
+  const auto P = c.problem();
+  GlslSettings s;
+  s.precision = precision;
+  Parity p;
+  try {
+    p = compare(P, s);
+  } catch (const BackendUnavailable& e) {
+    if (precision == "double" && std::string(e.what()).find("fp64") != std::string::npos)
+      GTEST_SKIP() << e.what();
+    throw;
+  }
+  const double tol = (precision == "double" ? 1e-9 : 1e-4) * p.diag;
+  std::printf("[parity] %s %s: max |x_gpu - x_cpu| = %.3e (%.3e x bbox diagonal; bound %.0e); steps mean cpu %.3f "
+              "gpu %.3f, rejected cpu %lld gpu %lld\n",
+              c.name, precision.c_str(), p.max_diff, p.max_diff / p.diag, tol / p.diag,
+              p.cpu.integration->steps_mean, p.gpu.integration->steps_mean, p.cpu.integration->rejected,
+              p.gpu.integration->rejected);
+  EXPECT_LT(p.max_diff, tol) << c.name << " " << precision;
+  // H ∪ I and O ∪ Fx are computed on the CPU by the same code: bit-identical.
+  for (int v = 0; v < P->rest.num_vertices(); ++v) {
+    if (P->regions.labels[v] != Region::Support) {
+      ASSERT_TRUE((p.gpu.positions.row(v).array() == p.cpu.positions.row(v).array()).all()) << "vertex " << v;
+    }
+  }
+  ASSERT_TRUE(p.gpu.integration.has_value());
+  EXPECT_EQ(p.gpu.integration->band_violations, 0);
+  EXPECT_GT(p.gpu.integration->steps_mean, 0.0);
+  EXPECT_NEAR(p.gpu.integration->steps_mean, p.cpu.integration->steps_mean, 0.5);
+  if (precision == "double") {
+    EXPECT_EQ(p.gpu.integration->steps_max, p.cpu.integration->steps_max);
+  }
+  ASSERT_EQ(p.gpu.normals.rows(), P->rest.num_vertices());
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, GlslParity,
+                         ::testing::Combine(::testing::Range(0, static_cast<int>(std::size(kCases))),
+                                            ::testing::Values(std::string("float"), std::string("double"))),
+                         [](const auto& info) {
+                           return std::string(kCases[std::get<0>(info.param)].name) + "_" + std::get<1>(info.param);
+                         });
+
+TEST(GlContextFactory, UnknownNameListsTheValidOnes) {
+  try {
+    make_gl_context("vulkan");
+    FAIL() << "no exception";
+  } catch (const InvalidInput& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("vulkan"), std::string::npos) << m;
+    EXPECT_NE(m.find("auto"), std::string::npos) << m;
+    for (const auto& n : gl_context_names()) EXPECT_NE(m.find(n), std::string::npos) << m;
+  }
+}
+
+TEST(GlContextFactory, EnvironmentSelects) {
+  setenv("VFSD_GL", "bogus", 1);
+  EXPECT_THROW(make_gl_context(""), InvalidInput);
+  unsetenv("VFSD_GL");
+  for (const auto& name : gl_context_names()) {
+    try {
+      setenv("VFSD_GL", name.c_str(), 1);
+      auto ctx = make_gl_context("");
+      unsetenv("VFSD_GL");
+      EXPECT_EQ(ctx->name(), name);
+      EXPECT_FALSE(ctx->info().renderer.empty());
+      EXPECT_GE(ctx->info().major * 10 + ctx->info().minor, 43);
+      std::printf("[context] %s: %s | %s | %s\n", ctx->description().c_str(), ctx->info().renderer.c_str(),
+                  ctx->info().version.c_str(), ctx->info().glsl_version.c_str());
+    } catch (const BackendUnavailable& e) {
+      unsetenv("VFSD_GL");
+      std::printf("[context] %s unavailable: %s\n", name.c_str(), e.what());
+    }
+  }
+}
+
+TEST(GlslSettingsTest, InvalidPrecisionIsInvalidInput) {
+  GlslSettings s;
+  s.precision = "half";
+  EXPECT_THROW(GlslDeformer{s}, InvalidInput);
+  s.precision = "float";
+  s.work_group_size = 0;
+  EXPECT_THROW(GlslDeformer{s}, InvalidInput);
+}
+
+TEST(GlProgramTest, CompileErrorReportsTheLogWithLineNumbers) {
+  REQUIRE_GL();
+  auto ctx = make_gl_context("");
+  const std::string body =
+      "layout(local_size_x = 1) in;\n"
+      "void main() {\n"
+      "  float x = undefined_symbol_42;\n"
+      "}\n";
+  try {
+    GlProgram program(ctx->gl(), "broken.comp", "#version 450 core\n", body);
+    FAIL() << "a broken shader compiled";
+  } catch (const GlShaderError& e) {
+    const std::string m = e.what();
+    std::printf("[shader error]\n%s\n", m.c_str());
+    EXPECT_NE(m.find("broken.comp"), std::string::npos) << m;
+    EXPECT_NE(m.find("compile error"), std::string::npos) << m;
+    EXPECT_NE(e.log().find("undefined_symbol_42"), std::string::npos) << e.log();
+    // The driver's log names line 3 of the body (the preamble is hidden behind #line 1), and the
+    // message quotes that line.
+    EXPECT_NE(m.find("  3 |   float x = undefined_symbol_42;"), std::string::npos) << m;
+  }
+}
+
+TEST(GlProgramTest, ValidProgramBuilds) {
+  REQUIRE_GL();
+  auto ctx = make_gl_context("");
+  GlProgram program(ctx->gl(), "ok.comp", "#version 450 core\n",
+                    "layout(local_size_x = 1) in;\nlayout(std430, binding = 0) buffer B { float x[]; };\n"
+                    "void main() { x[gl_GlobalInvocationID.x] += 1.0; }\n");
+  EXPECT_NE(program.id(), 0u);
+}
+
+TEST(GlslDeformerTest, ReportsRendererAndTimingSplit) {
+  REQUIRE_GL();
+  const auto P = test::cylinder_problem();
+  GlslDeformer gpu;
+  gpu.prepare(P);
+  gpu.deform(0.5);
+  EXPECT_EQ(gpu.backend(), "glsl");
+  EXPECT_EQ(gpu.method(), "vfsd");
+  EXPECT_FALSE(gpu.renderer().empty());
+  EXPECT_FALSE(gpu.gl_version().empty());
+  bool has_renderer = false;
+  for (const auto& [k, v] : gpu.backend_info()) has_renderer |= k == "gl_renderer" && v == gpu.renderer();
+  EXPECT_TRUE(has_renderer);
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : gpu.timing_split_ms()) {
+    keys.push_back(k);
+    EXPECT_GE(v, 0.0) << k;
+  }
+  for (const char* k : {"upload", "dispatch", "readback", "normals"})
+    EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
+  EXPECT_GT(gpu.last_timing().dispatch, 0.0);
+  EXPECT_EQ(gpu.last_chunks(), 1);
+}
+
+TEST(GlslDeformerTest, IdentityAmountLeavesTheMeshAlone) {
+  REQUIRE_GL();
+  const auto P = test::cylinder_problem();
+  GlslDeformer gpu;
+  gpu.prepare(P);
+  const DeformResult r = gpu.deform(0.0);
+  EXPECT_TRUE((r.positions.array() == P->rest.V.array()).all());
+  EXPECT_EQ(r.integration->evaluations, 0);
+}
+
+TEST(GlslDeformerTest, StepBudgetFailureIsSolverFailure) {
+  REQUIRE_GL();
+  auto P = test::cylinder_problem();
+  P->integration.max_steps = 2;
+  GlslDeformer gpu;
+  gpu.prepare(P);
+  try {
+    gpu.deform(1.0);
+    FAIL() << "no exception";
+  } catch (const SolverFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("more than 2 steps"), std::string::npos) << e.what();
+  }
+  VfsdDeformer cpu;
+  cpu.prepare(P);
+  EXPECT_THROW(cpu.deform(1.0), SolverFailure);
+}
+
+TEST(GlslDeformerTest, ProvidersAgree) {
+  REQUIRE_GL();
+  const auto P = test::cylinder_problem();
+  std::vector<std::pair<std::string, Positions>> results;
+  for (const auto& name : gl_context_names()) {
+    GlslSettings s;
+    s.context = name;
+    try {
+      GlslDeformer gpu(s);
+      gpu.prepare(P);
+      results.emplace_back(gpu.context_description(), gpu.deform(1.0).positions);
+    } catch (const BackendUnavailable& e) {
+      std::printf("[providers] %s unavailable: %s\n", name.c_str(), e.what());
+    }
+  }
+  for (size_t i = 1; i < results.size(); ++i) {
+    const double d = (results[i].second - results[0].second).rowwise().norm().maxCoeff();
+    std::printf("[providers] %s vs %s: max diff %.3e\n", results[i].first.c_str(), results[0].first.c_str(), d);
+    EXPECT_LT(d, 1e-4 * P->bbox_diagonal);
+  }
+}
+
+// A 300k-vertex cylinder: several SSBO chunks and a 2-D grid (limits lowered through the settings),
+// and, with two-vertex work groups on one chunk, more than 65535 groups (the llvmpipe limit in x).
+TEST(GlslDeformerTest, ChunkedDispatchOn300kVertices) {
+  REQUIRE_GL();
+  test::CylinderCase c;
+  c.segments = 500;
+  c.rings = 600;
+  std::string json = test::cylinder_json(c);
+  const std::string key = "rings=600";
+  json.replace(json.find(key), key.size(), "rings=600&cap_rings=0");
+  const auto P = build_problem(parse_scenario(json, ""));
+  ASSERT_GE(P->rest.num_vertices(), 300000);
+  const int ns = P->regions.count(Region::Support);
+
+  GlslSettings chunked;
+  chunked.max_chunk_bytes = 1 << 20;  // 65536 float vertices per chunk
+  chunked.max_groups_x = 1000;        // 1024 groups per chunk: a 1000 × 2 grid
+  chunked.compute_normals = false;
+  GlslDeformer a(chunked);
+  a.prepare(P);
+  Stopwatch w;
+  const DeformResult ra = a.deform(1.0);
+  const double ms_a = w.elapsed_ms();
+  EXPECT_GE(a.last_chunks(), (ns + 65535) / 65536);
+  EXPECT_GT(a.last_chunks(), 1);
+
+  GlslSettings wide;
+  wide.work_group_size = 2;  // ns/2 > 65535 groups in one chunk, so a 65535 × k grid
+  wide.compute_normals = false;
+  GlslDeformer b(wide);
+  b.prepare(P);
+  const DeformResult rb = b.deform(1.0);
+  EXPECT_EQ(b.last_chunks(), 1);
+  ASSERT_GT(ns / 2, 65535);
+
+  VfsdDeformer cpu({.compute_normals = false});
+  cpu.prepare(P);
+  w.restart();
+  const DeformResult rc = cpu.deform(1.0);
+  const double ms_c = w.elapsed_ms();
+  const double d_ab = (ra.positions - rb.positions).rowwise().norm().maxCoeff();
+  const double d_ac = (ra.positions - rc.positions).rowwise().norm().maxCoeff();
+  std::printf("[chunking] %d vertices, %d support: %d chunks / %d dispatches; chunked vs one-chunk %.3e, vs cpu %.3e "
+              "(%.2e x diag); glsl %.0f ms, cpu %.0f ms\n",
+              P->rest.num_vertices(), ns, a.last_chunks(), a.last_dispatches(), d_ab, d_ac, d_ac / P->bbox_diagonal,
+              ms_a, ms_c);
+  EXPECT_EQ(d_ab, 0.0);  // the same shader on the same inputs, however it is dispatched
+  EXPECT_LT(d_ac, 1e-4 * P->bbox_diagonal);
+  EXPECT_EQ(ra.integration->band_violations, 0);
+}
+
+}  // namespace
+}  // namespace vfsd::gpu
+
+// Line-buffered stdout: a crash in a driver must not swallow the output (BASELINES.md §3).
+static const bool kLineBuffered = [] { return std::setvbuf(stdout, nullptr, _IOLBF, 0) == 0; }();
