@@ -34,7 +34,10 @@ std::vector<Eigen::Vector3d> pick_loop(const std::vector<SectionCurve>& curves, 
   const SectionCurve* pick = nullptr;
   for (const auto& c : curves) {
     if (!c.closed || c.points.size() < 3) continue;
-    const double d = closed_polyline_distance(c.points, seed);
+    Eigen::Vector3d ctr = Eigen::Vector3d::Zero();
+    for (const auto& p : c.points) ctr += p;
+    ctr /= static_cast<double>(c.points.size());
+    const double d = std::min(closed_polyline_distance(c.points, seed), (ctr - seed).norm());
     if (d < best) {
       best = d;
       pick = &c;

@@ -15,7 +15,8 @@
 
 namespace vfsd::datasets {
 
-/// The closed section loop nearest `seed`. `what` starts every message.
+/// The closed section loop nearest `seed` (distance = min(distance to the polyline, distance to the
+/// loop's centroid), so a seed on the loop or at its centre both pick it). `what` starts every message.
 /// \throw InvalidInput when the plane misses the mesh ("the slice misses the mesh"), when no section
 ///        component is closed, or when the nearest closed loop is farther than `max_seed_distance`.
 std::vector<Eigen::Vector3d> pick_loop(const std::vector<SectionCurve>& curves, const Eigen::Vector3d& seed,

@@ -76,6 +76,8 @@ GeneratorSpec parse_generator_spec(const std::string& text, const std::filesyste
   } catch (const json::parse_error& e) {
     VFSD_THROW(InvalidInput, c.where, ": not valid JSON: ", e.what());
   }
+  if (j.is_object() && j.contains("name") && j["name"].is_string())
+    c.where = "spec '" + j["name"].get<std::string>() + "' (" + c.where + ")";
   only_keys(c, j, "", {"name", "figure", "description", "mesh", "inner", "outer", "threshold_factor", "max_ratio",
                        "min_ratio", "refine", "max_seed_distance", "knob", "joint", "joint_offset", "motion",
                        "integration"});
@@ -85,7 +87,6 @@ GeneratorSpec parse_generator_spec(const std::string& text, const std::filesyste
     if (!j.contains(k)) c.fail(k, "required");
   if (!j["name"].is_string() || j["name"].get<std::string>().empty()) c.fail("name", "must be a non-empty string");
   s.name = j["name"];
-  c.where = "spec '" + s.name + "' (" + c.where + ")";
   for (const auto& ch : s.name)
     if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-')) c.fail("name", "use [A-Za-z0-9_-] only");
   if (j.contains("figure")) s.figure = j["figure"].get<std::string>();

@@ -32,6 +32,7 @@ using namespace vfsd::datasets;
 namespace {
 
 int cmd_shapes(const fs::path& root) {
+  fs::create_directories(root / "meshes");
   for (const auto& s : paper_shapes()) {
     write_mesh(root / "meshes" / (s.name + ".off"), s.mesh);
     std::cout << "shapes: " << s.name << ": " << s.mesh.num_vertices() << " vertices, " << s.mesh.num_faces()
@@ -91,6 +92,7 @@ int cmd_scenarios(const std::vector<std::string>& specs, const fs::path& root) {
     }
     const std::string refined_field = "../meshes/refined/" + spec.name + ".off";
     GeneratedScenario g = generate_scenario(spec, rest, field, refined_field);
+    if (g.refined) fs::create_directories(root / "meshes" / "refined");
     if (g.refined) write_mesh(root / "meshes" / "refined" / (spec.name + ".off"), g.mesh);
     write_text_atomically(sdir / (spec.name + ".json"), g.json);
     nlohmann::json s = nlohmann::json::parse(g.summary_json());

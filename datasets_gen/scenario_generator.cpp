@@ -60,11 +60,16 @@ void choose(const GeneratorSpec& spec, const PlacementSpec& p, Placed& pl, Mesh&
     }
     const double t_goal = rule.ratio ? c.threshold : 0.8 * c.thin_bound;
     const double max_len = 0.95 * 2.0 * t_goal / spec.threshold_factor;
-    const auto near = vertices_near_curve(mesh, pl.curve, 3.0 * t_goal + h);
-    mesh = split_long_edges_near(mesh, near, max_len);
-    adj = vertex_adjacency(mesh.F, mesh.num_vertices());
-    h = local_edge_length(mesh, adj, p.plane_point, p.plane_normal, pl.curve);
-    c = choose_threshold(h, pl.b.radius, rule);
+    // split_long_edges leaves some long edges of the re-triangulated faces: repeat a few passes.
+    const double h0 = h;
+    for (int pass = 0; pass < 8; ++pass) {
+      const auto near = vertices_near_curve(mesh, pl.curve, 3.0 * t_goal + h0);
+      mesh = split_long_edges_near(mesh, near, max_len);
+      adj = vertex_adjacency(mesh.F, mesh.num_vertices());
+      h = local_edge_length(mesh, adj, p.plane_point, p.plane_normal, pl.curve);
+      c = choose_threshold(h, pl.b.radius, rule);
+      if (c.separating && (rule.ratio || c.thin)) break;
+    }
     pl.b.refined = true;
     VFSD_CHECK(c.separating && (rule.ratio || c.thin), what, ": still too coarse after refinement (local edge ", h,
                ", needs t >= ", c.edge_bound, " and t <= ", c.thin_bound, ")");

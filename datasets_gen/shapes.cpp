@@ -42,7 +42,7 @@ CapsuleSettings finger_settings(int segments) {
 namespace {
 std::string fmt(double v) {
   std::ostringstream os;
-  os.precision(17);
+  os.precision(15);
   os << v;
   return os.str();
 }

@@ -144,6 +144,7 @@ Command add_compare_command(CLI::App& root) {
                               " support vertices ended inside a tube (the tubes nearly touch); mesh not written";
                   } else {
                     const std::string stem = name + "_" + amount_tag(a);
+                    require_finite_json(c.report, (dir / (stem + ".json")).string());  // nothing non-finite is written
                     write_mesh(dir / (stem + ".off"), Mesh{r.positions, problem->rest.F});
                     write_text_atomically(dir / (stem + ".json"), c.report.dump(2) + "\n");
                     c.ok = true;

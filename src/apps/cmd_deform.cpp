@@ -53,8 +53,13 @@ Command add_deform_command(CLI::App& root) {
             mo.backend = opt->backend;
             mo.precision = opt->precision;
             auto deformer = make_deformer(opt->method, mo);
-            deformer->prepare(problem);
-            const DeformResult result = deformer->deform(opt->amount);
+            DeformResult result;
+            try {
+              deformer->prepare(problem);
+              result = deformer->deform(opt->amount);
+            } catch (const InvalidInput& e) {  // e.g. the pre-flight refusal: name the scenario too
+              VFSD_THROW(InvalidInput, opt->scenario, ": ", e.what());
+            }
             nlohmann::json report = make_report(*problem, *deformer, opt->amount, result);
             add_metrics(report, *problem, result.positions);
             if (result.integration && result.integration->band_violations > 0) {
@@ -62,6 +67,9 @@ Command add_deform_command(CLI::App& root) {
                         << " support vertices ended inside a tube (the tubes nearly touch); nothing written\n";
               return static_cast<int>(kWorkFailed);
             }
+            // Final check before anything is written (issue 9): no NaN/Inf reaches a file.
+            require_finite_result(result, opt->method);
+            require_finite_json(report, opt->report.empty() ? opt->scenario + ": report" : opt->report);
             if (!opt->output.empty()) {
               Mesh out{result.positions, problem->rest.F};
               write_mesh(opt->output, out);

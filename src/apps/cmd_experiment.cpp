@@ -133,7 +133,9 @@ Command add_experiment_command(CLI::App& root) {
             rs.tty_progress = ::isatty(STDERR_FILENO) && std::getenv("CI") == nullptr;
             rs.build_type = build;
             const RunResult r = run_experiment(spec, rs);
-            for (const auto& p : write_reports(spec, dir, total))
+            // Unavailable cells (optional method or file missing) are not expected in the summary.
+            const int expected = shard.count == 1 ? r.total : total;
+            for (const auto& p : write_reports(spec, dir, expected))
               if (!opt->quiet) std::cerr << "wrote " << p.string() << "\n";
             if (!opt->quiet)
               std::cerr << "vfsd experiment: " << spec.name << ": " << r.ran << " cells run (" << r.failed

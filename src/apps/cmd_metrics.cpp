@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "apps/command.h"
+#include "apps/report.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "mesh/builtin.h"
@@ -71,6 +72,7 @@ Command add_metrics_command(CLI::App& root) {
                                   {"vertices", rest.num_vertices()},
                                   {"faces", rest.num_faces()},
                                   {"metrics", j}};
+            require_finite_json(doc, opt->json.empty() ? opt->deformed + ": metrics" : opt->json);  // before any write
             if (!opt->export_ply.empty() && report.self_intersections && report.self_intersections->available) {
               const ColoredMesh cm = intersection_highlight_mesh(rest.F, deformed.V, *report.self_intersections);
               write_colored_ply(opt->export_ply, cm.mesh, cm.vertex_colors);

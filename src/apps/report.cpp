@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/errors.h"
 #include "mesh/validate.h"
 #ifdef VFSD_HAVE_METRICS
 #include "metrics/report.h"
@@ -61,7 +62,8 @@ void add_metrics(json& report, const Problem& problem, const Positions& deformed
     space_map = &vfsd_map;
   }
   const MetricsReport mr = evaluate_metrics(problem.rest, deformed, &problem.regions, MetricsSettings{}, space_map);
-  for (const auto& [key, value] : metrics_to_json(mr).items()) m[key] = value;
+  const json full = metrics_to_json(mr);
+  for (const auto& [key, value] : full.items()) m[key] = value;
 #else
   (void)space_map;
   const MeshReport mr = analyze_mesh(problem.rest);
@@ -80,6 +82,42 @@ void add_metrics(json& report, const Problem& problem, const Positions& deformed
   }
 #endif
   report["metrics"] = m;
+}
+
+namespace {
+/// Path of the first non-finite number below `j` ("" if none), as "a.b[2].c".
+bool find_non_finite(const json& j, std::string& path, double& value) {
+  if (j.is_number_float()) {
+    value = j.get<double>();
+    return !std::isfinite(value);
+  }
+  if (j.is_object()) {
+    for (const auto& [key, child] : j.items()) {
+      std::string sub;
+      if (find_non_finite(child, sub, value)) {
+        path = key + (sub.empty() || sub[0] == '[' ? "" : ".") + sub;
+        return true;
+      }
+    }
+  } else if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      std::string sub;
+      if (find_non_finite(j[i], sub, value)) {
+        path = "[" + std::to_string(i) + "]" + (sub.empty() || sub[0] == '[' ? "" : ".") + sub;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+}  // namespace
+
+void require_finite_json(const json& j, const std::string& what) {
+  std::string path;
+  double value = 0.0;
+  if (find_non_finite(j, path, value))
+    VFSD_THROW(SolverFailure, what, ": non-finite number (", value, ") at key '", path.empty() ? "(root)" : path,
+               "'; nothing written");
 }
 
 std::string summarize_report(const json& r) {

@@ -25,6 +25,12 @@ using SpaceMapFn = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
 void add_metrics(nlohmann::json& report, const Problem& problem, const Positions& deformed,
                  const SpaceMapFn* space_map = nullptr);
 
+/// The final check before a report is written (issue 9): nlohmann::json silently writes NaN and ±Inf as
+/// null, so a non-finite number anywhere in `j` throws SolverFailure (exit 1) naming `what` and the key
+/// path of the first one, e.g. "R.json: non-finite number (nan) at key 'metrics.volume_change_pct';
+/// nothing written".
+void require_finite_json(const nlohmann::json& j, const std::string& what);
+
 /// A one-screen human summary of a report.
 std::string summarize_report(const nlohmann::json& report);
 

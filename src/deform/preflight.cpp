@@ -103,11 +103,20 @@ double segment_segment_distance(const Eigen::Vector3d& p0, const Eigen::Vector3d
   return (cp - cq).norm();
 }
 
+TubeRadii tube_radii(const PolygonDistance& inner, double t_inner, const PolygonDistance& outer, double t_outer) {
+  return {tube_radius(inner, t_inner), tube_radius(outer, t_outer)};
+}
+
 PreflightReport preflight_tubes(const PolygonDistance& inner, double t_inner, const PolygonDistance& outer,
                                 double t_outer, const RigidMotion& motion) {
+  return preflight_tubes(inner, outer, tube_radii(inner, t_inner, outer, t_outer), motion);
+}
+
+PreflightReport preflight_tubes(const PolygonDistance& inner, const PolygonDistance& outer, const TubeRadii& radii,
+                                const RigidMotion& motion) {
   PreflightReport rep;
-  rep.inner_radius = tube_radius(inner, t_inner);
-  rep.outer_radius = tube_radius(outer, t_outer);
+  rep.inner_radius = radii.inner;
+  rep.outer_radius = radii.outer;
   // Largest speed of an inner polygon point: |D|, or θ·max |x − c|.
   double travel = 0.0;
   for (const auto& p : inner.points()) {

@@ -33,9 +33,19 @@ struct PreflightReport {
   std::string message;            ///< empty when ok; else one line saying where and when
 };
 
+/// The tube radii of both boundaries (motion-independent: compute once per problem).
+struct TubeRadii {
+  double inner = 0.0;
+  double outer = 0.0;
+};
+TubeRadii tube_radii(const PolygonDistance& inner, double t_inner, const PolygonDistance& outer, double t_outer);
+
 /// Samples t ∈ [0,1] finely enough that the inner polygon moves less than a quarter tube radius per
 /// sample, and requires dist(T_t(inner polygon), outer polygon) > r_i + r_o + (motion per sample)/2.
 PreflightReport preflight_tubes(const PolygonDistance& inner, double t_inner, const PolygonDistance& outer,
                                 double t_outer, const RigidMotion& motion);
+/// Same with radii from tube_radii().
+PreflightReport preflight_tubes(const PolygonDistance& inner, const PolygonDistance& outer, const TubeRadii& radii,
+                                const RigidMotion& motion);
 
 }  // namespace vfsd

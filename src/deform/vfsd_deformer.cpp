@@ -26,6 +26,8 @@ void VfsdDeformer::prepare(std::shared_ptr<const Problem> problem) {
   rigid_.clear();
   for (int v = 0; v < problem_->rest.num_vertices(); ++v)
     if (problem_->regions.is_rigid(v)) rigid_.push_back(v);
+  const Boundaries& b = problem_->boundaries;
+  if (settings_.preflight) radii_ = tube_radii(b.inner, b.params.t_inner, b.outer, b.params.t_outer);
   setup_ms_ = watch.elapsed_ms();
 }
 
@@ -40,8 +42,7 @@ DeformResult VfsdDeformer::deform(double amount) {
   IntegrationStats stats;
   if (!motion.is_identity()) {
     if (settings_.preflight) {
-      preflight_ = preflight_tubes(P.boundaries.inner, P.boundaries.params.t_inner, P.boundaries.outer,
-                                   P.boundaries.params.t_outer, motion);
+      preflight_ = preflight_tubes(P.boundaries.inner, P.boundaries.outer, radii_, motion);
       if (!preflight_.ok) VFSD_THROW(InvalidInput, "pre-flight (amount ", amount, "): ", preflight_.message);
     }
     for (int v : rigid_) result.positions.row(v) = motion.apply(P.rest.V.row(v).transpose()).transpose();

@@ -36,6 +36,7 @@ class VfsdDeformer final : public Deformer {
   std::vector<int> support_;
   std::vector<int> rigid_;
   PreflightReport preflight_;
+  TubeRadii radii_;  ///< of the problem's tubes, for the per-amount pre-flight check
 };
 
 }  // namespace vfsd

@@ -37,9 +37,14 @@ std::string fmt(double v, const char* f = "%.3g") {
 /// 1234567 → "1,234,567" (the paper's style).
 std::string thousands(double v) {
   if (!std::isfinite(v)) return "–";
-  std::string s = std::to_string(std::llround(v));
-  for (int i = static_cast<int>(s.size()) - 3; i > 0; i -= 3) s.insert(static_cast<std::size_t>(i), ",");
-  return s;
+  const std::string digits = std::to_string(std::llround(v));
+  std::string out;
+  const std::size_t lead = digits[0] == '-' ? 1 : 0;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > lead && (digits.size() - i) % 3 == 0) out.push_back(',');
+    out.push_back(digits[i]);
+  }
+  return out;
 }
 
 double median(std::vector<double> v) {

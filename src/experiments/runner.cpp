@@ -183,6 +183,8 @@ class Progress {
   Progress(std::ostream* log, bool tty, int total, int already)
       : log_(log), tty_(tty), total_(total), done_(already), already_(already) {}
 
+  void skip(int n) { total_ -= n; }
+
   void warn(const std::string& msg) {
     if (!log_) return;
     clear_line();
@@ -413,6 +415,7 @@ RunResult run_experiment(const ExperimentSpec& spec, const RunnerSettings& setti
       progress.warn(loaded.error);
       result.unavailable += static_cast<int>(pending.size());
       result.total -= static_cast<int>(pending.size());
+      progress.skip(static_cast<int>(pending.size()));
       continue;
     }
 
@@ -447,6 +450,7 @@ RunResult run_experiment(const ExperimentSpec& spec, const RunnerSettings& setti
       if (skip_method) {
         result.unavailable += static_cast<int>(kend - k);
         result.total -= static_cast<int>(kend - k);
+        progress.skip(static_cast<int>(kend - k));
         k = kend;
         continue;
       }

@@ -3,3 +3,7 @@ vfsd_library(vfsd_field
   SOURCES segment_distance.cpp polygon_distance.cpp blend.cpp rigid_motion.cpp motion_fields.cpp
           vector_field.cpp deformation_field.cpp field_kernel.cpp
   PUBLIC_DEPS vfsd_core Eigen3::Eigen)
+# The kernel's lane loops vectorise only when sqrt need not set errno and comparisons may be
+# if-converted (the project reads neither errno nor FP exception flags); `omp simd` marks the lane loops
+# (no OpenMP runtime is involved).
+set_source_files_properties(field_kernel.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-fopenmp-simd")

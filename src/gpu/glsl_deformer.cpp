@@ -353,6 +353,10 @@ DeformResult GlslDeformer::deform(double amount) {
       GLuint64 ns_elapsed = 0;
       gl.GetQueryObjectui64v(B.query, GL_QUERY_RESULT, &ns_elapsed);
       timing_.dispatch_gpu = static_cast<double>(ns_elapsed) * 1e-6;
+      // llvmpipe's GL_TIME_ELAPSED does not time compute work (it returns nonsense): keep the GPU time
+      // only when it is consistent with the wall clock, else report 0 (unavailable).
+      if (!(timing_.dispatch_gpu > 0.0 && timing_.dispatch_gpu <= 1.05 * timing_.dispatch + 0.5))
+        timing_.dispatch_gpu = 0.0;
 
       // Read back.
       phase.restart();

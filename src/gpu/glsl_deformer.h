@@ -45,7 +45,8 @@ struct GlslSettings {
 struct GlslTiming {
   double upload = 0.0;        ///< parameter block (and, after prepare(), nothing else) to the GPU
   double dispatch = 0.0;      ///< all dispatches until glFinish returns
-  double dispatch_gpu = 0.0;  ///< GPU time of the dispatches from GL_TIME_ELAPSED queries (0 if none)
+  double dispatch_gpu = 0.0;  ///< GPU time of the dispatches (GL_TIME_ELAPSED); 0 when unavailable or
+                              ///< inconsistent with the wall clock (llvmpipe)
   double readback = 0.0;      ///< positions and statistics back to the host
   double normals = 0.0;       ///< CPU vertex normals
   double compile = 0.0;       ///< shader compile + link (in prepare())

@@ -10,8 +10,13 @@
 
 namespace vfsd {
 
-/// φ_λ for `problem` (copied into the closure; the map outlives the problem). The identity for an
-/// identity motion. Thread-safe. The returned map throws SolverFailure where a path line cannot be
+/// φ_λ for `problem` (copied into the closure; the map outlives the problem): the flow of the
+/// blended divergence-free field over all of space, so det F = 1 up to the integrator and the finite
+/// differences. It equals the deformer's result on support vertices (bit-identical) and on the inner
+/// band (b = 1 there); on the handle side away from the inner tube the blend b < 1, so there the flow
+/// is not the closed-form T_λ the deformer applies to H. Where the polygon distance is not smooth
+/// (e.g. the axis of a ring polygon, its medial axis) neither is the flow, and det F shows spikes.
+/// The identity for an identity motion. Thread-safe. The returned map throws SolverFailure where a path line cannot be
 /// integrated (field too steep, e.g. a point between nearly touching tubes).
 /// \throw InvalidInput for a non-finite amount.
 SpaceMap make_vfsd_space_map(const Problem& problem, double amount);

@@ -19,7 +19,7 @@
 namespace vfsd::datasets {
 namespace {
 
-const std::string kFinger = "builtin:capsule?radius=0.5&length=3&segments=32";
+const std::string kFinger = "builtin:capsule?radius=0.5&length=3&segments=64";
 
 GeneratedScenario generate(const std::string& spec_text, const std::string& mesh) {
   const GeneratorSpec spec = parse_generator_spec(spec_text, "test_spec.json");

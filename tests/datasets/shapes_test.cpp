@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/errors.h"
 #include "mesh/builtin.h"
 #include "mesh/validate.h"
 
@@ -53,7 +54,7 @@ TEST(ShapesTest, LegAndFingerCounts) {
   EXPECT_EQ(finger.num_vertices(), 2774);
   expect_closed_outward(finger);
   const double r = 0.5, L = 3.0;
-  EXPECT_NEAR(signed_volume(finger.V, finger.F), M_PI * r * r * L + 4.0 / 3.0 * M_PI * r * r * r, 0.01);
+  EXPECT_NEAR(signed_volume(finger.V, finger.F), M_PI * r * r * L + 4.0 / 3.0 * M_PI * r * r * r, 0.02);  // inscribed polygons: −0.43 %
 }
 
 TEST(ShapesTest, ResolutionParameterScales) {

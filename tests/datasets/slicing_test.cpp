@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "datasets_gen/boundary_placement.h"
+#include "core/errors.h"
 #include "mesh/builtin.h"
 
 namespace vfsd::datasets {

@@ -99,10 +99,10 @@ void kill_and_resume(int sig, int expected_code) {
   const ExperimentSpec spec = load_experiment(file);
   const int total = static_cast<int>(enumerate_cells(spec).size());
 
-  ASSERT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / "whole").string(), "--allow-debug"}, dir / "whole"), 0);
+  ASSERT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / "whole").string(), "--allow-debug", "-q"}, dir / "whole"), 0);
 
   const fs::path out = dir / "split";
-  const int code = run_vfsd({"experiment", file.string(), "-o", out.string(), "--allow-debug"}, out, 3, sig);
+  const int code = run_vfsd({"experiment", file.string(), "-o", out.string(), "--allow-debug", "-q"}, out, 3, sig);
   EXPECT_EQ(code, expected_code);
   int records = 0;
   expect_no_partial_files(out, spec, &records);
@@ -110,7 +110,7 @@ void kill_and_resume(int sig, int expected_code) {
   EXPECT_LT(records, total) << "the run finished before the signal; make the sweep longer";
   EXPECT_TRUE(fs::exists(out / "summary.md"));
 
-  ASSERT_EQ(run_vfsd({"experiment", file.string(), "-o", out.string(), "--resume", "--allow-debug"}, out), 0);
+  ASSERT_EQ(run_vfsd({"experiment", file.string(), "-o", out.string(), "--resume", "--allow-debug", "-q"}, out), 0);
   expect_no_partial_files(out, spec, &records);
   EXPECT_EQ(records, total);
   EXPECT_EQ(rows_without_timings(out / "cells.csv"), rows_without_timings(dir / "whole" / "cells.csv"));

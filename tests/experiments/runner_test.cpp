@@ -179,6 +179,7 @@ TEST(Runner, InterruptedThenResumedEqualsUninterrupted) {
   EXPECT_EQ(second.ran, 8 - 3);
   EXPECT_EQ(rows_without_timings(dir / "split" / "cells.csv"), rows_without_timings(dir / "whole" / "cells.csv"));
   for (const auto& c : enumerate_cells(spec)) {
+    if (spec.scenarios[c.scenario].label == "missing") continue;  // optional, absent: no record
     const json a = read_complete_record(dir / "whole", c), b = read_complete_record(dir / "split", c);
     ASSERT_FALSE(a.is_null());
     ASSERT_FALSE(b.is_null());

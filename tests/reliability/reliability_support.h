@@ -1,0 +1,165 @@
+#pragma once
+// Shared helpers of the reliability suite: a scalable cylinder scenario, running the `vfsd` binary, and
+// checks that every number of a result is finite.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "deform/vfsd_deformer.h"
+#include "scenario/problem_builder.h"
+#include "scenario/scenario.h"
+
+namespace vfsd::reliability {
+
+namespace fs = std::filesystem;
+
+/// The paper-style cylinder (R = 1, height 4, two octagon rings) with every length multiplied by `scale`.
+struct CylinderScenario {
+  double scale = 1.0;
+  int segments = 32, rings = 40;
+  double z_inner = 3.4, z_outer = 0.6;
+  double t_inner = 0.1, t_outer = 0.1;
+  std::vector<Eigen::Vector3d> inner_points, outer_points;  ///< unscaled; default: octagons at z_inner, z_outer
+  Eigen::Vector3d knob{0, 0, 4}, joint{0, 0, 2};
+  /// "rotate" (axis, angle_deg), "translate" (offset, unscaled), "twist" (angle_deg).
+  std::string motion = "rotate";
+  Eigen::Vector3d axis{1, 0, 0};
+  double angle_deg = 90;
+  Eigen::Vector3d offset{0, 0, 0};
+  std::string integration = R"({"method":"dopri5","tolerance":1e-7})";
+};
+
+inline std::vector<Eigen::Vector3d> ring(double z, int n = 8, double radius = 1.0) {
+  std::vector<Eigen::Vector3d> p;
+  for (int j = 0; j < n; ++j) {
+    const double a = 2.0 * M_PI * j / n;
+    p.emplace_back(radius * std::cos(a), radius * std::sin(a), z);
+  }
+  return p;
+}
+
+inline std::string json_vec(const Eigen::Vector3d& v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "[" << v.x() << "," << v.y() << "," << v.z() << "]";
+  return os.str();
+}
+
+inline std::string cylinder_json(const CylinderScenario& c) {
+  const double s = c.scale;
+  const auto points = [&](const std::vector<Eigen::Vector3d>& given, double z) {
+    const auto pts = given.empty() ? ring(z) : given;
+    std::string out = "[";
+    for (std::size_t i = 0; i < pts.size(); ++i) out += (i ? "," : "") + json_vec(s * pts[i]);
+    return out + "]";
+  };
+  std::ostringstream os;
+  os.precision(17);
+  os << R"({"name":"cylinder","mesh":"builtin:cylinder?radius=)" << s << "&height=" << 4 * s << "&segments=" << c.segments
+     << "&rings=" << c.rings << R"(","boundaries":{"k":2,"inner":{"points":)" << points(c.inner_points, c.z_inner)
+     << R"(,"threshold":)" << c.t_inner * s << R"(},"outer":{"points":)" << points(c.outer_points, c.z_outer)
+     << R"(,"threshold":)" << c.t_outer * s << R"(}},"handle":{"knob":)" << json_vec(s * c.knob) << R"(,"joint":)"
+     << json_vec(s * c.joint) << R"(},"motion":)";
+  if (c.motion == "rotate")
+    os << R"({"type":"rotate","axis":)" << json_vec(c.axis) << R"(,"angle_deg":)" << c.angle_deg << "}";
+  else if (c.motion == "translate")
+    os << R"({"type":"translate","offset":)" << json_vec(s * c.offset) << "}";
+  else
+    os << R"({"type":"twist","angle_deg":)" << c.angle_deg << "}";
+  os << R"(,"integration":)" << c.integration << "}";
+  return os.str();
+}
+
+inline std::shared_ptr<Problem> cylinder_problem(const CylinderScenario& c) {
+  return build_problem(parse_scenario(cylinder_json(c), ""));
+}
+
+inline double volume_change(const Problem& p, const Positions& x) {
+  const double v0 = signed_volume(p.rest.V, p.rest.F);
+  return (signed_volume(x, p.rest.F) - v0) / v0;
+}
+
+// ---- the `vfsd` binary -----------------------------------------------------------------------------
+
+struct CliRun {
+  int code = -1;
+  std::string out;  ///< stdout + stderr
+};
+
+inline CliRun run_vfsd(const std::string& args) {
+  const std::string cmd = std::string(VFSD_BINARY) + " " + args + " 2>&1";
+  CliRun r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  return r;
+}
+
+/// A fresh folder per test process (removed by the OS's temp cleaning, not by the tests: outputs stay
+/// for inspection after a failure).
+inline fs::path temp_dir() {
+  static const fs::path d = [] {
+    auto p = fs::temp_directory_path() / ("vfsd_reliability_" + std::to_string(::getpid()));
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+inline fs::path write_file(const std::string& name, const std::string& text) {
+  const fs::path p = temp_dir() / name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+inline std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+inline std::string bad_dir() { return std::string(VFSD_TEST_DATA_DIR) + "/bad/"; }
+
+/// Every number in `j` is finite (a parsed file cannot hold NaN; this guards in-memory reports).
+inline bool all_numbers_finite(const nlohmann::json& j) {
+  if (j.is_number_float()) return std::isfinite(j.get<double>());
+  if (j.is_structured())
+    for (const auto& v : j) if (!all_numbers_finite(v)) return false;
+  return true;
+}
+
+/// Every coordinate of an OFF file written by the tool is a finite number.
+inline bool off_file_is_finite(const fs::path& p) {
+  std::ifstream in(p);
+  std::string magic;
+  long nv = 0, nf = 0, ne = 0;
+  if (!(in >> magic >> nv >> nf >> ne) || magic != "OFF") return false;
+  for (long i = 0; i < 3 * nv; ++i) {
+    std::string tok;
+    if (!(in >> tok)) return false;
+    char* end = nullptr;
+    const double x = std::strtod(tok.c_str(), &end);
+    if (*end != '\0' || !std::isfinite(x)) return false;
+  }
+  return true;
+}
+
+}  // namespace vfsd::reliability

@@ -1,0 +1,7 @@
+if(NOT TARGET vfsd_render)
+  return()
+endif()
+vfsd_test(vfsd_render_test
+  SOURCES render_test.cpp
+  DEPS vfsd_render vfsd_mesh
+  LABELS render)
