@@ -71,6 +71,8 @@ for t in $targets; do
   echo "fuzz: $t for ${seconds}s"
   dict=()
   [ -f "$root/tests/fuzz/$name.dict" ] && dict=(-dict="$root/tests/fuzz/$name.dict")
+  marker="$build/.started_$name"
+  touch "$marker"
   rc=0
   "$bin" "${dict[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
     -artifact_prefix="$artifacts" "$work" "$seeds" \
@@ -78,7 +80,7 @@ for t in $targets; do
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | awk '{s+=$2} END {print s+0}')
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | awk '{print $2}')
   ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | awk '{print $2}')
-  crashes=$(find "$artifacts" -type f | wc -l)
+  crashes=$(find "$artifacts" -type f -newer "$marker" | wc -l)  # this run's findings only
   summary+=("$(printf '%-18s %6ss  execs %10s  cov %6s  ft %6s  corpus %5s  findings %s' "$t" "$seconds" "$execs" \
     "${cov:-?}" "${ft:-?}" "$(ls "$work" | wc -l)" "$crashes")")
   if [ $rc -ne 0 ] || [ "$crashes" -gt 0 ]; then

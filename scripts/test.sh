@@ -1,23 +1,52 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds everything (Release, tests and benchmarks) and runs the test suite.
-# Usage: scripts/test.sh [--sanitize]    (--sanitize: ASan + UBSan build in build-sanitize)
+# Usage: scripts/test.sh [--sanitize | --sanitize-subset]
+#   --sanitize         ASan + UBSan build of the whole tree and the whole test suite in build-sanitize
+#   --sanitize-subset  ASan + UBSan build of the `vfsd` tool and the input-facing test suites only (core,
+#                      mesh, field, deform, scenario, experiments, the CLI and reliability tests) in
+#                      build-sanitize: the part of the suite that parses files and runs the deformer, at a
+#                      fraction of the time (what CI runs; see README "Testing").
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 sanitize=0
+subset=0
 for arg in "$@"; do
   case "$arg" in
     --sanitize) sanitize=1 ;;
-    *) echo "test.sh: unknown argument '$arg' (valid: --sanitize)" >&2; exit 2 ;;
+    --sanitize-subset) sanitize=1; subset=1 ;;
+    *) echo "test.sh: unknown argument '$arg' (valid: --sanitize, --sanitize-subset)" >&2; exit 2 ;;
   esac
 done
 "$root/scripts/setup.sh"
+exclude=""
 if [ $sanitize -eq 1 ]; then
   export BUILD_DIR="${BUILD_DIR:-$root/build-sanitize}"
-  "$root/scripts/build.sh" -DVFSD_SANITIZE=ON -DVFSD_BUILD_BENCH=OFF
+  flags=(-DVFSD_SANITIZE=ON -DVFSD_BUILD_BENCH=OFF)
+  if [ $subset -eq 1 ]; then
+    # Same configure as scripts/build.sh, then only the subset's targets.
+    mkdir -p "$BUILD_DIR"
+    cmake -S "$root" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" "${flags[@]}" > "$BUILD_DIR/configure.log" 2>&1 \
+      || { cat "$BUILD_DIR/configure.log" >&2; echo "test: configure failed (log: $BUILD_DIR/configure.log)" >&2; exit 1; }
+    targets=()
+    for t in vfsd vfsd_core_test vfsd_mesh_test vfsd_field_test vfsd_deform_test vfsd_scenario_test \
+             vfsd_experiments_test vfsd_cli_test vfsd_reliability_test; do
+      # Only targets this configuration has (a module may be skipped or not written yet).
+      if cmake --build "$BUILD_DIR" --target help 2>/dev/null | grep -q "\.\.\. $t$"; then targets+=("$t"); fi
+    done
+    cmake --build "$BUILD_DIR" -j "${JOBS:-$(nproc)}" --target "${targets[@]}"
+    # gtest_discover_tests registers "<target>_NOT_BUILT" for the executables left out.
+    exclude="_NOT_BUILT"
+  else
+    "$root/scripts/build.sh" "${flags[@]}"
+  fi
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 else
   export BUILD_DIR="${BUILD_DIR:-$root/build}"
   "$root/scripts/build.sh"
 fi
 cd "$BUILD_DIR"
-ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 600
+if [ -n "$exclude" ]; then
+  ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 600 -E "$exclude"
+else
+  ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 600
+fi

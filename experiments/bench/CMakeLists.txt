@@ -2,6 +2,8 @@
 # (Issue-5 session note: the uncommitted baselines lines were accidentally overwritten and restored
 # from build-baselines/experiments/bench: baselines_bench.cpp with vfsd_baselines + vfsd_problem.)
 set(bench_sources vfsd_bench.cpp)  # VFSD field, path line, whole deformation (issue 6)
+list(APPEND bench_sources kernel_bench.cpp)  # issue 8: FMA peak, kernel GFLOP/s, 50k bend, scaling
+set_source_files_properties(kernel_bench.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-trapping-math")
 if(TARGET vfsd_metrics)
   list(APPEND bench_sources metrics_bench.cpp)
 endif()

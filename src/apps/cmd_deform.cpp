@@ -24,6 +24,7 @@ struct DeformOptions {
   std::string output;
   std::string report;
   bool quiet = false;
+  MetricsSelection metrics;
 };
 }  // namespace
 
@@ -40,6 +41,10 @@ Command add_deform_command(CLI::App& root) {
   app->add_option("--output,-o", opt->output, "deformed mesh (.off .ply .obj .stl), written atomically");
   app->add_option("--report,-r", opt->report, "report JSON (DESIGN.md keys), written atomically");
   app->add_flag("--quiet,-q", opt->quiet, "print nothing on success");
+  app->add_flag("--field-distortion", opt->metrics.field_distortion,
+                "also compute the OpenVDB field distortion (harmonic extension for every method; seconds)");
+  app->add_flag("--space-map", opt->metrics.vfsd_space_map,
+                "with --field-distortion and a VFSD method: sample the field's own flow (see report.h caveat)");
   return {app, [opt] {
             if (!opt->output.empty() && !is_supported_mesh_extension(opt->output))
               VFSD_THROW(InvalidInput, "--output '", opt->output, "': unknown mesh extension (use .off .ply .obj .stl)");
@@ -47,7 +52,8 @@ Command add_deform_command(CLI::App& root) {
             const Scenario scenario = load_scenario(opt->scenario);
             auto problem = build_problem(scenario);
             const auto& bd = problem->boundaries;
-            if (const std::string w = fat_tube_warning(bd.inner, bd.params.t_inner, bd.outer, bd.params.t_outer); !w.empty()) std::cerr << "vfsd deform: " << opt->scenario << ": warning: " << w << "\n";
+            const std::string fat = fat_tube_warning(bd.inner, bd.params.t_inner, bd.outer, bd.params.t_outer);
+            if (!fat.empty()) std::cerr << "vfsd deform: " << opt->scenario << ": warning: " << fat << "\n";
             MethodOptions mo;
             mo.threads = opt->threads;
             mo.backend = opt->backend;
@@ -61,7 +67,7 @@ Command add_deform_command(CLI::App& root) {
               VFSD_THROW(InvalidInput, opt->scenario, ": ", e.what());
             }
             nlohmann::json report = make_report(*problem, *deformer, opt->amount, result);
-            add_metrics(report, *problem, result.positions);
+            add_metrics(report, *problem, result.positions, nullptr, opt->metrics);
             if (result.integration && result.integration->band_violations > 0) {
               std::cerr << "vfsd deform: " << opt->scenario << ": " << result.integration->band_violations
                         << " support vertices ended inside a tube (the tubes nearly touch); nothing written\n";

@@ -4,6 +4,7 @@
 // the joint as a sphere, coloured by region or by a per-vertex heat map (with a colour bar), into a
 // PNG (written atomically). With --deformed the deformed mesh is drawn with colours computed on the
 // rest mesh, and the inner tube and the knob are moved by the scenario's motion (amount --amount).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -37,6 +38,7 @@ struct RenderOptions {
   std::string fit_mesh;
   bool no_boundaries = false;
   bool mark_bands = false;
+  bool control_points = false;
   double tube_radius = 0.0;
   double amount = 1.0;
   std::string title, caption;
@@ -50,6 +52,14 @@ Eigen::Vector3d vec3(const std::vector<double>& v, const char* option) {
   const Eigen::Vector3d r(v[0], v[1], v[2]);
   VFSD_CHECK(r.allFinite(), option, ": values must be finite");
   return r;
+}
+
+/// The p-quantile of `v` (nearest rank); 0 for an empty vector.
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(std::clamp(p, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
 }
 
 bool is_scenario(const std::string& path) {
@@ -77,9 +87,10 @@ Command add_render_command(CLI::App& root) {
   app->add_option("--fov", opt->fov, "vertical field of view in degrees")->capture_default_str();
   app->add_option("--eye", opt->eye, "explicit camera position x,y,z (with --target)")->delimiter(',');
   app->add_option("--target", opt->target, "explicit camera target x,y,z (with --eye)")->delimiter(',');
-  app->add_option("--fit", opt->fit, "fit the camera to: rest, shown, both (default: both with --deformed)")->capture_default_str();
+  app->add_option("--fit", opt->fit, "fit the camera to: rest, shown, both (rest and shown), moving (the non-fixed regions, rest and shown); default: both with --deformed, else shown")->capture_default_str();
   app->add_option("--fit-mesh", opt->fit_mesh, "fit the camera to this mesh instead (same camera across images)");
   app->add_flag("--no-boundaries", opt->no_boundaries, "do not draw the boundary tubes, the knob and the joint");
+  app->add_flag("--control-points", opt->control_points, "mark the boundaries' control points with balls");
   app->add_flag("--mark-bands", opt->mark_bands, "mark the vertices inside the boundary tubes with dots");
   app->add_option("--tube-radius", opt->tube_radius, "tube radius in mesh units (default: max(t, 0.4% of the diagonal))");
   app->add_option("--amount,-a", opt->amount, "amount of the motion applied to the inner tube and knob with --deformed")
@@ -95,8 +106,9 @@ Command add_render_command(CLI::App& root) {
                        "': must end in .png");
             VFSD_CHECK(opt->width >= 16 && opt->height >= 16 && opt->width <= 8192 && opt->height <= 8192,
                        "--width/--height: must be in 16..8192");
-            VFSD_CHECK(opt->fit == "auto" || opt->fit == "rest" || opt->fit == "shown" || opt->fit == "both",
-                       "--fit: '", opt->fit, "' (valid: rest, shown, both)");
+            VFSD_CHECK(opt->fit == "auto" || opt->fit == "rest" || opt->fit == "shown" || opt->fit == "both" ||
+                           opt->fit == "moving",
+                       "--fit: '", opt->fit, "' (valid: rest, shown, both, moving)");
             VFSD_CHECK(opt->range.empty() || (opt->range.size() == 2 && opt->range[1] > opt->range[0]),
                        "--range: expected lo,hi with lo < hi");
             VFSD_CHECK(opt->eye.empty() == opt->target.empty(), "--eye and --target go together");
@@ -142,23 +154,20 @@ Command add_render_command(CLI::App& root) {
               double lo = 0, hi = 1;
               if (!opt->range.empty()) {
                 lo = opt->range[0], hi = opt->range[1];
-              } else if (q == Quantity::Distortion) {
+              } else if (q == Quantity::Distortion) {  // robust range: the 98th percentile (outliers saturate)
                 lo = 1.0;
-                hi = 1.0;
-                for (double v : values) hi = std::max(hi, v);
-                if (hi <= lo) hi = lo + 0.01;
+                hi = std::max(percentile(values, 0.98), lo + 0.01);
               } else if (q == Quantity::Area) {
-                double m = 0.01;
-                for (double v : values) m = std::max(m, std::fabs(v - 1.0));
+                std::vector<double> dev;
+                for (double v : values) dev.push_back(std::fabs(v - 1.0));
+                const double m = std::max(percentile(dev, 0.98), 0.01);
                 lo = 1.0 - m, hi = 1.0 + m;
               } else {
-                hi = 0.0;
-                for (double v : values) hi = std::max(hi, v);
-                if (hi <= lo) hi = lo + 1e-9;
+                hi = std::max(percentile(values, 0.99), lo + 1e-9);
               }
               const ColorMap map = !opt->colormap.empty()         ? parse_colormap(opt->colormap)
                                    : q == Quantity::Area          ? ColorMap::Diverging
-                                   : q == Quantity::Distortion    ? ColorMap::Heat
+                                   : q == Quantity::Distortion    ? ColorMap::Viridis
                                                                   : ColorMap::Viridis;
               scene.vertex_colors = apply_colormap(map, values, lo, hi);
               const char* label = q == Quantity::Distortion ? "S1/S2" : q == Quantity::Area ? "A'/A" : "|DX|";
@@ -176,6 +185,10 @@ Command add_render_command(CLI::App& root) {
               for (const auto& p : b.inner.points()) inner.points.push_back(motion.apply(p));
               scene.tubes.push_back(inner);
               scene.tubes.push_back(Tube{b.outer.points(), true, r_out, kOuterBoundaryColor});
+              if (opt->control_points) {
+                for (const auto& p : inner.points) scene.spheres.push_back(Sphere{p, 1.7 * r_in, Rgb{0.45f, 0.02f, 0.02f}, false});
+                for (const auto& p : b.outer.points()) scene.spheres.push_back(Sphere{p, 1.7 * r_out, Rgb{0.02f, 0.05f, 0.4f}, false});
+              }
               // The knob: a stick along the rest normal at the knob vertex; the joint: a sphere.
               const Positions N = vertex_normals(rest.V, rest.F);
               const int kv = problem->regions.knob_vertex;
@@ -206,6 +219,16 @@ Command add_render_command(CLI::App& root) {
               const std::string fit = opt->fit == "auto" ? (deformed ? "both" : "shown") : opt->fit;
               if (!opt->fit_mesh.empty()) {
                 fit_points = read_mesh(opt->fit_mesh).V;
+              } else if (fit == "moving") {
+                VFSD_CHECK(problem, "--fit moving: needs a scenario");
+                std::vector<int> ids;
+                for (int v = 0; v < rest.num_vertices(); ++v)
+                  if (problem->regions.labels[v] != Region::Fixed) ids.push_back(v);
+                fit_points.resize(static_cast<Eigen::Index>(2 * ids.size()), 3);
+                for (std::size_t i = 0; i < ids.size(); ++i) {
+                  fit_points.row(static_cast<Eigen::Index>(2 * i)) = rest.V.row(ids[i]);
+                  fit_points.row(static_cast<Eigen::Index>(2 * i + 1)) = shown.row(ids[i]);
+                }
               } else if (fit == "rest") {
                 fit_points = rest.V;
               } else if (fit == "shown") {
@@ -213,6 +236,15 @@ Command add_render_command(CLI::App& root) {
               } else {
                 fit_points.resize(rest.V.rows() + shown.rows(), 3);
                 fit_points << rest.V, shown;
+              }
+              // Overlays count too (the knob sticks out of the mesh).
+              std::vector<Eigen::Vector3d> extra;
+              for (const Tube& t : scene.tubes) extra.insert(extra.end(), t.points.begin(), t.points.end());
+              for (const Stick& k : scene.sticks) extra.push_back(k.b);
+              if (!extra.empty()) {
+                const Eigen::Index n0 = fit_points.rows();
+                fit_points.conservativeResize(n0 + static_cast<Eigen::Index>(extra.size()), 3);
+                for (std::size_t i = 0; i < extra.size(); ++i) fit_points.row(n0 + static_cast<Eigen::Index>(i)) = extra[i].transpose();
               }
               const auto [centre, radius] = bounding_sphere(fit_points);
               CameraFit cf;

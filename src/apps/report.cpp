@@ -49,23 +49,27 @@ json make_report(const Problem& problem, const Deformer& deformer, double amount
   return r;
 }
 
-void add_metrics(json& report, const Problem& problem, const Positions& deformed, const SpaceMapFn* space_map) {
+void add_metrics(json& report, const Problem& problem, const Positions& deformed, const SpaceMapFn* space_map,
+                 const MetricsSelection& selection) {
   json m = report.contains("metrics") ? report["metrics"] : json::object();
 #ifdef VFSD_HAVE_METRICS
   // VFSD is a space deformation: unless the caller passes a map, build it from the problem so the
   // field distortion samples the true φ (same field and integrator) instead of an extension.
   SpaceMapFn vfsd_map;
-  if (!space_map && report.contains("method") && report["method"].is_string() &&
+  if (!space_map && selection.vfsd_space_map && report.contains("method") && report["method"].is_string() &&
       report["method"].get<std::string>().rfind("vfsd", 0) == 0 && report.contains("amount") &&
       report["amount"].is_number()) {
     vfsd_map = make_vfsd_space_map(problem, report["amount"].get<double>());
     space_map = &vfsd_map;
   }
-  const MetricsReport mr = evaluate_metrics(problem.rest, deformed, &problem.regions, MetricsSettings{}, space_map);
+  MetricsSettings settings;
+  settings.field_distortion = selection.field_distortion;
+  const MetricsReport mr = evaluate_metrics(problem.rest, deformed, &problem.regions, settings, space_map);
   const json full = metrics_to_json(mr);
   for (const auto& [key, value] : full.items()) m[key] = value;
 #else
   (void)space_map;
+  (void)selection;
   const MeshReport mr = analyze_mesh(problem.rest);
   if (mr.closed()) {
     const double v0 = signed_volume(problem.rest.V, problem.rest.F);

@@ -18,12 +18,24 @@ nlohmann::json make_report(const Problem& problem, const Deformer& deformer, dou
 /// A space deformation φ (rest → deformed space), see metrics/field_distortion.h.
 using SpaceMapFn = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
 
+/// Which of the expensive metrics add_metrics computes.
+struct MetricsSelection {
+  /// OpenVDB field distortion (seconds on 10k-face meshes, so opt-in for single deformations).
+  bool field_distortion = false;
+  /// For VFSD methods, sample the flow of the field itself instead of the harmonic extension that every
+  /// method gets. Caveat: the piecewise method defines the deformation on the surface only; inside the
+  /// handle part of the volume the flow (b < 1 there) is not the rigid motion the handle vertices get,
+  /// so the figures mix two maps. The default keeps the comparison uniform across methods.
+  bool vfsd_space_map = false;
+};
+
 /// Fills report["metrics"] from the rest and deformed positions (volume always; the full metrics
 /// when the metrics module is built in). `space_map`, when given, is sampled for the field
-/// distortion; when null and report["method"] is a VFSD method, the VFSD space map of `problem` at
-/// report["amount"] is used; otherwise the harmonic extension of the vertex displacements.
+/// distortion; otherwise, with selection.vfsd_space_map and a VFSD method in report["method"], the
+/// VFSD flow of `problem` at report["amount"]; otherwise the harmonic extension of the vertex
+/// displacements (the same for every method).
 void add_metrics(nlohmann::json& report, const Problem& problem, const Positions& deformed,
-                 const SpaceMapFn* space_map = nullptr);
+                 const SpaceMapFn* space_map = nullptr, const MetricsSelection& selection = {});
 
 /// The final check before a report is written (issue 9): nlohmann::json silently writes NaN and ±Inf as
 /// null, so a non-finite number anywhere in `j` throws SolverFailure (exit 1) naming `what` and the key

@@ -182,6 +182,9 @@ ExperimentSpec parse_experiment(const std::string& json_text, const std::filesys
     j = json::parse(json_text);
   } catch (const json::parse_error& e) {
     VFSD_THROW(InvalidInput, file, ": not valid JSON: ", e.what());
+  } catch (const json::exception& e) {
+    // e.g. out_of_range.406 "number overflow parsing '1e345'" (found by fuzzing, issue 9): bad input too.
+    VFSD_THROW(InvalidInput, file, ": not valid JSON: ", e.what());
   }
   if (!j.is_object()) VFSD_THROW(InvalidInput, file, ": expected a JSON object at the top level, got ", type_name(j));
   r.only_keys(j, "", {"name", "description", "scenarios", "methods", "amounts", "repetitions", "metrics", "reports", "output"});

@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -106,6 +107,63 @@ std::string one_line(std::string s) {
 
 // ---- OFF guards and diagnostics -------------------------------------------------------------------
 
+/// CGAL's OFF header parser converts (#V + #F + 10)·2.1 to int (File_header_OFF_impl.h), undefined
+/// behaviour for counts past ~1e9 (found by fuzzing, issue 9; tests/fuzz/regressions/mesh_reader/): read
+/// the two counts ourselves first and refuse negative ones or more than the file can hold.
+bool parse_long_token(const std::string& tok, long long& value);
+
+void pre_guard_off_counts(const std::string& data, const std::string& what) {
+  std::size_t pos = 0;
+  const auto skip = [&] {
+    for (;;) {
+      while (pos < data.size() && std::isspace(static_cast<unsigned char>(data[pos]))) ++pos;
+      if (pos < data.size() && data[pos] == '#') {
+        while (pos < data.size() && data[pos] != '\n') ++pos;
+        continue;
+      }
+      return;
+    }
+  };
+  const auto token = [&] {
+    skip();
+    const std::size_t begin = pos;
+    while (pos < data.size() && !std::isspace(static_cast<unsigned char>(data[pos])) && data[pos] != '#') ++pos;
+    return data.substr(begin, pos - begin);
+  };
+  long long nv = 0, nf = 0;
+  bool binary = false;
+  std::string first = token();
+  const auto off_at = first.find("OFF");
+  if (off_at == std::string::npos) {
+    if (!parse_long_token(first, nv) || !parse_long_token(token(), nf)) return;  // CGAL reports it
+  } else {
+    const std::size_t keyword_end = pos;
+    if (token() == "BINARY") {
+      binary = true;
+      while (pos < data.size() && data[pos] != '\n') ++pos;
+      ++pos;
+      if (pos + 8 > data.size()) return;
+      const auto be32 = [&](std::size_t at) {
+        std::uint32_t v = 0;
+        for (int b = 0; b < 4; ++b) v = (v << 8) | static_cast<unsigned char>(data[at + static_cast<std::size_t>(b)]);
+        return static_cast<long long>(static_cast<std::int32_t>(v));
+      };
+      nv = be32(pos);
+      nf = be32(pos + 4);
+    } else {
+      pos = keyword_end;
+      if (first.find('n') != std::string::npos && first.find('n') < off_at) (void)token();  // nOFF dimension
+      if (!parse_long_token(token(), nv) || !parse_long_token(token(), nf)) return;
+    }
+  }
+  VFSD_CHECK(nv >= 0 && nf >= 0, what, ": malformed OFF header: negative vertex or face count (", nv, ", ", nf, ")");
+  const double need = binary ? 12.0 * static_cast<double>(nv) + 4.0 * static_cast<double>(nf)
+                             : 5.0 * static_cast<double>(nv) + 2.0 * static_cast<double>(nf);
+  VFSD_CHECK(need <= static_cast<double>(data.size()) + 1.0 && static_cast<double>(nv + nf) < 5e8, what,
+             ": OFF header announces ", nv, " vertices and ", nf, " faces, more than the ", data.size(),
+             " bytes of the file can hold");
+}
+
 /// Rejects a header that announces more elements than the file could hold, before CGAL allocates
 /// one entry per announced vertex and face.
 void guard_off_header(const std::string& data, const std::string& what) {
@@ -203,6 +261,94 @@ std::string diagnose_ascii_off(const std::string& data) {
       if (id < 0 || id >= nv)
         return detail::concat("face ", f, ": vertex index ", id, " out of range [0, ", nv, ")");
     }
+  }
+  return "";
+}
+
+/// Reads an ASCII OFF file ([ST][C][N][4][n]OFF header, or none) line by line, as CGAL does, into a
+/// soup; returns "" on success, else why it is malformed. Replaces CGAL's ASCII OFF reader, which reads
+/// past the end of its per-line buffer when a COFF vertex or face line has fewer numbers than the colour
+/// layout implies (heap-buffer-overflow in File_scanner_OFF::scan_color, found by fuzzing, issue 9;
+/// tests/fuzz/regressions/mesh_reader/) and casts unchecked doubles to indices. Only positions and
+/// face corners are kept: normals, colours and texture coordinates are skipped.
+std::string read_ascii_off(const std::string& data, std::vector<Point>& points, std::vector<Polygon>& polygons) {
+  const auto lines = off_content_lines(data);
+  if (lines.empty()) return "no content";
+  std::size_t row = 0;
+  std::vector<std::string> header;  // the numbers of the header: [dimension] nv nf [ne]
+  bool homogeneous = false, ndim = false;
+  const std::string& first = lines[0][0];
+  const auto off_at = first.find("OFF");
+  if (off_at != std::string::npos) {
+    std::string prefix = first.substr(0, off_at);
+    if (off_at + 3 != first.size()) return "malformed header keyword '" + first + "'";
+    if (prefix.rfind("ST", 0) == 0) prefix.erase(0, 2);
+    for (char flag : {'C', 'N', '4', 'n'})
+      if (!prefix.empty() && prefix[0] == flag) {
+        if (flag == '4') homogeneous = true;
+        if (flag == 'n') ndim = true;
+        prefix.erase(0, 1);
+      }
+    if (!prefix.empty()) return "malformed header keyword '" + first + "'";
+    header.assign(lines[0].begin() + 1, lines[0].end());
+    row = 1;
+  }
+  const std::size_t need = ndim ? 3 : 2;
+  while (header.size() < need && row < lines.size()) {
+    header.insert(header.end(), lines[row].begin(), lines[row].end());
+    ++row;
+  }
+  if (header.size() < need) return "truncated: missing the vertex/face count line";
+  std::size_t h = 0;
+  if (ndim) {
+    long long dim = 0;
+    if (!parse_long_token(header[h++], dim) || dim != 3)
+      return "unsupported dimension '" + header[0] + "' (only 3D meshes are read)";
+  }
+  long long nv = 0, nf = 0;
+  if (!parse_long_token(header[h], nv) || !parse_long_token(header[h + 1], nf) || nv < 0 || nf < 0)
+    return "malformed header: expected vertex and face counts";
+  if (static_cast<unsigned long long>(nv) > lines.size() || static_cast<unsigned long long>(nf) > lines.size())
+    return detail::concat("truncated: header announces ", nv, " vertices and ", nf, " faces, the file has ",
+                          lines.size(), " lines");
+  const int coords = homogeneous ? 4 : 3;
+  points.reserve(static_cast<std::size_t>(nv));
+  for (long long v = 0; v < nv; ++v, ++row) {
+    if (row >= lines.size())
+      return detail::concat("truncated: header announces ", nv, " vertices and ", nf, " faces, file ends after ",
+                            v, " vertices");
+    const auto& tok = lines[row];
+    if (static_cast<int>(tok.size()) < coords) return detail::concat("vertex ", v, ": expected ", coords, " coordinates");
+    double x[4] = {0, 0, 0, 1};
+    for (int c = 0; c < coords; ++c) {
+      if (!parse_double_token(tok[static_cast<std::size_t>(c)], x[c]))
+        return detail::concat("vertex ", v, ": cannot parse coordinate '", tok[static_cast<std::size_t>(c)], "'");
+      if (!std::isfinite(x[c]))
+        return detail::concat("vertex ", v, ": coordinate '", tok[static_cast<std::size_t>(c)], "' is not a finite number");
+    }
+    if (x[3] == 0.0) return detail::concat("vertex ", v, ": homogeneous coordinate w is 0");
+    points.emplace_back(x[0] / x[3], x[1] / x[3], x[2] / x[3]);
+  }
+  polygons.reserve(static_cast<std::size_t>(nf));
+  for (long long f = 0; f < nf; ++f, ++row) {
+    if (row >= lines.size())
+      return detail::concat("truncated: header announces ", nf, " faces, file ends after ", f, " faces");
+    const auto& tok = lines[row];
+    long long n = 0;
+    if (!parse_long_token(tok[0], n) || n < 0)
+      return detail::concat("face ", f, ": cannot parse corner count '", tok[0], "'");
+    if (static_cast<unsigned long long>(n) > kMaxPolygonCorners || static_cast<long long>(tok.size()) < n + 1)
+      return detail::concat("face ", f, ": announces ", n, " corners, lists ", tok.size() - 1);
+    Polygon poly;
+    poly.reserve(static_cast<std::size_t>(n));
+    for (long long j = 1; j <= n; ++j) {
+      long long id = 0;
+      if (!parse_long_token(tok[static_cast<std::size_t>(j)], id))
+        return detail::concat("face ", f, ": cannot parse vertex index '", tok[static_cast<std::size_t>(j)], "'");
+      if (id < 0 || id >= nv) return detail::concat("face ", f, ": vertex index ", id, " out of range [0, ", nv, ")");
+      poly.push_back(static_cast<std::size_t>(id));
+    }
+    polygons.push_back(std::move(poly));
   }
   return "";
 }
@@ -427,12 +573,21 @@ Mesh read_mesh(const std::filesystem::path& path) {
   std::vector<Polygon> polygons;
   bool ok = false;
   try {
-    if (format == Format::Off) guard_off_header(data, what);
+    if (format == Format::Off) {
+      pre_guard_off_counts(data, what);
+      guard_off_header(data, what);
+    }
     if (format == Format::Ply) {
       const std::string why = check_ply_layout(data);
       VFSD_CHECK(why.empty(), what, ": malformed PLY file: ", why);
     }
-    ok = cgal_read(format, data, points, polygons);
+    if (format == Format::Off && !looks_binary_off(data)) {
+      const std::string why = read_ascii_off(data, points, polygons);
+      VFSD_CHECK(why.empty(), what, ": malformed OFF file: ", why);
+      ok = true;
+    } else {
+      ok = cgal_read(format, data, points, polygons);
+    }
   } catch (const InvalidInput&) {
     throw;
   } catch (const PolygonTooLarge& e) {

@@ -179,7 +179,7 @@ void draw_text(Image& image, int x, int y, const std::string& text, Rgb color, i
 ColorBarLayout colorbar_layout(int width, int height) {
   ColorBarLayout l;
   const int bar_w = std::max(8, width / 40);
-  l.x1 = width - std::max(60, width / 10);
+  l.x1 = width - std::max(64, width / 8);
   l.x0 = l.x1 - bar_w;
   l.y0 = height / 5;
   l.y1 = height - height / 5;

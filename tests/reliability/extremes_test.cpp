@@ -42,9 +42,11 @@ void expect_valid(const std::shared_ptr<Problem>& p, const DeformResult& r, doub
   EXPECT_EQ(r.integration->band_violations, 0);
   EXPECT_LT(std::abs(volume_change(*p, r.positions)), max_volume_change);
   // O ∪ Fx bit-identical.
-  for (int v = 0; v < p->rest.num_vertices(); ++v)
-    if (p->regions.labels[v] == Region::Fixed || p->regions.labels[v] == Region::OuterBand)
+  for (int v = 0; v < p->rest.num_vertices(); ++v) {
+    if (p->regions.labels[v] == Region::Fixed || p->regions.labels[v] == Region::OuterBand) {
       ASSERT_TRUE((r.positions.row(v).array() == p->rest.V.row(v).array()).all()) << "vertex " << v;
+    }
+  }
 }
 
 // ---- bends ------------------------------------------------------------------------------------------
@@ -94,10 +96,13 @@ TEST(Extremes, FullAndOneAndAHalfTurnTwistsAreComputed) {
     SCOPED_TRACE(deg);
     expect_valid(p, r, 2e-2);
     // A full turn brings the handle back: rigid vertices are where they started (to rounding).
-    if (deg == 360.0)
-      for (int v = 0; v < p->rest.num_vertices(); ++v)
-        if (p->regions.labels[v] == Region::Handle)
+    if (deg == 360.0) {
+      for (int v = 0; v < p->rest.num_vertices(); ++v) {
+        if (p->regions.labels[v] == Region::Handle) {
           ASSERT_LT((r.positions.row(v) - p->rest.V.row(v)).norm(), 1e-12);
+        }
+      }
+    }
   }
 }
 

@@ -1,0 +1,207 @@
+// Issue 8: the CPU VFSD speed targets, measured with their own yardsticks in the same run:
+//  - BM_FmaPeak: the machine's double-precision FMA peak (8-wide independent chains, both cores);
+//  - BM_FieldKernel: the vectorised field kernel in GFLOP/s (analytic flop count) and as a fraction
+//    of the peak measured in this process;
+//  - BM_Bend50k: a 90° bend of a 50k-vertex box, normals included, after checking the accuracy target
+//    (final positions within 1e-5 × bbox diagonal of RK4 with 2000 steps on sampled support vertices);
+//  - BM_ScalingCylinder: vertices/s from 10k to 1M vertices with the peak resident memory.
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "deform/vfsd_deformer.h"
+#include "field/deformation_field.h"
+#include "field/field_kernel.h"
+#include "scenario/problem_builder.h"
+#include "scenario/scenario.h"
+
+namespace {
+
+using namespace vfsd;
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define VFSD_BENCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define VFSD_BENCH_CLONES
+#endif
+
+// 16 independent chains of 8-lane FMAs: 256 flops per iteration, no dependency stalls.
+VFSD_BENCH_CLONES double fma_chains(long iterations) {
+  alignas(64) double acc[16][8];
+  for (int c = 0; c < 16; ++c)
+    for (int l = 0; l < 8; ++l) acc[c][l] = 1.0 + 1e-3 * (c + l);
+  const double a = 0.999999, b = 1e-7;
+  for (long i = 0; i < iterations; ++i)
+    for (int c = 0; c < 16; ++c) {
+#pragma omp simd
+      for (int l = 0; l < 8; ++l) acc[c][l] = acc[c][l] * a + b;
+    }
+  double s = 0;
+  for (int c = 0; c < 16; ++c)
+    for (int l = 0; l < 8; ++l) s += acc[c][l];
+  return s;
+}
+
+double measure_peak_gflops(int threads) {
+  const long iters = 2000000;
+  const auto t0 = std::chrono::steady_clock::now();
+  tbb::parallel_for(0, threads, [&](int) { benchmark::DoNotOptimize(fma_chains(iters)); });
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return 256.0 * iters * threads / s * 1e-9;
+}
+
+double peak_gflops() {
+  static const double peak = [] {
+    double best = 0;
+    for (int rep = 0; rep < 3; ++rep) best = std::max(best, measure_peak_gflops(2));
+    return best;
+  }();
+  return peak;
+}
+
+void BM_FmaPeak(benchmark::State& state) {
+  double g = 0;
+  for (auto _ : state) g = measure_peak_gflops(static_cast<int>(state.range(0)));
+  state.counters["GFLOPs"] = g;
+}
+BENCHMARK(BM_FmaPeak)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+std::string ring_json(double z, int n, double r = 1.0) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "[";
+  for (int j = 0; j < n; ++j)
+    os << (j ? "," : "") << "[" << r * std::cos(2 * M_PI * j / n) << "," << r * std::sin(2 * M_PI * j / n) << "," << z << "]";
+  return os.str() + "]";
+}
+
+std::string rect_json(double z, int per_side) {
+  std::ostringstream os;
+  os.precision(17);
+  const double c[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  os << "[";
+  bool first = true;
+  for (int k = 0; k < 4; ++k)
+    for (int i = 0; i < per_side; ++i) {
+      const double f = static_cast<double>(i) / per_side;
+      os << (first ? "" : ",") << "[" << c[k][0] + (c[(k + 1) % 4][0] - c[k][0]) * f << ","
+         << c[k][1] + (c[(k + 1) % 4][1] - c[k][1]) * f << "," << z << "]";
+      first = false;
+    }
+  return os.str() + "]";
+}
+
+std::shared_ptr<Problem> cylinder(int segments, int rings, int points, double tolerance) {
+  std::ostringstream os;
+  os << R"({"name":"cyl","mesh":"builtin:cylinder?segments=)" << segments << "&rings=" << rings
+     << R"(","boundaries":{"inner":{"points":)" << ring_json(3.4, points) << R"(,"threshold":0.1},"outer":{"points":)"
+     << ring_json(0.6, points) << R"(,"threshold":0.1}},"handle":{"knob":[0,0,4],"joint":[0,0,2]},)"
+     << R"("motion":{"type":"rotate","axis":[1,0,0],"angle_deg":90},"integration":{"method":"dopri5","tolerance":)"
+     << tolerance << "}}";
+  return build_problem(parse_scenario(os.str(), ""));
+}
+
+// The 50k box: 1×1×4, 40×40×292 divisions (49,922 vertices), 8-point rectangles at z = 1 and 3.
+std::shared_ptr<Problem> box50k(double tolerance) {
+  std::ostringstream os;
+  os << R"({"name":"box50k","mesh":"builtin:box?size_x=1&size_y=1&size_z=4&nx=40&ny=40&nz=292",)"
+     << R"("boundaries":{"inner":{"points":)" << rect_json(3.0, 2) << R"(,"threshold":0.03},"outer":{"points":)"
+     << rect_json(1.0, 2) << R"(,"threshold":0.03}},"handle":{"knob":[0.5,0.5,4],"joint":[0.5,0.5,2]},)"
+     << R"("motion":{"type":"rotate","axis":[1,0,0],"angle_deg":90},"integration":{"method":"dopri5","tolerance":)"
+     << tolerance << "}}";
+  return build_problem(parse_scenario(os.str(), ""));
+}
+
+// Analytic flops of one k = 2 kernel evaluation: 30 per segment, ≈150 for sincos, rotations, blend, v.
+double kernel_flops(const Problem& P) {
+  return 30.0 * (P.boundaries.inner.segments().size() + P.boundaries.outer.segments().size()) + 150.0;
+}
+
+void BM_FieldKernel(benchmark::State& state) {
+  const auto P = cylinder(64, 80, static_cast<int>(state.range(0)), 1e-7);
+  const DeformationField f(P->boundaries.inner, P->boundaries.outer, P->boundaries.params, P->motion,
+                           MotionField::from_motion(P->motion));
+  const FieldKernel kernel(f);
+  const auto support = P->regions.vertices(Region::Support);
+  const int batches = static_cast<int>(support.size()) / kLanes;
+  std::vector<LanePoints> points(batches);
+  for (int b = 0; b < batches; ++b)
+    for (int l = 0; l < kLanes; ++l) {
+      const int v = support[b * kLanes + l];
+      points[b].x[l] = P->rest.V(v, 0), points[b].y[l] = P->rest.V(v, 1), points[b].z[l] = P->rest.V(v, 2);
+    }
+  LaneArray t;
+  for (int l = 0; l < kLanes; ++l) t[l] = 0.5;
+  for (auto _ : state) {
+    tbb::parallel_for(0, batches, [&](int b) {
+      LanePoints v;
+      kernel.velocity(points[b], t, v);
+      benchmark::DoNotOptimize(v);
+    });
+  }
+  const double evals = static_cast<double>(batches) * kLanes * state.iterations();
+  state.counters["evals/s"] = benchmark::Counter(evals, benchmark::Counter::kIsRate);
+  state.counters["GFLOPs"] = benchmark::Counter(evals * kernel_flops(*P) * 1e-9, benchmark::Counter::kIsRate);
+  state.counters["peak_GFLOPs"] = peak_gflops();
+}
+BENCHMARK(BM_FieldKernel)->Arg(8)->Arg(17)->Arg(23)->Arg(32)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// Accuracy gate: sampled support vertices against RK4 with 2000 steps.
+bool accurate(const Problem& P, const DeformResult& r, double* worst_out) {
+  const DeformationField f(P.boundaries.inner, P.boundaries.outer, P.boundaries.params, P.motion,
+                           MotionField::from_motion(P.motion));
+  const auto v = [&](const Eigen::Vector3d& x, double t) { return f.velocity(x, t); };
+  const auto support = P.regions.vertices(Region::Support);
+  double worst = 0;
+  const size_t stride = std::max<size_t>(1, support.size() / 200);
+  for (size_t i = 0; i < support.size(); i += stride)
+    worst = std::max(worst, (integrate_rk4(v, P.rest.V.row(support[i]).transpose(), 0, 1, 2000) -
+                             r.positions.row(support[i]).transpose()).norm());
+  *worst_out = worst / P.bbox_diagonal;
+  return worst <= 1e-5 * P.bbox_diagonal;
+}
+
+void BM_Bend50k(benchmark::State& state) {
+  const auto P = box50k(5e-8);
+  VfsdDeformer d;
+  d.prepare(P);
+  double worst = 0;
+  if (!accurate(*P, d.deform(1.0), &worst)) {
+    state.SkipWithError("accuracy target missed: error above 1e-5 x bbox diagonal");
+    return;
+  }
+  double ms = 0;
+  for (auto _ : state) {
+    const DeformResult r = d.deform(1.0);
+    ms = r.deform_ms + r.normals_ms;
+    benchmark::DoNotOptimize(r.positions.data());
+  }
+  state.counters["vertices"] = P->rest.num_vertices();
+  state.counters["support"] = P->regions.count(Region::Support);
+  state.counters["v/s"] = benchmark::Counter(static_cast<double>(P->rest.num_vertices()) * state.iterations(),
+                                             benchmark::Counter::kIsRate);
+  state.counters["rel_err_vs_rk4"] = worst;
+  state.counters["last_ms_incl_normals"] = ms;
+}
+BENCHMARK(BM_Bend50k)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+void BM_ScalingCylinder(benchmark::State& state) {
+  const int segments = static_cast<int>(state.range(0));
+  const auto P = cylinder(segments, segments * 5 / 4, 8, 1e-7);
+  VfsdDeformer d;
+  d.prepare(P);
+  for (auto _ : state) benchmark::DoNotOptimize(d.deform(1.0).positions.data());
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  state.counters["vertices"] = P->rest.num_vertices();
+  state.counters["v/s"] = benchmark::Counter(static_cast<double>(P->rest.num_vertices()) * state.iterations(),
+                                             benchmark::Counter::kIsRate);
+  state.counters["peak_rss_MiB"] = ru.ru_maxrss / 1024.0;
+}
+// ≈10k, 40k, 160k, 1M vertices.
+BENCHMARK(BM_ScalingCylinder)->Arg(80)->Arg(160)->Arg(320)->Arg(800)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace

@@ -1,0 +1,20 @@
+#!/usr/bin/python3
+"""caption.py COMPARE_CSV METHOD [AMOUNT]: the caption under a comparison image, from `vfsd compare`'s
+compare.csv: the volume change and the new self-intersection count of METHOD at AMOUNT (default 1)."""
+import csv
+import sys
+
+path, method = sys.argv[1], sys.argv[2]
+amount = sys.argv[3] if len(sys.argv) > 3 else "1"
+for row in csv.DictReader(open(path)):
+    if row["method"] == method and row["amount"] == amount:
+        if row["status"] != "ok":
+            print("FAILED")
+            break
+        dv = row.get("volume_change_pct", "")
+        si = row.get("self_intersections_new", "")
+        dv = f"{float(dv):+.3f}%" if dv else "n/a"
+        print(f"DV/V {dv}  NEW SI {si or 'n/a'}")
+        break
+else:
+    print("n/a")

@@ -1,0 +1,48 @@
+# Helpers sourced by scripts/regenerate_figures.sh for the figure specs paper_figures/fig*.sh.
+# Provided by the caller: ROOT, VFSD (the vfsd binary), OUT (paper_figures/out), WORK (scratch:
+# deformed meshes, reports, compare folders), DATASETS (datasets/), PY (/usr/bin/python3).
+# Image size: FIG_W × FIG_H (default 800×600).
+FIG_W="${FIG_W:-800}"
+FIG_H="${FIG_H:-600}"
+: > "${NOTES:=$WORK/notes.txt}"
+
+# scene NAME SUBSTITUTE_JSON: sets SCEN to datasets/scenarios/NAME.json when it exists, else to the
+# builtin substitute paper_figures/scenes/SUBSTITUTE_JSON, and SUBST to a note for titles.
+scene() {
+  if [ -f "$DATASETS/scenarios/$1.json" ]; then
+    SCEN="$DATASETS/scenarios/$1.json"
+    SUBST=""
+  else
+    SCEN="$ROOT/paper_figures/scenes/$2"
+    SUBST=" (SUBSTITUTE: builtin shape, datasets/ missing)"
+    echo "$1: datasets/scenarios/$1.json missing; substituted paper_figures/scenes/$2" >> "$NOTES"
+  fi
+}
+
+# deform STEM [vfsd deform options...]: deforms $SCEN into $WORK/STEM.off with report $WORK/STEM.json.
+deform() {
+  local stem="$1"
+  shift
+  "$VFSD" deform "$SCEN" -o "$WORK/$stem.off" --report "$WORK/$stem.json" -q "$@"
+}
+
+# [RW=W RH=H] render OUT_NAME [vfsd render options...]: renders $SCEN to $OUT/OUT_NAME (RW×RH
+# pixels, default FIG_W×FIG_H).
+render() {
+  local name="$1"
+  shift
+  "$VFSD" render "$SCEN" -W "${RW:-$FIG_W}" -H "${RH:-$FIG_H}" -o "$OUT/$name" -q "$@"
+  echo "  $name"
+}
+
+# metric REPORT.json KEY: prints metrics.KEY of a report ("n/a" when absent).
+metric() {
+  "$PY" - "$1" "$2" <<'PYEOF'
+import json, sys
+try:
+    v = json.load(open(sys.argv[1]))["metrics"].get(sys.argv[2])
+except Exception:
+    v = None
+print("n/a" if v is None else (f"{v:.4g}" if isinstance(v, float) else v))
+PYEOF
+}

@@ -1,0 +1,128 @@
+#!/usr/bin/env bash
+# Regenerates the paper's figures and our comparisons into paper_figures/out/ (ignored by git):
+# one or more PNGs per figure, figN_<what>.png, and Table 1 as table1.md (+ table1_*.png).
+# Each figure's spec is paper_figures/figN.sh (sourced with the helpers of paper_figures/lib.sh);
+# paper_figures/README.md lists them.
+# Builds what is missing first (scripts/setup.sh, scripts/build.sh); generates datasets/ with
+# scripts/datasets.sh when it is missing (else the specs substitute builtin shapes and say so).
+# Env: BUILD_DIR (default build), FIGURES_OUT (default paper_figures/out), FIG_W / FIG_H (800×600),
+#      FIGURES_ONLY="1 4" (only these figures; "table1" for the table), FIGURES_SKIP_SETUP=1,
+#      FIGURES_SKIP_DATASETS=1, FIGURES_SKIP_COMPARE=1 (no baselines: VFSD only).
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="${BUILD_DIR:-$ROOT/build}"
+OUT="${FIGURES_OUT:-$ROOT/paper_figures/out}"
+WORK="$OUT/work"
+DATASETS="${DATASETS_DIR:-$ROOT/datasets}"
+PY=/usr/bin/python3
+start=$(date +%s)
+
+[ "${FIGURES_SKIP_SETUP:-0}" = 1 ] || "$ROOT/scripts/setup.sh"
+"$PY" -c "import matplotlib" 2>/dev/null || { echo "figures: $PY lacks matplotlib (apt-get install python3-matplotlib; scripts/setup.sh does)" >&2; exit 1; }
+
+VFSD="$BUILD/bin/vfsd"
+if ! "$VFSD" render --help > /dev/null 2>&1; then
+  echo "figures: building vfsd with the renderer in $BUILD"
+  if [ ! -f "$BUILD/CMakeCache.txt" ]; then
+    BUILD_DIR="$BUILD" "$ROOT/scripts/build.sh" -DVFSD_BUILD_BENCH=OFF -DVFSD_BUILD_TESTS=OFF
+  else
+    cmake --build "$BUILD" -j "${JOBS:-$(nproc)}" --target vfsd
+  fi
+fi
+"$VFSD" render --help > /dev/null 2>&1 || { echo "figures: $VFSD has no render command (is VFSD_WITH_GL on and libpng installed?)" >&2; exit 1; }
+
+if [ ! -d "$DATASETS/scenarios" ] && [ "${FIGURES_SKIP_DATASETS:-0}" != 1 ] && [ -x "$ROOT/scripts/datasets.sh" ]; then
+  echo "figures: datasets/ missing; running scripts/datasets.sh (scaling series and deform runs skipped)"
+  BUILD_DIR="$BUILD" DATASETS_DIR="$DATASETS" DATASETS_SKIP_SCALING=1 DATASETS_SKIP_DEFORM=1 "$ROOT/scripts/datasets.sh" \
+    || echo "figures: scripts/datasets.sh failed; builtin substitutes are used where scenarios are missing" >&2
+fi
+
+mkdir -p "$OUT" "$WORK"
+export ROOT VFSD OUT WORK DATASETS PY
+NOTES="$WORK/notes.txt"
+# shellcheck source=../paper_figures/lib.sh
+source "$ROOT/paper_figures/lib.sh"
+have_compare=0
+"$VFSD" compare --help > /dev/null 2>&1 && [ "${FIGURES_SKIP_COMPARE:-0}" != 1 ] && have_compare=1
+want() { [ -z "${FIGURES_ONLY:-}" ] || [[ " $FIGURES_ONLY " == *" $1 "* ]]; }
+
+failed=()
+for n in 1 2 3 4 5 6 7 8; do
+  want "$n" || continue
+  echo "figures: Fig. $n"
+  t0=$(date +%s)
+  if [ "$n" = 4 ] && [ "$have_compare" = 0 ]; then
+    # No baselines in this build: VFSD only.
+    fig4_only_vfsd() {
+      for s in "fig4_box_bend substitute_box_bend90.json box 1,0.35,-0.25 0,0,1" \
+               "fig4_dragon_head_lift substitute_dragon_cylinder.json dragon -0.4,-0.3,-1 0,1,0" \
+               "fig4_leg_bend1 substitute_leg_cylinder.json leg -0.4,-0.3,-1 0,1,0" \
+               "fig4_hand_thumb_bend substitute_finger_cylinder.json finger -0.4,-0.3,-1 0,1,0"; do
+        set -- $s
+        scene "$1" "$2"
+        deform "fig4_$3"
+        render "fig4_$3_rest.png" --color labels --view="$4" --up="$5" --title "Fig. 4 $3: rest$SUBST"
+        render "fig4_$3_vfsd.png" --deformed "$WORK/fig4_$3.off" --color labels --view="$4" --up="$5" --title "Fig. 4 $3: VFSD$SUBST"
+      done
+    }
+    ( fig4_only_vfsd ) || failed+=("4")
+  else
+    ( source "$ROOT/paper_figures/fig$n.sh" ) || failed+=("$n")
+  fi
+  echo "figures: Fig. $n done in $(( $(date +%s) - t0 )) s"
+done
+
+if want table1 || want 4; then
+  echo "figures: comparison plots and Table 1"
+  if [ "$have_compare" = 1 ]; then
+    # Volume change vs bend angle: a sweep of amounts on the finger (Fig. 4 / Table 1 finger).
+    scene fig4_finger_capsule_bend substitute_finger_cylinder.json
+    mkdir -p "$WORK/compare_sweep"
+    cp "$SCEN" "$WORK/compare_sweep/scenario.json"
+    "$VFSD" compare "$SCEN" --amounts 0.25,0.5,0.75,1 -o "$WORK/compare_sweep" > "$WORK/compare_sweep.log" 2>&1 || true
+    # Vertices/s vs mesh size: the builtin box at three resolutions, every method.
+    for nz in 16 32 64; do
+      n=$((nz / 4))
+      "$PY" - "$ROOT/paper_figures/scenes/substitute_box_bend90.json" "$WORK/scaling_box_$nz.json" "$n" "$nz" <<'PYEOF'
+import json, sys
+d = json.load(open(sys.argv[1])); n, nz = int(sys.argv[3]), int(sys.argv[4])
+d["name"] = f"box_{nz}"; d["mesh"] = f"builtin:box?size_x=1&size_y=1&size_z=4&nx={n}&ny={n}&nz={nz}"
+t = 0.05 * 16 / n
+d["boundaries"]["inner"]["threshold"] = d["boundaries"]["outer"]["threshold"] = min(0.2, t)
+json.dump(d, open(sys.argv[2], "w"), indent=1)
+PYEOF
+      "$VFSD" compare "$WORK/scaling_box_$nz.json" --amounts 1 -o "$WORK/scaling_$nz" > "$WORK/scaling_$nz.log" 2>&1 || true
+    done
+    "$PY" "$ROOT/paper_figures/plots.py" "$WORK" "$OUT" || failed+=("plots")
+  fi
+  # Table 1: the experiments engine's table when this build has it, else vfsd deform timings.
+  if "$VFSD" experiment --help > /dev/null 2>&1 && [ -f "$ROOT/experiments/table1.json" ]; then
+    if "$VFSD" experiment "$ROOT/experiments/table1.json" -o "$WORK/table1" -q > "$WORK/table1.log" 2>&1 \
+       && [ -f "$WORK/table1/table1.md" ]; then
+      { echo "<!-- from: vfsd experiment experiments/table1.json (measured on this machine) -->"; cat "$WORK/table1/table1.md"; } > "$OUT/table1.md"
+      echo "  table1.md (vfsd experiment)"
+    else
+      echo "figures: vfsd experiment failed (see $WORK/table1.log); Table 1 from vfsd deform" >&2
+    fi
+  fi
+  if [ ! -f "$OUT/table1.md" ] || ! grep -q "vfsd experiment" "$OUT/table1.md"; then
+    reports=()
+    for s in box dragon_substitute leg_bend1 leg_bend2 finger; do
+      f="$ROOT/experiments/scenarios/table1_$s.json"
+      [ -f "$f" ] || continue
+      label=${s%_substitute}; label=${label/leg_bend/leg}
+      "$VFSD" deform "$f" --report "$WORK/table1_$label.json" -q && reports+=("$WORK/table1_$label.json")
+    done
+    "$PY" "$ROOT/paper_figures/table1_from_reports.py" "$OUT/table1.md" "${reports[@]}" || failed+=("table1")
+  fi
+fi
+
+if [ -s "$NOTES" ]; then
+  echo "figures: substitutions:"
+  sed 's/^/  /' "$NOTES"
+fi
+echo "figures: $(find "$OUT" -maxdepth 1 -name '*.png' | wc -l) PNGs in $OUT, $(( $(date +%s) - start )) s"
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "figures: FAILED: ${failed[*]}" >&2
+  exit 1
+fi
