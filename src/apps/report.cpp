@@ -99,7 +99,9 @@ bool find_non_finite(const json& j, std::string& path, double& value) {
     for (const auto& [key, child] : j.items()) {
       std::string sub;
       if (find_non_finite(child, sub, value)) {
-        path = key + (sub.empty() || sub[0] == '[' ? "" : ".") + sub;
+        path = key;
+        if (!sub.empty() && sub[0] != '[') path += '.';
+        path += sub;
         return true;
       }
     }
@@ -107,7 +109,11 @@ bool find_non_finite(const json& j, std::string& path, double& value) {
     for (std::size_t i = 0; i < j.size(); ++i) {
       std::string sub;
       if (find_non_finite(j[i], sub, value)) {
-        path = "[" + std::to_string(i) + "]" + (sub.empty() || sub[0] == '[' ? "" : ".") + sub;
+        path = "[";
+        path += std::to_string(i);
+        path += ']';
+        if (!sub.empty() && sub[0] != '[') path += '.';
+        path += sub;
         return true;
       }
     }
@@ -153,6 +159,25 @@ std::string summarize_report(const json& r) {
          << ", dV/V " << m["volume_change_pct"].get<double>() / 100.0 << "\n";
     else
       os << "  volume    n/a: " << m.value("volume_null_reason", std::string("?")) << "\n";
+    // The rest of the metrics block, when the metrics module filled it.
+    auto number = [&](const char* key) -> std::string {
+      if (!m.contains(key) || !m[key].is_number()) return "n/a";
+      std::ostringstream v;
+      v.precision(3);
+      if (m[key].is_number_integer()) v << m[key].get<long long>();
+      else v << m[key].get<double>();
+      return v.str();
+    };
+    if (m.contains("self_intersections_new"))
+      os << "  fold-over new self-intersections " << number("self_intersections_new") << " (rest "
+         << number("self_intersections_rest") << "), flipped faces " << number("flipped_faces") << "\n";
+    if (m.contains("handle_rigidity_error"))
+      os << "  regions   handle rigidity error " << number("handle_rigidity_error") << ", fixed drift "
+         << number("fixed_max_displacement") << " (x bbox diagonal)\n";
+    if (m.contains("surface_distortion") && m["surface_distortion"].is_object() &&
+        m["surface_distortion"].contains("conformal_p95") && m["surface_distortion"]["conformal_p95"].is_number())
+      os << "  distort.  conformal p95 " << m["surface_distortion"]["conformal_p95"].get<double>() << ", area log max "
+         << m["surface_distortion"].value("area_log_max", 0.0) << "\n";
   }
   return os.str();
 }

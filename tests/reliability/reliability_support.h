@@ -63,7 +63,10 @@ inline std::string cylinder_json(const CylinderScenario& c) {
   const auto points = [&](const std::vector<Eigen::Vector3d>& given, double z) {
     const auto pts = given.empty() ? ring(z) : given;
     std::string out = "[";
-    for (std::size_t i = 0; i < pts.size(); ++i) out += (i ? "," : "") + json_vec(s * pts[i]);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (i) out += ',';
+      out += json_vec(s * pts[i]);
+    }
     return out + "]";
   };
   std::ostringstream os;
