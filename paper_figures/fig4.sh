@@ -7,7 +7,7 @@
 fig4_scene() {  # NAME SUBSTITUTE LABEL VIEW UP [FIT]  (FIT: moving = zoom on the non-fixed part)
   local name="$1" sub="$2" label="$3" view="$4" up="$5" fit="${6:-}"
   local fitargs=() rowfit=(--fit-mesh "$WORK/compare_$label/vfsd_1.off")
-  if [ -n "$fit" ]; then fitargs=(--fit "$fit"); rowfit=(--fit "$fit"); fi
+  if [ -n "$fit" ]; then fitargs=(--fit "$fit" --zoom 0.6); rowfit=(--fit "$fit"); fi
   scene "$name" "$sub"
   local cmp="$WORK/compare_$label"
   "$VFSD" compare "$SCEN" --amounts 1 -o "$cmp" > "$cmp.log" 2>&1 || echo "  compare $label: some methods failed (see $cmp.log)"
@@ -27,7 +27,7 @@ fig4_scene() {  # NAME SUBSTITUTE LABEL VIEW UP [FIT]  (FIT: moving = zoom on th
     RW=480 RH=400 render "fig4_${label}_row_${m}.png" --deformed "$cmp/${m}_1.off" --color labels \
       --view="$view" --up="$up" "${rowfit[@]}" --zoom 0.9 --title "$m" --caption "$caption"
   done
-  "$PY" "$ROOT/paper_figures/montage.py" "$OUT/fig4_${label}_comparison.png" \
+  "$PY" "$ROOT/paper_figures/montage.py" "$OUT/fig4_${label}_comparison.png" --columns 5 \
     "Fig. 4 $label: VFSD vs baselines (under each: volume change, new self-intersections)$SUBST" \
     $(for m in vfsd $methods; do [ -f "$OUT/fig4_${label}_row_${m}.png" ] && echo "$OUT/fig4_${label}_row_${m}.png"; done | awk '!seen[$0]++')
 }

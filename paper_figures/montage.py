@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""montage.py OUT.png TITLE [--columns N] IMAGE...: puts PNGs side by side (one row, or N columns)."""
+"""montage.py OUT.png [--columns N] TITLE IMAGE...: puts PNGs side by side (one row, or N columns)."""
 import math
 import os
 import sys
@@ -11,12 +11,13 @@ import matplotlib.image as mpimg  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 
 args = sys.argv[1:]
+cols = None
+if "--columns" in args:
+    i = args.index("--columns")
+    cols = int(args[i + 1])
+    del args[i:i + 2]
 out, title = args[0], args[1]
 rest = args[2:]
-cols = None
-if rest and rest[0] == "--columns":
-    cols = int(rest[1])
-    rest = rest[2:]
 images = [p for p in rest if os.path.exists(p)]
 if not images:
     print(f"montage: no images for {out}", file=sys.stderr)

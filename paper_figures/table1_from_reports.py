@@ -9,7 +9,7 @@ PAPER = {"box": (47296, 788267, 647890), "dragon": (86814, 413400, 369421), "leg
          "leg2": (31014, 443057, 364871), "finger": (2725, 454167, 454167)}
 out = sys.argv[1]
 lines = ["# Table 1 (measured here with `vfsd deform`, VFSD CPU backend, amount 1)", "",
-         "Not the experiments engine's table (no `vfsd experiment` in this build): one run per scene.", "",
+         "Not the experiments engine's table (`vfsd experiment` unavailable in this build, or it failed): one run per scene.", "",
          "| shape | vertices | v/s (integration) | v/s (integration + normals) | paper vertices | paper v/s (int.) | paper v/s (int. + normals) |",
          "|---|---|---|---|---|---|---|"]
 for path in sys.argv[2:]:

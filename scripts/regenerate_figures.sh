@@ -81,7 +81,7 @@ if want table1 || want 4; then
     cp "$SCEN" "$WORK/compare_sweep/scenario.json"
     "$VFSD" compare "$SCEN" --amounts 0.25,0.5,0.75,1 -o "$WORK/compare_sweep" > "$WORK/compare_sweep.log" 2>&1 || true
     # Vertices/s vs mesh size: the builtin box at three resolutions, every method.
-    for nz in 16 32 64; do
+    for nz in 32 64 96; do
       n=$((nz / 4))
       "$PY" - "$ROOT/paper_figures/scenes/substitute_box_bend90.json" "$WORK/scaling_box_$nz.json" "$n" "$nz" <<'PYEOF'
 import json, sys
@@ -97,6 +97,7 @@ PYEOF
   fi
   # Table 1: the experiments engine's table when this build has it, else vfsd deform timings.
   if "$VFSD" experiment --help > /dev/null 2>&1 && [ -f "$ROOT/experiments/table1.json" ]; then
+    rm -rf "$WORK/table1"  # vfsd experiment refuses a folder holding another run's records
     if "$VFSD" experiment "$ROOT/experiments/table1.json" -o "$WORK/table1" -q > "$WORK/table1.log" 2>&1 \
        && [ -f "$WORK/table1/table1.md" ]; then
       { echo "<!-- from: vfsd experiment experiments/table1.json (measured on this machine) -->"; cat "$WORK/table1/table1.md"; } > "$OUT/table1.md"

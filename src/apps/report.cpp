@@ -67,6 +67,8 @@ void add_metrics(json& report, const Problem& problem, const Positions& deformed
   const MetricsReport mr = evaluate_metrics(problem.rest, deformed, &problem.regions, settings, space_map);
   const json full = metrics_to_json(mr);
   for (const auto& [key, value] : full.items()) m[key] = value;
+  if (!selection.field_distortion)
+    m["field_distortion_null_reason"] = "not requested (vfsd deform --field-distortion, or vfsd metrics)";
 #else
   (void)space_map;
   (void)selection;

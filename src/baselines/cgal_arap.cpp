@@ -125,8 +125,7 @@ void CgalArapDeformer::prepare(std::shared_ptr<const Problem> problem) {
 
 DeformResult CgalArapDeformer::deform(double amount) {
   const std::string name = method();
-  VFSD_CHECK(impl_ != nullptr, name, ": deform() before prepare()");
-  VFSD_CHECK(std::isfinite(amount), name, ": amount must be finite, got ", amount);
+  require_deformable(impl_ != nullptr, amount);
   Impl& m = *impl_;
   const Problem& P = *m.problem;
   DeformResult result;

@@ -126,8 +126,7 @@ void LseDeformer::prepare(std::shared_ptr<const Problem> problem) {
 }
 
 DeformResult LseDeformer::deform(double amount) {
-  VFSD_CHECK(impl_ != nullptr, "lse: deform() before prepare()");
-  VFSD_CHECK(std::isfinite(amount), "lse: amount must be finite, got ", amount);
+  require_deformable(impl_ != nullptr, amount);
   Impl& m = *impl_;
   const Problem& P = *m.problem;
   DeformResult result;

@@ -53,6 +53,10 @@ class Deformer {
   double setup_ms() const { return setup_ms_; }
 
  protected:
+  /// The preconditions every deform() shares: prepare() succeeded and the amount is finite.
+  /// \throw InvalidInput naming the method (and backend) otherwise.
+  void require_deformable(bool prepared, double amount) const;
+
   double setup_ms_ = 0.0;
 };
 

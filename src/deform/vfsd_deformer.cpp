@@ -32,8 +32,7 @@ void VfsdDeformer::prepare(std::shared_ptr<const Problem> problem) {
 }
 
 DeformResult VfsdDeformer::deform(double amount) {
-  VFSD_CHECK(problem_ != nullptr, "vfsd: deform() before prepare()");
-  VFSD_CHECK(std::isfinite(amount), "vfsd: amount must be finite, got ", amount);
+  require_deformable(problem_ != nullptr, amount);
   const Problem& P = *problem_;
   DeformResult result;
   Stopwatch watch;

@@ -248,8 +248,7 @@ void GlslDeformer::prepare(std::shared_ptr<const Problem> problem) {
 }
 
 DeformResult GlslDeformer::deform(double amount) {
-  VFSD_CHECK(problem_ != nullptr, "vfsd (glsl): deform() before prepare()");
-  VFSD_CHECK(std::isfinite(amount), "vfsd (glsl): amount must be finite, got ", amount);
+  require_deformable(problem_ != nullptr, amount);
   const Problem& P = *problem_;
   DeformResult result;
   Stopwatch watch;

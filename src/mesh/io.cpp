@@ -13,6 +13,7 @@
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -107,61 +108,50 @@ std::string one_line(std::string s) {
 
 // ---- OFF guards and diagnostics -------------------------------------------------------------------
 
-/// CGAL's OFF header parser converts (#V + #F + 10)·2.1 to int (File_header_OFF_impl.h), undefined
-/// behaviour for counts past ~1e9 (found by fuzzing, issue 9; tests/fuzz/regressions/mesh_reader/): read
-/// the two counts ourselves first and refuse negative ones or more than the file can hold.
-bool parse_long_token(const std::string& tok, long long& value);
+/// How CGAL's OFF header parser will be kept safe: it converts (#V + #F + 10)·2.1 and 2·#E to int
+/// (File_header_OFF_impl.h), undefined behaviour for large counts, and reads odd headers ("OFF-BINARY",
+/// "OFF BINARY\0...") in ways hard to predict (all found by fuzzing, issue 9; tests/fuzz/regressions/
+/// mesh_reader/). So CGAL sees only binary files whose first line is exactly "[ST][C][N][4]OFF BINARY"
+/// and whose three counts are bounded; everything else is ASCII, read by read_ascii_off, or refused.
+enum class OffKind { Ascii, Binary, BadBinary };
 
-void pre_guard_off_counts(const std::string& data, const std::string& what) {
+OffKind classify_off(const std::string& data, std::size_t& body) {
   std::size_t pos = 0;
-  const auto skip = [&] {
-    for (;;) {
-      while (pos < data.size() && std::isspace(static_cast<unsigned char>(data[pos]))) ++pos;
-      if (pos < data.size() && data[pos] == '#') {
-        while (pos < data.size() && data[pos] != '\n') ++pos;
-        continue;
-      }
-      return;
-    }
-  };
-  const auto token = [&] {
-    skip();
-    const std::size_t begin = pos;
-    while (pos < data.size() && !std::isspace(static_cast<unsigned char>(data[pos])) && data[pos] != '#') ++pos;
-    return data.substr(begin, pos - begin);
-  };
-  long long nv = 0, nf = 0;
-  bool binary = false;
-  std::string first = token();
-  const auto off_at = first.find("OFF");
-  if (off_at == std::string::npos) {
-    if (!parse_long_token(first, nv) || !parse_long_token(token(), nf)) return;  // CGAL reports it
-  } else {
-    const std::size_t keyword_end = pos;
-    if (token() == "BINARY") {
-      binary = true;
+  for (;;) {  // whitespace and '#' comment lines
+    while (pos < data.size() && std::isspace(static_cast<unsigned char>(data[pos]))) ++pos;
+    if (pos < data.size() && data[pos] == '#') {
       while (pos < data.size() && data[pos] != '\n') ++pos;
-      ++pos;
-      if (pos + 8 > data.size()) return;
-      const auto be32 = [&](std::size_t at) {
-        std::uint32_t v = 0;
-        for (int b = 0; b < 4; ++b) v = (v << 8) | static_cast<unsigned char>(data[at + static_cast<std::size_t>(b)]);
-        return static_cast<long long>(static_cast<std::int32_t>(v));
-      };
-      nv = be32(pos);
-      nf = be32(pos + 4);
-    } else {
-      pos = keyword_end;
-      if (first.find('n') != std::string::npos && first.find('n') < off_at) (void)token();  // nOFF dimension
-      if (!parse_long_token(token(), nv) || !parse_long_token(token(), nf)) return;
+      continue;
     }
+    break;
   }
-  VFSD_CHECK(nv >= 0 && nf >= 0, what, ": malformed OFF header: negative vertex or face count (", nv, ", ", nf, ")");
-  const double need = binary ? 12.0 * static_cast<double>(nv) + 4.0 * static_cast<double>(nf)
-                             : 5.0 * static_cast<double>(nv) + 2.0 * static_cast<double>(nf);
-  VFSD_CHECK(need <= static_cast<double>(data.size()) + 1.0 && static_cast<double>(nv + nf) < 5e8, what,
-             ": OFF header announces ", nv, " vertices and ", nf, " faces, more than the ", data.size(),
-             " bytes of the file can hold");
+  const std::size_t eol = data.find('\n', pos);
+  const std::string line = data.substr(pos, eol == std::string::npos ? std::string::npos : eol - pos);
+  if (line.find("BINARY") == std::string::npos) return OffKind::Ascii;
+  std::istringstream ls(line);
+  std::string keyword, binary, extra;
+  ls >> keyword >> binary;
+  static const std::regex kBinaryKeyword("(ST)?C?N?4?OFF");
+  if (eol == std::string::npos || binary != "BINARY" || (ls >> extra) || !std::regex_match(keyword, kBinaryKeyword))
+    return OffKind::BadBinary;
+  body = eol + 1;
+  return OffKind::Binary;
+}
+
+/// Bounds the three big-endian counts of a binary OFF body before CGAL's header parser reads them.
+void guard_binary_off_counts(const std::string& data, std::size_t body, const std::string& what) {
+  VFSD_CHECK(body + 12 <= data.size(), what, ": malformed OFF file: truncated: binary header has no counts");
+  const auto be32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    for (int b = 0; b < 4; ++b) v = (v << 8) | static_cast<unsigned char>(data[at + static_cast<std::size_t>(b)]);
+    return static_cast<long long>(static_cast<std::int32_t>(v));
+  };
+  const long long nv = be32(body), nf = be32(body + 4), ne = be32(body + 8);
+  VFSD_CHECK(nv >= 0 && nf >= 0 && ne >= 0, what, ": malformed OFF header: negative count (", nv, " vertices, ", nf,
+             " faces, ", ne, " edges)");
+  const double need = 12.0 * static_cast<double>(nv) + 4.0 * static_cast<double>(nf);
+  VFSD_CHECK(need <= static_cast<double>(data.size()) + 1.0 && ne <= (1LL << 29), what, ": OFF header announces ", nv,
+             " vertices, ", nf, " faces and ", ne, " edges, more than the ", data.size(), " bytes of the file can hold");
 }
 
 /// Rejects a header that announces more elements than the file could hold, before CGAL allocates
@@ -309,8 +299,8 @@ std::string read_ascii_off(const std::string& data, std::vector<Point>& points, 
   if (!parse_long_token(header[h], nv) || !parse_long_token(header[h + 1], nf) || nv < 0 || nf < 0)
     return "malformed header: expected vertex and face counts";
   if (static_cast<unsigned long long>(nv) > lines.size() || static_cast<unsigned long long>(nf) > lines.size())
-    return detail::concat("truncated: header announces ", nv, " vertices and ", nf, " faces, the file has ",
-                          lines.size(), " lines");
+    return detail::concat("header announces ", nv, " vertices and ", nf, " faces, more than the ", lines.size(),
+                          " lines of the file can hold");
   const int coords = homogeneous ? 4 : 3;
   points.reserve(static_cast<std::size_t>(nv));
   for (long long v = 0; v < nv; ++v, ++row) {
@@ -429,6 +419,13 @@ std::string check_ply_layout(const std::string& data) {
       } else {
         p.value_size = type_size(type);
         if (p.value_size == 0) return "unknown property type in '" + line + "'";
+        // CGAL reads vertex coordinates only as float or double (an integer x is a null dereference in
+        // PLY_element::assign; found by fuzzing, issue 9).
+        std::string name;
+        ls >> name;
+        if (elements.back().name == "vertex" && (name == "x" || name == "y" || name == "z") && type != "float" &&
+            type != "float32" && type != "double" && type != "float64")
+          return "vertex property '" + name + "' must be float or double, got '" + type + "'";
       }
       elements.back().properties.push_back(p);
     } else {
@@ -573,15 +570,19 @@ Mesh read_mesh(const std::filesystem::path& path) {
   std::vector<Polygon> polygons;
   bool ok = false;
   try {
-    if (format == Format::Off) {
-      pre_guard_off_counts(data, what);
+    std::size_t off_body = 0;
+    const OffKind off_kind = format == Format::Off ? classify_off(data, off_body) : OffKind::Ascii;
+    VFSD_CHECK(off_kind != OffKind::BadBinary, what,
+               ": malformed OFF header: a binary header must be the line '[ST][C][N][4]OFF BINARY'");
+    if (format == Format::Off && off_kind == OffKind::Binary) {
+      guard_binary_off_counts(data, off_body, what);
       guard_off_header(data, what);
     }
     if (format == Format::Ply) {
       const std::string why = check_ply_layout(data);
       VFSD_CHECK(why.empty(), what, ": malformed PLY file: ", why);
     }
-    if (format == Format::Off && !looks_binary_off(data)) {
+    if (format == Format::Off && off_kind == OffKind::Ascii) {
       const std::string why = read_ascii_off(data, points, polygons);
       VFSD_CHECK(why.empty(), what, ": malformed OFF file: ", why);
       ok = true;

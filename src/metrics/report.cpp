@@ -75,7 +75,7 @@ MetricsReport evaluate_metrics(const Mesh& rest, const Positions& deformed, cons
   }
 
   if (!settings.field_distortion) {
-    r.field_null_reason = "not requested (vfsd deform --field-distortion, or vfsd metrics)";
+    r.field_null_reason = "disabled";
   } else {
     const MeshReport mr = analyze_mesh(rest);
     if (!mr.closed()) {

@@ -44,7 +44,7 @@ std::unique_ptr<Engine> make_engine(const std::string& name) {
 
 void draw_decorations(Image& image, const Scene& scene) {
   const Rgb ink{0.08f, 0.08f, 0.08f};
-  const int scale = image.height >= 500 ? 2 : 1;
+  const int scale = image.height >= 380 ? 2 : 1;
   if (!scene.title.empty()) draw_text(image, 10, 10, scene.title, ink, scale);
   if (!scene.caption.empty()) {
     const int w = text_width(scene.caption, scale);

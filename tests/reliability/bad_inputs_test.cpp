@@ -117,6 +117,9 @@ TEST(BadInputDeform, BrokenTopologyIsDeformedAndTheVolumeIsNullWithTheReason) {
     const auto j = nlohmann::json::parse(read_file(report));
     EXPECT_TRUE(all_numbers_finite(j));
     EXPECT_EQ(j["integration"]["band_violations"], 0);
+#ifndef VFSD_HAVE_METRICS
+    continue;  // without the metrics module the report carries only the raw signed volume
+#endif
     if (reason.empty()) {
       EXPECT_LT(std::abs(j["metrics"]["volume_change_pct"].get<double>()), 1.0);
     } else {
