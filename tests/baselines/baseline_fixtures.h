@@ -11,30 +11,14 @@
 #include "mesh/builtin.h"
 #include "scenario/problem_builder.h"
 #include "scenario/scenario.h"
+#include "support/scenarios.h"
 
 namespace vfsd::test {
 
-inline std::string octagon(double z) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "[";
-  for (int j = 0; j < 8; ++j) {
-    const double a = 2.0 * M_PI * j / 8;
-    os << (j ? "," : "") << "[" << std::cos(a) << "," << std::sin(a) << "," << z << "]";
-  }
-  os << "]";
-  return os.str();
-}
-
 /// builtin cylinder (R 1, height 4), inner octagon at z 3.4, outer at 0.6, thresholds 0.1, knob
-/// [0,0,4], joint [0,0,2]; `motion` is the scenario's motion JSON.
+/// [0,0,4], joint [0,0,2]; `motion` is the scenario's motion JSON (the shared fixture of tests/support).
 inline std::shared_ptr<Problem> cylinder_scenario(const std::string& motion, int segments = 32, int rings = 40) {
-  std::ostringstream os;
-  os << R"({"name":"cyl","mesh":"builtin:cylinder?segments=)" << segments << "&rings=" << rings << R"(",)"
-     << R"("boundaries":{"k":2,"inner":{"points":)" << octagon(3.4) << R"(,"threshold":0.1},"outer":{"points":)"
-     << octagon(0.6) << R"(,"threshold":0.1}},"handle":{"knob":[0,0,4],"joint":[0,0,2]},"motion":)" << motion
-     << R"(,"integration":{"method":"dopri5","tolerance":1e-7}})";
-  return build_problem(parse_scenario(os.str(), ""));
+  return cylinder_problem({.segments = segments, .rings = rings, .motion = motion});
 }
 inline const char* kBend90 = R"({"type":"rotate","axis":[1,0,0],"angle_deg":90})";
 inline const char* kTranslate = R"({"type":"translate","offset":[0,0.8,0.4]})";
