@@ -1,5 +1,6 @@
 // Tests of field/blend: SPEC §4c and §8 items 6–9.
 #include "field/blend.h"
+#include "field_fixtures.h"
 
 #include <gtest/gtest.h>
 
@@ -14,17 +15,10 @@
 namespace vfsd {
 namespace {
 
-using Vec = Eigen::Vector3d;
-using Mat = Eigen::Matrix3d;
-
-std::vector<Vec> ring(double radius, double z, int n = 8) {
-  std::vector<Vec> pts;
-  for (int j = 0; j < n; ++j) {
-    const double a = 2.0 * std::numbers::pi * j / n;
-    pts.emplace_back(radius * std::cos(a), radius * std::sin(a), z);
-  }
-  return pts;
-}
+using test::Mat;
+using test::Vec;
+using test::random_vec;
+using test::ring;
 
 // The reference cylinder set-up: radius-1 octagons at z = 3.4 (inner) and z = 0.6 (outer), t = 0.1.
 struct Cylinder {
@@ -39,11 +33,6 @@ DistanceValue synthetic(double value, const Vec& grad, const Mat& hess = Mat::Ze
   d.gradient = grad;
   d.hessian = hess;
   return d;
-}
-
-Vec random_vec(std::mt19937_64& rng, double lo, double hi) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  return Vec(u(rng), u(rng), u(rng));
 }
 
 Mat random_symmetric(std::mt19937_64& rng, double scale) {

@@ -1,6 +1,7 @@
 // Tests of field/deformation_field: SPEC §4e and §8 item 16 (time-dependent inner distance), plus the
 // consistency of evaluate / velocity / jacobian / blend with the lower-level functions.
 #include "field/deformation_field.h"
+#include "field_fixtures.h"
 
 #include <gtest/gtest.h>
 
@@ -16,22 +17,10 @@
 namespace vfsd {
 namespace {
 
-using Vec = Eigen::Vector3d;
-using Mat = Eigen::Matrix3d;
-
-std::vector<Vec> ring(double radius, double z, int n = 8) {
-  std::vector<Vec> pts;
-  for (int j = 0; j < n; ++j) {
-    const double a = 2.0 * std::numbers::pi * j / n;
-    pts.emplace_back(radius * std::cos(a), radius * std::sin(a), z);
-  }
-  return pts;
-}
-
-Vec random_vec(std::mt19937_64& rng, double lo, double hi) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  return Vec(u(rng), u(rng), u(rng));
-}
+using test::Mat;
+using test::Vec;
+using test::random_vec;
+using test::ring;
 
 struct Rig {
   PolygonDistance inner{ring(1.0, 3.4), 2};

@@ -1,6 +1,7 @@
 // Tests of field/motion_fields: SPEC §4d (simple fields, normalisation, twist) and §4e (invariance of
 // e, f under T_t).
 #include "field/motion_fields.h"
+#include "field_fixtures.h"
 
 #include <gtest/gtest.h>
 
@@ -13,13 +14,10 @@
 namespace vfsd {
 namespace {
 
-using Vec = Eigen::Vector3d;
-using Mat = Eigen::Matrix3d;
-
-Vec random_vec(std::mt19937_64& rng, double lo, double hi) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  return Vec(u(rng), u(rng), u(rng));
-}
+using test::Mat;
+using test::Vec;
+using test::random_vec;
+using test::ring;
 
 const Vec kJoint(0, 0, 2);
 const Vec kD(0, 0.8, 0.4);

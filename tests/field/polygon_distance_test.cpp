@@ -1,5 +1,6 @@
 // Tests of field/polygon_distance: SPEC §4b and §8 items 3–5.
 #include "field/polygon_distance.h"
+#include "field_fixtures.h"
 
 #include <gtest/gtest.h>
 
@@ -14,8 +15,10 @@
 namespace vfsd {
 namespace {
 
-using Vec = Eigen::Vector3d;
-using Mat = Eigen::Matrix3d;
+using test::Mat;
+using test::Vec;
+using test::random_vec;
+using test::ring;
 
 std::vector<Vec> regular_polygon(int n, double radius, double z) {
   std::vector<Vec> pts;
@@ -35,11 +38,6 @@ std::vector<Vec> wobbly_polygon(int n) {
     pts.emplace_back(r * std::cos(a), 0.8 * r * std::sin(a), 0.3 * std::cos(2 * a));
   }
   return pts;
-}
-
-Vec random_vec(std::mt19937_64& rng, double lo, double hi) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  return Vec(u(rng), u(rng), u(rng));
 }
 
 // Smallest distance of x from any end-cap plane of any segment (where d is only C1).

@@ -1,5 +1,6 @@
 // Tests of field/rigid_motion: SPEC §4e (T_t), round trips, scaling, validation.
 #include "field/rigid_motion.h"
+#include "field_fixtures.h"
 
 #include <gtest/gtest.h>
 
@@ -13,13 +14,10 @@
 namespace vfsd {
 namespace {
 
-using Vec = Eigen::Vector3d;
-using Mat = Eigen::Matrix3d;
-
-Vec random_vec(std::mt19937_64& rng, double lo, double hi) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  return Vec(u(rng), u(rng), u(rng));
-}
+using test::Mat;
+using test::Vec;
+using test::random_vec;
+using test::ring;
 
 // Rodrigues' formula, written independently of Eigen::AngleAxis.
 Vec rodrigues(const Vec& a, double angle, const Vec& y) {

@@ -1,5 +1,6 @@
 // Tests of field/segment_distance: SPEC §4a and §8 items 1–2.
 #include "field/segment_distance.h"
+#include "field_fixtures.h"
 
 #include <gtest/gtest.h>
 
@@ -11,13 +12,10 @@
 namespace vfsd {
 namespace {
 
-using Vec = Eigen::Vector3d;
-using Mat = Eigen::Matrix3d;
-
-Vec random_vec(std::mt19937_64& rng, double lo, double hi) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  return Vec(u(rng), u(rng), u(rng));
-}
+using test::Mat;
+using test::Vec;
+using test::random_vec;
+using test::ring;
 
 Vec random_unit(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, 1.0);

@@ -2,6 +2,7 @@
 // radius-1 octagon rings at z = 3.4 (inner) and z = 0.6 (outer), t_i = t_o = 0.1, joint (0,0,2),
 // rotation by 90° about x, translation D = (0, 0.8, 0.4) about the inner barycentre.
 #include "field/vector_field.h"
+#include "field_fixtures.h"
 
 #include <gtest/gtest.h>
 
@@ -19,17 +20,10 @@
 namespace vfsd {
 namespace {
 
-using Vec = Eigen::Vector3d;
-using Mat = Eigen::Matrix3d;
-
-std::vector<Vec> ring(double radius, double z, int n = 8) {
-  std::vector<Vec> pts;
-  for (int j = 0; j < n; ++j) {
-    const double a = 2.0 * std::numbers::pi * j / n;
-    pts.emplace_back(radius * std::cos(a), radius * std::sin(a), z);
-  }
-  return pts;
-}
+using test::Mat;
+using test::Vec;
+using test::random_vec;
+using test::ring;
 
 Mat skew(const Vec& a) {
   Mat S;
