@@ -89,6 +89,9 @@ class GlContext {
   virtual std::string description() const = 0;
   /// Makes the context current on the calling thread. \throw BackendUnavailable on failure.
   virtual void make_current() = 0;
+  /// The provider's own entry-point lookup (OSMesaGetProcAddress / eglGetProcAddress), for modules that
+  /// load GL functions beyond GlFunctions (the renderer). Returns nullptr for an unknown name.
+  virtual void* proc_address(const char* name) const = 0;
 
   const GlFunctions& gl() const { return gl_; }
   const GlInfo& info() const { return info_; }

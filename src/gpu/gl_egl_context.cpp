@@ -117,6 +117,7 @@ class EglContext final : public GlContext {
     }
   }
   std::string name() const override { return "egl"; }
+  void* proc_address(const char* fn) const override { return egl_proc(fn); }
   std::string description() const override { return description_; }
   void make_current() override {
     if (eglGetCurrentContext() == context_) return;

@@ -34,6 +34,7 @@ class OsmesaContext final : public GlContext {
     if (ctx_) OSMesaDestroyContext(ctx_);
   }
   std::string name() const override { return "osmesa"; }
+  void* proc_address(const char* fn) const override { return osmesa_proc(fn); }
   std::string description() const override { return "osmesa (off-screen Mesa)"; }
   void make_current() override {
     if (!OSMesaMakeCurrent(ctx_, framebuffer_.data(), GL_UNSIGNED_BYTE, 4, 4))

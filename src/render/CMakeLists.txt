@@ -10,18 +10,8 @@ if(NOT PNG_FOUND)
 endif()
 
 set(render_private_deps PNG::PNG)
-set(render_defs "")
-if(OSMESA_FOUND)
-  list(APPEND render_private_deps PkgConfig::OSMESA)
-  list(APPEND render_defs VFSD_RENDER_HAVE_OSMESA)
-endif()
-if(EGL_FOUND)
-  list(APPEND render_private_deps PkgConfig::EGL)
-  list(APPEND render_defs VFSD_RENDER_HAVE_EGL)
-endif()
 
 vfsd_library(vfsd_render
   SOURCES colormap.cpp image.cpp scene.cpp quantities.cpp engine.cpp gl_engine.cpp
   PUBLIC_DEPS vfsd_mesh vfsd_deform
   PRIVATE_DEPS vfsd_gpu ${render_private_deps})
-target_compile_definitions(vfsd_render PRIVATE ${render_defs})

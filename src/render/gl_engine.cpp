@@ -11,12 +11,6 @@
 #include "gpu/gl_context.h"
 #include "render/engine.h"
 
-#ifdef VFSD_RENDER_HAVE_OSMESA
-#include <GL/osmesa.h>
-#endif
-#ifdef VFSD_RENDER_HAVE_EGL
-#include <EGL/egl.h>
-#endif
 
 namespace vfsd::render {
 
@@ -78,24 +72,6 @@ struct Gl {
 #undef VFSD_RENDER_DECLARE
 };
 
-using Loader = void* (*)(const char*);
-
-#ifdef VFSD_RENDER_HAVE_OSMESA
-void* osmesa_loader(const char* n) { return reinterpret_cast<void*>(OSMesaGetProcAddress(n)); }
-#endif
-#ifdef VFSD_RENDER_HAVE_EGL
-void* egl_loader(const char* n) { return reinterpret_cast<void*>(eglGetProcAddress(n)); }
-#endif
-
-Loader loader_for(const std::string& context) {
-#ifdef VFSD_RENDER_HAVE_OSMESA
-  if (context == "osmesa") return osmesa_loader;
-#endif
-#ifdef VFSD_RENDER_HAVE_EGL
-  if (context == "egl") return egl_loader;
-#endif
-  VFSD_THROW(BackendUnavailable, "render: no proc-address loader for GL context '", context, "'");
-}
 
 const char* kVertexShader = R"(#version 450 core
 layout(location = 0) in vec3 in_position;
@@ -134,9 +110,8 @@ void main() {
 class GlEngine final : public Engine {
  public:
   explicit GlEngine(const std::string& context_name) : ctx_(gpu::make_gl_context(context_name)) {
-    const Loader load = loader_for(ctx_->name());
 #define VFSD_RENDER_LOAD(type, fn)                                                 \
-  gl_.fn = reinterpret_cast<type>(load("gl" #fn));                                 \
+  gl_.fn = reinterpret_cast<type>(ctx_->proc_address("gl" #fn));                                 \
   if (!gl_.fn) VFSD_THROW(BackendUnavailable, "render: GL entry point gl" #fn " is missing");
     VFSD_RENDER_GL(VFSD_RENDER_LOAD)
 #undef VFSD_RENDER_LOAD
