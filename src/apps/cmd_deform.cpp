@@ -67,7 +67,7 @@ Command add_deform_command(CLI::App& root) {
               VFSD_THROW(InvalidInput, opt->scenario, ": ", e.what());
             }
             nlohmann::json report = make_report(*problem, *deformer, opt->amount, result);
-            add_metrics(report, *problem, result.positions, nullptr, opt->metrics);
+            add_metrics(report, *problem, result.positions, opt->metrics);
             if (result.integration && result.integration->band_violations > 0) {
               std::cerr << "vfsd deform: " << opt->scenario << ": " << result.integration->band_violations
                         << " support vertices ended inside a tube (the tubes nearly touch); nothing written\n";

@@ -65,8 +65,8 @@ nlohmann::json experiment_report(const Problem& problem, const Deformer& deforme
   ms.surface_distortion = wants("distortion");
   ms.field_distortion = wants("field_distortion");
   ms.field.levelset_volumes = ms.field_distortion;
-  SpaceMapFn vfsd_map;
-  const SpaceMapFn* space_map = nullptr;
+  SpaceMap vfsd_map;
+  const SpaceMap* space_map = nullptr;
   if (ms.field_distortion && deformer.method().rfind("vfsd", 0) == 0) {
     vfsd_map = make_vfsd_space_map(problem, amount);
     space_map = &vfsd_map;

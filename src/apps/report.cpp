@@ -49,14 +49,14 @@ json make_report(const Problem& problem, const Deformer& deformer, double amount
   return r;
 }
 
-void add_metrics(json& report, const Problem& problem, const Positions& deformed, const SpaceMapFn* space_map,
-                 const MetricsSelection& selection) {
+void add_metrics(json& report, const Problem& problem, const Positions& deformed, const MetricsSelection& selection) {
   json m = report.contains("metrics") ? report["metrics"] : json::object();
 #ifdef VFSD_HAVE_METRICS
-  // VFSD is a space deformation: unless the caller passes a map, build it from the problem so the
-  // field distortion samples the true φ (same field and integrator) instead of an extension.
-  SpaceMapFn vfsd_map;
-  if (!space_map && selection.vfsd_space_map && report.contains("method") && report["method"].is_string() &&
+  // VFSD is a space deformation: on request, build φ from the problem so the field distortion
+  // samples the true flow (same field and integrator) instead of an extension.
+  SpaceMap vfsd_map;
+  const SpaceMap* space_map = nullptr;
+  if (selection.vfsd_space_map && report.contains("method") && report["method"].is_string() &&
       report["method"].get<std::string>().rfind("vfsd", 0) == 0 && report.contains("amount") &&
       report["amount"].is_number()) {
     vfsd_map = make_vfsd_space_map(problem, report["amount"].get<double>());
@@ -70,7 +70,6 @@ void add_metrics(json& report, const Problem& problem, const Positions& deformed
   if (!selection.field_distortion)
     m["field_distortion_null_reason"] = "not requested (vfsd deform --field-distortion, or vfsd metrics)";
 #else
-  (void)space_map;
   (void)selection;
   const MeshReport mr = analyze_mesh(problem.rest);
   if (mr.closed()) {

@@ -3,7 +3,6 @@
 /// The deformation report of DESIGN.md ("Report (JSON) keys") as JSON.
 
 #include <Eigen/Core>
-#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -15,27 +14,23 @@ namespace vfsd::app {
 nlohmann::json make_report(const Problem& problem, const Deformer& deformer, double amount,
                            const DeformResult& result);
 
-/// A space deformation φ (rest → deformed space), see metrics/field_distortion.h.
-using SpaceMapFn = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
-
 /// Which of the expensive metrics add_metrics computes.
 struct MetricsSelection {
   /// OpenVDB field distortion (seconds on 10k-face meshes, so opt-in for single deformations).
   bool field_distortion = false;
-  /// For VFSD methods, sample the flow of the field itself instead of the harmonic extension that every
-  /// method gets. Caveat: the piecewise method defines the deformation on the surface only; inside the
+  /// For VFSD methods, sample the flow of the field itself, with F from the variational equation,
+  /// instead of the harmonic extension that every method gets. Caveat: the piecewise method defines the deformation on the surface only; inside the
   /// handle part of the volume the flow (b < 1 there) is not the rigid motion the handle vertices get,
   /// so the figures mix two maps. The default keeps the comparison uniform across methods.
   bool vfsd_space_map = false;
 };
 
 /// Fills report["metrics"] from the rest and deformed positions (volume always; the full metrics
-/// when the metrics module is built in). `space_map`, when given, is sampled for the field
-/// distortion; otherwise, with selection.vfsd_space_map and a VFSD method in report["method"], the
-/// VFSD flow of `problem` at report["amount"]; otherwise the harmonic extension of the vertex
-/// displacements (the same for every method).
+/// when the metrics module is built in). The field distortion samples, with selection.vfsd_space_map
+/// and a VFSD method in report["method"], the VFSD flow of `problem` at report["amount"]; otherwise
+/// the harmonic extension of the vertex displacements (the same for every method).
 void add_metrics(nlohmann::json& report, const Problem& problem, const Positions& deformed,
-                 const SpaceMapFn* space_map = nullptr, const MetricsSelection& selection = {});
+                 const MetricsSelection& selection = {});
 
 /// The final check before a report is written (issue 9): nlohmann::json silently writes NaN and ±Inf as
 /// null, so a non-finite number anywhere in `j` throws SolverFailure (exit 1) naming `what` and the key

@@ -36,17 +36,17 @@ struct PathStats {
   int evaluations = 0;
 };
 
-/// Classic RK4 with `steps` equal steps from t0 to t1.
-template <class Field>
-Eigen::Vector3d integrate_rk4(const Field& v, Eigen::Vector3d x, double t0, double t1, int steps,
-                              PathStats* stats = nullptr) {
+/// Classic RK4 with `steps` equal steps from t0 to t1, for any fixed-size state (position, or a
+/// position with its variational matrix, see vfsd_space_map.cpp).
+template <class Field, class State>
+State integrate_rk4_state(const Field& v, State x, double t0, double t1, int steps, PathStats* stats = nullptr) {
   const double h = (t1 - t0) / steps;
   for (int i = 0; i < steps; ++i) {
     const double t = t0 + i * h;
-    const Eigen::Vector3d k1 = v(x, t);
-    const Eigen::Vector3d k2 = v((x + 0.5 * h * k1).eval(), t + 0.5 * h);
-    const Eigen::Vector3d k3 = v((x + 0.5 * h * k2).eval(), t + 0.5 * h);
-    const Eigen::Vector3d k4 = v((x + h * k3).eval(), t + h);
+    const State k1 = v(x, t);
+    const State k2 = v(State(x + 0.5 * h * k1), t + 0.5 * h);
+    const State k3 = v(State(x + 0.5 * h * k2), t + 0.5 * h);
+    const State k4 = v(State(x + h * k3), t + h);
     x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
   if (stats) {
@@ -56,6 +56,13 @@ Eigen::Vector3d integrate_rk4(const Field& v, Eigen::Vector3d x, double t0, doub
   return x;
 }
 
+/// RK4 for a path line dx/dt = v(x, t).
+template <class Field>
+Eigen::Vector3d integrate_rk4(const Field& v, const Eigen::Vector3d& x, double t0, double t1, int steps,
+                              PathStats* stats = nullptr) {
+  return integrate_rk4_state<Field, Eigen::Vector3d>(v, x, t0, t1, steps, stats);
+}
+
 /// Thrown by integrate_dopri5 when the step falls below h_min or the step budget runs out.
 class IntegrationFailure : public SolverFailure {
  public:
@@ -63,15 +70,16 @@ class IntegrationFailure : public SolverFailure {
 };
 
 /// Dormand–Prince 5(4) with FSAL, max-norm error against `atol`, controller
-/// h ← h·clamp(0.9·err^(−1/5), 0.2, 5), last step clipped to end exactly at t1 (t1 > t0).
-template <class Field>
-Eigen::Vector3d integrate_dopri5(const Field& v, Eigen::Vector3d x, double t0, double t1,
-                                 const IntegratorSettings& s, PathStats* stats = nullptr) {
+/// h ← h·clamp(0.9·err^(−1/5), 0.2, 5), last step clipped to end exactly at t1 (t1 > t0). Any
+/// fixed-size state: every component is held to `atol` (scale components to the same units).
+template <class Field, class State>
+State integrate_dopri5_state(const Field& v, State x, double t0, double t1, const IntegratorSettings& s,
+                             PathStats* stats = nullptr) {
   using namespace dopri5;
   PathStats local;
   double t = t0;
   double h = std::min(s.h_initial, s.h_max);
-  Eigen::Vector3d k1 = v(x, t);
+  State k1 = v(x, t);
   local.evaluations = 1;
   const double span = t1 - t0;
   while (t < t1) {
@@ -80,16 +88,16 @@ Eigen::Vector3d integrate_dopri5(const Field& v, Eigen::Vector3d x, double t0, d
       h = t1 - t;
       last = true;
     }
-    const Eigen::Vector3d k2 = v((x + h * (a21 * k1)).eval(), t + c2 * h);
-    const Eigen::Vector3d k3 = v((x + h * (a31 * k1 + a32 * k2)).eval(), t + c3 * h);
-    const Eigen::Vector3d k4 = v((x + h * (a41 * k1 + a42 * k2 + a43 * k3)).eval(), t + c4 * h);
-    const Eigen::Vector3d k5 = v((x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4)).eval(), t + c5 * h);
-    const Eigen::Vector3d k6 =
-        v((x + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5)).eval(), t + h);
-    const Eigen::Vector3d x_new = x + h * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
-    const Eigen::Vector3d k7 = v(x_new, t + h);
+    const State k2 = v(State(x + h * (a21 * k1)), t + c2 * h);
+    const State k3 = v(State(x + h * (a31 * k1 + a32 * k2)), t + c3 * h);
+    const State k4 = v(State(x + h * (a41 * k1 + a42 * k2 + a43 * k3)), t + c4 * h);
+    const State k5 = v(State(x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4)), t + c5 * h);
+    const State k6 =
+        v(State(x + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5)), t + h);
+    const State x_new = x + h * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
+    const State k7 = v(x_new, t + h);
     local.evaluations += 6;
-    const Eigen::Vector3d err_vec = h * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7);
+    const State err_vec = h * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7);
     const double err = err_vec.cwiseAbs().maxCoeff() / s.atol;
     if (!std::isfinite(err) || !x_new.allFinite())
       VFSD_THROW(IntegrationFailure, "DOPRI5: non-finite state at t = ", t, " (field singular? tubes touching?)");
@@ -117,6 +125,13 @@ Eigen::Vector3d integrate_dopri5(const Field& v, Eigen::Vector3d x, double t0, d
     stats->evaluations += local.evaluations;
   }
   return x;
+}
+
+/// DOPRI5 for a path line dx/dt = v(x, t).
+template <class Field>
+Eigen::Vector3d integrate_dopri5(const Field& v, const Eigen::Vector3d& x, double t0, double t1,
+                                 const IntegratorSettings& s, PathStats* stats = nullptr) {
+  return integrate_dopri5_state<Field, Eigen::Vector3d>(v, x, t0, t1, s, stats);
 }
 
 }  // namespace vfsd

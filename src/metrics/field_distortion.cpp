@@ -163,6 +163,8 @@ FieldDistortion evaluate_field_distortion(const Mesh& rest, const Positions& def
   init_openvdb();
   FieldDistortion out;
   out.extension = space_map ? "space_map" : "harmonic";
+  const bool variational = space_map && space_map->with_jacobian;
+  out.gradient = variational ? "variational" : "central_differences";
   const double h = field_voxel_size(rest.V, settings);
   out.voxel_size = h;
   if (!(h > 0.0)) {
@@ -221,7 +223,35 @@ FieldDistortion evaluate_field_distortion(const Mesh& rest, const Positions& def
 
   std::vector<Eigen::Vector3d> U(n, Eigen::Vector3d::Zero());
   std::vector<unsigned char> failed(n, 0);
-  if (space_map) {
+  const float eval_reach = float(band * h);
+  std::vector<double> det(n, std::numeric_limits<double>::quiet_NaN()), iso(n, 0.0), conf(n, 0.0);
+  const auto record = [&](std::size_t i, const Eigen::Matrix3d& F) {
+    det[i] = F.determinant();
+    iso[i] = (F.transpose() * F - Eigen::Matrix3d::Identity()).norm();
+    const Eigen::Vector3d s = Eigen::JacobiSVD<Eigen::Matrix3d>(F).singularValues();
+    conf[i] = s(2) > 1e-12 * s(0) ? std::min(1e12, s(0) / s(2)) : 1e12;
+  };
+  if (variational) {
+    // F straight from the map, on the evaluated voxels only (no stencil, so no extra sampled shell).
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        if (dom_sdf[i] > eval_reach) continue;
+        const Eigen::Vector3d X(dom[i].x() * h, dom[i].y() * h, dom[i].z() * h);
+        try {
+          Eigen::Matrix3d F;
+          const Eigen::Vector3d Y = space_map->with_jacobian(X, F);
+          if (Y.allFinite() && F.allFinite()) {
+            U[i] = Y - X;
+            record(i, F);
+          } else {
+            failed[i] = 1;
+          }
+        } catch (const std::exception&) {
+          failed[i] = 1;
+        }
+      }
+    });
+  } else if (space_map) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
         const Eigen::Vector3d X(dom[i].x() * h, dom[i].y() * h, dom[i].z() * h);
@@ -299,9 +329,7 @@ FieldDistortion evaluate_field_distortion(const Mesh& rest, const Positions& def
   }
 
   // F = I + ∇u (central differences) on voxels with sdf ≤ band·h whose 6 neighbours were sampled.
-  const float eval_reach = float(band * h);
-  std::vector<double> det(n, std::numeric_limits<double>::quiet_NaN()), iso(n, 0.0), conf(n, 0.0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& r) {
+  if (!variational) tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& r) {
     openvdb::tree::ValueAccessor<const openvdb::Int32Tree> acc(slots);
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       if (dom_sdf[i] > eval_reach || failed[i]) continue;
@@ -319,11 +347,7 @@ FieldDistortion evaluate_field_distortion(const Mesh& rest, const Positions& def
         G.col(k) = (U[jh] - U[jl]) / (2.0 * h);
       }
       if (!ok) continue;
-      const Eigen::Matrix3d F = Eigen::Matrix3d::Identity() + G;
-      det[i] = F.determinant();
-      iso[i] = (F.transpose() * F - Eigen::Matrix3d::Identity()).norm();
-      const Eigen::Vector3d s = Eigen::JacobiSVD<Eigen::Matrix3d>(F).singularValues();
-      conf[i] = s(2) > 1e-12 * s(0) ? std::min(1e12, s(0) / s(2)) : 1e12;
+      record(i, Eigen::Matrix3d::Identity() + G);
     }
   });
 

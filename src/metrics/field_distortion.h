@@ -9,6 +9,9 @@
 /// Where u comes from (FieldDistortion::extension):
 ///  - "space_map": a callback φ defined on all of space (VFSD: every voxel centre integrated with the
 ///    same field and integrator as the vertices, see vfsd_space_map.h). Exact up to the integrator.
+///    When the map also gives its Jacobian (VFSD: the variational equation dF/dt = J_v F integrated
+///    along the path line), F is that Jacobian per voxel (gradient "variational"); otherwise central
+///    differences (gradient "central_differences").
 ///  - "harmonic": for surface-only methods. Voxels on or outside the rest surface (SDF ≥ 0) get the
 ///    Dirichlet value φ(X) = P' + R_t (X − P), where t is the closest rest triangle (OpenVDB's
 ///    polygon index grid), P the closest point on it, P' the same barycentric point on the deformed
@@ -22,15 +25,35 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "mesh/mesh.h"
 
 namespace vfsd {
 
-/// φ: rest space → deformed space. Must be safe to call from several threads at once; may throw
-/// SolverFailure for a point it cannot map (the voxel is then skipped and counted).
-using SpaceMap = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
+/// φ: rest space → deformed space, optionally with its Jacobian ∂φ/∂X. Both callbacks must be safe
+/// to call from several threads at once; they may throw SolverFailure for a point they cannot map
+/// (the voxel is then skipped and counted).
+struct SpaceMap {
+  using Map = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
+  /// Returns φ(X) and writes ∂φ/∂X into the second argument.
+  using MapWithJacobian = std::function<Eigen::Vector3d(const Eigen::Vector3d&, Eigen::Matrix3d&)>;
+
+  SpaceMap() = default;
+  /// A map without Jacobian (any callable X ↦ φ(X)): F then comes from central differences of φ.
+  template <class Fn, class = std::enable_if_t<!std::is_same_v<std::decay_t<Fn>, SpaceMap> &&
+                                               std::is_invocable_r_v<Eigen::Vector3d, const Fn&, const Eigen::Vector3d&>>>
+  SpaceMap(Fn fn) : map(std::move(fn)) {}  // NOLINT(google-explicit-constructor): lambdas convert
+  SpaceMap(Map m, MapWithJacobian j) : map(std::move(m)), with_jacobian(std::move(j)) {}
+
+  Eigen::Vector3d operator()(const Eigen::Vector3d& x) const { return map(x); }
+
+  Map map;
+  /// Optional. When set, field distortion takes F from it per voxel ("variational": exact up to the
+  /// map's integrator, no differencing error and no stencil) instead of central differences of `map`.
+  MapWithJacobian with_jacobian;
+};
 
 struct FieldDistortionSettings {
   /// Voxel edge h in mesh units; 0 (default) = rest bounding-box diagonal / voxels_per_diagonal.
@@ -58,6 +81,7 @@ struct FieldDistortion {
   bool available = false;
   std::string null_reason;          ///< why not available
   std::string extension;            ///< "space_map" or "harmonic"
+  std::string gradient;             ///< how F was obtained: "variational" (SpaceMap::with_jacobian) or "central_differences"
   double voxel_size = 0.0;          ///< h used
   long long voxels = 0;             ///< voxels evaluated (interior + exterior band)
   long long failed_voxels = 0;      ///< space_map: voxel centres (or stencil neighbours) it could not map

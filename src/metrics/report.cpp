@@ -178,6 +178,7 @@ json metrics_to_json(const MetricsReport& r) {
                              {"voxels", f.voxels},
                              {"voxel_size", f.voxel_size},
                              {"extension", f.extension},
+                             {"gradient", f.gradient},
                              {"failed_voxels", f.failed_voxels},
                              {"vdb_files", files}};
     if (f.extension == "harmonic") {
@@ -245,7 +246,8 @@ std::string summarize_metrics(const json& m) {
   }
   if (!m["field_distortion"].is_null()) {
     const auto& f = m["field_distortion"];
-    os << "  field (" << f["extension"].get<std::string>() << ")  det F min " << val(f, "det_min") << " max "
+    os << "  field (" << f["extension"].get<std::string>()
+       << (f.contains("gradient") ? ", " + f["gradient"].get<std::string>() : std::string()) << ")  det F min " << val(f, "det_min") << " max "
        << val(f, "det_max") << ", mean |det F - 1| " << val(f, "det_abs_err_mean") << ", det<=0 "
        << val(f, "det_nonpositive_fraction") << ", |FtF-I| mean " << val(f, "isometric_mean")
        << ", conformal p95 " << val(f, "conformal_p95") << "; " << val(f, "voxels") << " voxels of "

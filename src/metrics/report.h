@@ -62,7 +62,7 @@ MetricsReport evaluate_metrics(const Mesh& rest, const Positions& deformed, cons
 /// volume_levelset_deformed, volume_levelset_change_pct, self_intersections_{rest,deformed,new}_strict,
 /// self_intersections_capped, degenerate_faces_{rest,deformed}, flipped_faces_vs_rest,
 /// surface_distortion.{faces, collapsed_faces, degenerate_rest_faces, support{...}},
-/// field_distortion.{conformal_mean, det_nonpositive_fraction, voxel_size, extension, failed_voxels,
+/// field_distortion.{conformal_mean, det_nonpositive_fraction, voxel_size, extension, gradient, failed_voxels,
 /// poisson_iterations, poisson_residual, vdb_files}, timing_ms; and a `<key>_null_reason` string for
 /// every null figure.
 nlohmann::json metrics_to_json(const MetricsReport& report);

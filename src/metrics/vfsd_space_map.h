@@ -16,6 +16,9 @@ namespace vfsd {
 /// band (b = 1 there); on the handle side away from the inner tube the blend b < 1, so there the flow
 /// is not the closed-form T_λ the deformer applies to H. Where the polygon distance is not smooth
 /// (e.g. the axis of a ring polygon, its medial axis) neither is the flow, and det F shows spikes.
+/// With its Jacobian (SpaceMap::with_jacobian): the variational equation dF/dt = J_v F integrated with
+/// the path line in one state (position and bbox-diagonal·F, one absolute tolerance), so det F = 1 up
+/// to the integrator; the position it returns is within the tolerance of `map`'s, not bit-identical.
 /// The identity for an identity motion. Thread-safe. The returned map throws SolverFailure where a path line cannot be
 /// integrated (field too steep, e.g. a point between nearly touching tubes).
 /// \throw InvalidInput for a non-finite amount.

@@ -42,28 +42,81 @@ TEST(VfsdSpaceMap, IdentityForZeroAmount) {
   EXPECT_THROW(make_vfsd_space_map(*problem, std::nan("")), InvalidInput);
 }
 
-TEST(VfsdSpaceMap, BentCylinderPreservesVolumeInTheInterior) {
+// The variational Jacobian is the derivative of the map: central differences of φ (step 1e-4, error
+// O(1e-8) for this smooth field plus the integration error 1e-8·L / 1e-4) agree within 1e-3.
+TEST(VfsdSpaceMap, JacobianMatchesDifferencesOfTheMap) {
+  const auto problem = test::cylinder_problem(bend60());
+  const SpaceMap phi = make_vfsd_space_map(*problem, 1.0);
+  ASSERT_TRUE(phi.with_jacobian);
+  const double eps = 1e-4;
+  for (const Eigen::Vector3d& X : {Eigen::Vector3d(0.2, -0.1, 2.2), Eigen::Vector3d(-0.3, 0.25, 2.0),
+                                   Eigen::Vector3d(0.0, 0.4, 2.8), Eigen::Vector3d(0.35, 0.1, 2.5)}) {
+    Eigen::Matrix3d F;
+    const Eigen::Vector3d Y = phi.with_jacobian(X, F);
+    EXPECT_LT((Y - phi(X)).norm(), 10 * problem->integration.atol) << X.transpose();
+    Eigen::Matrix3d G;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d e = eps * Eigen::Vector3d::Unit(k);
+      G.col(k) = (phi(X + e) - phi(X - e)) / (2 * eps);
+    }
+    EXPECT_LT((F - G).norm(), 1e-3) << X.transpose() << "\nF\n" << F << "\nG\n" << G;
+    EXPECT_GT((F - Eigen::Matrix3d::Identity()).norm(), 0.05) << "the map is not trivial at " << X.transpose();
+  }
+}
+
+FieldDistortion bent_cylinder_field(const SpaceMap& phi, int exterior_band, const Problem& problem,
+                                    const Positions& deformed) {
+  FieldDistortionSettings s;
+  s.voxels_per_diagonal = 60;  // h ≈ 0.08
+  s.exterior_band = exterior_band;
+  s.levelset_volumes = false;
+  return evaluate_field_distortion(problem.rest, deformed, &phi, s);
+}
+
+// The property: the field is divergence-free, so det F = 1 up to the integration tolerance
+// (1e-8 of the diagonal) everywhere the flow is smooth, handle side and exterior band included.
+TEST(VfsdSpaceMap, BentCylinderKeepsDetFAtTheIntegrationTolerance) {
   if (!field_distortion_supported()) GTEST_SKIP() << "built without OpenVDB";
   const auto problem = test::cylinder_problem(bend60());
   VfsdDeformer deformer;
   deformer.prepare(problem);
   const DeformResult r = deformer.deform(1.0);
   const SpaceMap phi = make_vfsd_space_map(*problem, 1.0);
-  FieldDistortionSettings s;
-  s.voxels_per_diagonal = 60;  // h ≈ 0.08
-  s.exterior_band = 0;         // interior only
-  s.levelset_volumes = false;
-  const FieldDistortion d = evaluate_field_distortion(problem->rest, r.positions, &phi, s);
+  for (int band : {0, 1}) {
+    const FieldDistortion d = bent_cylinder_field(phi, band, *problem, r.positions);
+    ASSERT_TRUE(d.available) << d.null_reason;
+    EXPECT_EQ(d.gradient, "variational");
+    EXPECT_EQ(d.failed_voxels, 0);
+    std::cout << "bent cylinder (variational, band " << band << ") h " << d.voxel_size << ": " << d.voxels
+              << " voxels, mean |det F - 1| " << d.det_abs_err_mean << ", det F in [" << d.det_min << ", "
+              << d.det_max << "], conformal p95 " << d.conformal_p95 << "\n";
+    EXPECT_LT(d.det_abs_err_mean, 1e-6);
+    EXPECT_GT(d.det_min, 1.0 - 1e-4);
+    EXPECT_LT(d.det_max, 1.0 + 1e-4);
+    EXPECT_GT(d.conformal_p95, 1.01);  // a 60° bend is far from isometric there
+    EXPECT_EQ(d.det_nonpositive_fraction, 0.0);
+  }
+}
+
+// Central differences of the same map (no Jacobian given): det F = 1 up to the O(h²) differencing
+// error of a strongly bent map, about 1e-3 at h = 0.08.
+TEST(VfsdSpaceMap, CentralDifferencesOfTheFlowApproachOne) {
+  if (!field_distortion_supported()) GTEST_SKIP() << "built without OpenVDB";
+  const auto problem = test::cylinder_problem(bend60());
+  VfsdDeformer deformer;
+  deformer.prepare(problem);
+  const DeformResult r = deformer.deform(1.0);
+  const SpaceMap phi(make_vfsd_space_map(*problem, 1.0).map);
+  ASSERT_FALSE(phi.with_jacobian);
+  const FieldDistortion d = bent_cylinder_field(phi, 0, *problem, r.positions);
   ASSERT_TRUE(d.available) << d.null_reason;
+  EXPECT_EQ(d.gradient, "central_differences");
   EXPECT_EQ(d.failed_voxels, 0);
-  // The field is divergence-free, so det F = 1 exactly; what remains is the integration error
-  // differenced over 2h plus the O(h²) central-difference error of a strongly bent map.
-  EXPECT_LT(d.det_abs_err_mean, 2e-3) << "det min " << d.det_min << " max " << d.det_max;
-  std::cout << "bent cylinder h " << d.voxel_size << ": " << d.voxels << " voxels, mean |det F - 1| "
+  std::cout << "bent cylinder (central differences) h " << d.voxel_size << ": mean |det F - 1| "
             << d.det_abs_err_mean << ", det F in [" << d.det_min << ", " << d.det_max << "]\n";
+  EXPECT_LT(d.det_abs_err_mean, 2e-3);
   EXPECT_GT(d.det_min, 0.8);
   EXPECT_LT(d.det_max, 1.2);
-  EXPECT_GT(d.conformal_p95, 1.0);
 }
 
 }  // namespace
