@@ -49,6 +49,7 @@ struct ExperimentOptions {
   bool resume = false;
   int threads = 0;
   bool report_only = false;
+  std::vector<std::string> merge;
   bool allow_debug = false;
   bool quiet = false;
 };
@@ -91,6 +92,9 @@ Command add_experiment_command(CLI::App& root) {
   app->add_flag("--resume", opt->resume, "skip cells whose record is complete and finish the sweep");
   app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(CLI::NonNegativeNumber);
   app->add_flag("--report-only", opt->report_only, "only (re)write summary.md and the file's reports from the records");
+  app->add_option("--merge", opt->merge,
+                  "gather the records of these shard output folders into -o DIR, rebuild cells.csv and the reports")
+      ->expected(1, -1);
   app->add_flag("--allow-debug", opt->allow_debug, "run on a Debug build anyway (timings are then meaningless)");
   app->add_flag("--quiet,-q", opt->quiet, "no progress output");
   return {app, [opt] {
@@ -102,7 +106,24 @@ Command add_experiment_command(CLI::App& root) {
               VFSD_CHECK(spec.output.has_value(), opt->file, ": no output folder: pass -o DIR or set \"output\"");
               dir = *spec.output;
             }
-            const int total = static_cast<int>(enumerate_cells(spec).size());
+            const int threads = opt->threads;
+            const MethodFactory make_method = [threads](const std::string& name) {
+              MethodOptions mo;
+              mo.threads = threads;
+              return make_deformer(name, mo);
+            };
+            // What a full sweep records here (optional scenarios and methods that are missing are not due).
+            const int total = available_cell_count(spec, make_method);
+            if (!opt->merge.empty()) {
+              VFSD_CHECK(!opt->report_only, "--merge and --report-only: pick one (--merge writes the reports too)");
+              std::vector<std::filesystem::path> sources(opt->merge.begin(), opt->merge.end());
+              const MergeResult m = merge_shards(spec, dir, sources);
+              std::cout << "merged " << sources.size() << " folders into " << dir.string() << ": " << m.copied
+                        << " records copied, " << m.kept << " already there, " << m.duplicates << " duplicates ignored; "
+                        << m.finished << " of " << total << " cells finished\n";
+              for (const auto& p : write_reports(spec, dir, total)) std::cout << "wrote " << p.string() << "\n";
+              return static_cast<int>(kOk);
+            }
             if (opt->report_only) {
               VFSD_CHECK(std::filesystem::is_directory(dir), "-o '", dir.string(), "': no such folder");
               for (const auto& p : write_reports(spec, dir, total)) std::cout << "wrote " << p.string() << "\n";
@@ -121,12 +142,7 @@ Command add_experiment_command(CLI::App& root) {
             rs.output_dir = dir;
             rs.resume = opt->resume;
             rs.shard = shard;
-            const int threads = opt->threads;
-            rs.make_method = [threads](const std::string& name) {
-              MethodOptions mo;
-              mo.threads = threads;
-              return make_deformer(name, mo);
-            };
+            rs.make_method = make_method;
             rs.make_report = experiment_report;
             rs.cancelled = [] { return g_signal != 0; };
             rs.log = opt->quiet ? nullptr : &std::cerr;
@@ -134,8 +150,7 @@ Command add_experiment_command(CLI::App& root) {
             rs.build_type = build;
             const RunResult r = run_experiment(spec, rs);
             // Unavailable cells (optional method or file missing) are not expected in the summary.
-            const int expected = shard.count == 1 ? r.total : total;
-            for (const auto& p : write_reports(spec, dir, expected))
+            for (const auto& p : write_reports(spec, dir, total))
               if (!opt->quiet) std::cerr << "wrote " << p.string() << "\n";
             if (!opt->quiet)
               std::cerr << "vfsd experiment: " << spec.name << ": " << r.ran << " cells run (" << r.failed

@@ -344,6 +344,68 @@ void write_durably(const fs::path& path, const std::string& text) {
   fsync_folder(dir);
 }
 
+namespace {
+/// cells.csv from the finished records, in cell order.
+void write_csv(const fs::path& csv, const std::map<int, json>& finished) {
+  std::string text = csv_header();
+  for (const auto& [i, r] : finished) text += csv_row(r) + "\n";
+  write_durably(csv, text);
+}
+}  // namespace
+
+int available_cell_count(const ExperimentSpec& spec, const MethodFactory& make_method) {
+  std::vector<char> method_ok(spec.methods.size(), 1);
+  for (std::size_t m = 0; m < spec.methods.size(); ++m) {
+    if (!spec.methods[m].optional) continue;
+    try {
+      make_method(spec.methods[m].name);
+    } catch (const InvalidInput&) {
+      method_ok[m] = 0;
+    } catch (const BackendUnavailable&) {
+      method_ok[m] = 0;
+    } catch (const std::exception&) {
+      // Any other failure fails the method's cells: they are recorded, so they are expected.
+    }
+  }
+  int n = 0;
+  for (const Cell& c : enumerate_cells(spec)) {
+    const ScenarioEntry& e = spec.scenarios[static_cast<std::size_t>(c.scenario)];
+    if (e.optional && !fs::exists(e.file)) continue;
+    n += method_ok[static_cast<std::size_t>(c.method)];
+  }
+  return n;
+}
+
+MergeResult merge_shards(const ExperimentSpec& spec, const fs::path& dir, const std::vector<fs::path>& sources) {
+  std::error_code ec;
+  fs::create_directories(dir / "cells", ec);
+  if (ec) VFSD_THROW(IoError, (dir / "cells").string(), ": cannot create folder: ", ec.message());
+  for (const fs::path& src : sources)
+    VFSD_CHECK(fs::is_directory(src / "cells"), "--merge '", src.string(), "': not an experiment output folder (no cells/)");
+  MergeResult out;
+  std::map<int, json> finished;
+  for (const Cell& c : enumerate_cells(spec)) {
+    json have = read_complete_record(dir, c);
+    if (!have.is_null()) ++out.kept;
+    for (const fs::path& src : sources) {
+      if (fs::equivalent(src, dir, ec)) continue;
+      json r = read_complete_record(src, c);
+      if (r.is_null()) continue;
+      if (have.is_null()) {
+        write_durably(record_path(dir, c), r.dump(1) + "\n");
+        have = std::move(r);
+        ++out.copied;
+      } else {
+        ++out.duplicates;  // the same cell ran twice (overlapping shards): the first record stays
+      }
+    }
+    if (!have.is_null()) finished.emplace(c.index, std::move(have));
+  }
+  write_csv(dir / "cells.csv", finished);
+  out.finished = static_cast<int>(finished.size());
+  return out;
+}
+
 RunResult run_experiment(const ExperimentSpec& spec, const RunnerSettings& settings) {
   VFSD_CHECK(settings.make_method, "run_experiment: no method factory");
   VFSD_CHECK(settings.make_report, "run_experiment: no report callback");
@@ -378,11 +440,7 @@ RunResult run_experiment(const ExperimentSpec& spec, const RunnerSettings& setti
                " finished cell records of this experiment; pass --resume to continue the sweep or choose another folder");
   // cells.csv is rebuilt from the records: rows of cells that finished, in cell order, so a row
   // whose cell was interrupted between its record and its row is neither lost nor duplicated.
-  {
-    std::string text = csv_header();
-    for (const auto& [i, r] : finished) text += csv_row(r) + "\n";
-    write_durably(csv, text);
-  }
+  write_csv(csv, finished);
 
   RunResult result;
   result.total = static_cast<int>(cells.size());

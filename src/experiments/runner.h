@@ -60,6 +60,25 @@ struct RunResult {
 /// (bad scenario, solver failure, NaN) is recorded with its error and the sweep continues.
 RunResult run_experiment(const ExperimentSpec& spec, const RunnerSettings& settings);
 
+/// The cells a full run records: every cell except those of an optional scenario whose file is
+/// missing and of an optional method the factory refuses (InvalidInput, BackendUnavailable), which
+/// the runner skips. What summary.md counts a sweep against ("Partial: k of n").
+int available_cell_count(const ExperimentSpec& spec, const MethodFactory& make_method);
+
+struct MergeResult {
+  int copied = 0;      ///< records copied into DIR
+  int kept = 0;        ///< records DIR already held
+  int duplicates = 0;  ///< records of a cell found again in a later source (not copied)
+  int finished = 0;    ///< complete records in DIR afterwards (rows of the rebuilt cells.csv)
+};
+
+/// Gathers the complete records of shard output folders (`--shard i/n` runs on other machines) into
+/// DIR/cells and rebuilds DIR/cells.csv from all of DIR's records in cell order; then the reports
+/// can be written as after one run. Incomplete records are ignored, a cell DIR already holds is
+/// kept. 	hrow InvalidInput for a source without cells/, IoError when DIR cannot be written.
+MergeResult merge_shards(const ExperimentSpec& spec, const std::filesystem::path& dir,
+                         const std::vector<std::filesystem::path>& sources);
+
 /// Column names of cells.csv, in order.
 const std::vector<std::string>& csv_columns();
 /// The columns that hold timings (differ between runs; everything else is reproducible).

@@ -127,6 +127,35 @@ TEST(Interrupt, ExistingFolderWithoutResumeIsRefused) {
   EXPECT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / "o").string(), "--shard", "12/12"}, dir / "o"), 2);
 }
 
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Two shards on "two machines", then `--merge`: the rows of one run and a summary without "Partial"
+// (a shard's own summary says Partial: it holds half the cells).
+TEST(Cli, MergedShardsGiveTheWholeSweep) {
+  const fs::path dir = fresh_dir("merge");
+  const fs::path file = write_experiment(dir);
+  const ExperimentSpec spec = load_experiment(file);
+  ASSERT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / "whole").string(), "--allow-debug", "-q"}, dir / "whole"), 0);
+  for (const char* s : {"0/2", "1/2"})
+    ASSERT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / (std::string("s") + s[0])).string(), "--shard", s,
+                        "--allow-debug", "-q"},
+                       dir), 0);
+  EXPECT_NE(slurp(dir / "s0" / "summary.md").find("**Partial:**"), std::string::npos);
+  ASSERT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / "m").string(), "--merge", (dir / "s0").string(),
+                      (dir / "s1").string()},
+                     dir), 0);
+  EXPECT_EQ(rows_without_timings(dir / "m" / "cells.csv"), rows_without_timings(dir / "whole" / "cells.csv"));
+  EXPECT_EQ(slurp(dir / "m" / "summary.md").find("**Partial:**"), std::string::npos);
+  EXPECT_EQ(slurp(dir / "whole" / "summary.md").find("**Partial:**"), std::string::npos);
+  // --report-only on the whole folder counts the same cells (no false "Partial").
+  ASSERT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / "whole").string(), "--report-only"}, dir), 0);
+  EXPECT_EQ(slurp(dir / "whole" / "summary.md").find("**Partial:**"), std::string::npos);
+  EXPECT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / "m").string(), "--merge", (dir / "nope").string()}, dir), 2);
+}
+
 #else
 TEST(Interrupt, NeedsTheVfsdBinary) { GTEST_SKIP() << "built without the vfsd tool"; }
 #endif

@@ -221,6 +221,42 @@ TEST(Runner, ShardsTogetherCoverTheSweep) {
   EXPECT_EQ(ran, 4);
 }
 
+// Shards run into separate folders (other machines), merged: the same records and rows as one run.
+TEST(Runner, MergedShardsEqualOneRun) {
+  const fs::path dir = fresh_dir("merge");
+  const ExperimentSpec spec = tiny_spec(dir, R"(["vfsd","rest",{"name":"nope","optional":true}])");
+  run_experiment(spec, settings_for(dir / "whole"));
+  std::vector<fs::path> shards;
+  for (int i = 0; i < 3; ++i) {
+    shards.push_back(dir / ("s" + std::to_string(i)));
+    RunnerSettings s = settings_for(shards.back());
+    s.shard = {i, 3};
+    run_experiment(spec, s);
+  }
+  const MergeResult m = merge_shards(spec, dir / "merged", shards);
+  EXPECT_EQ(m.copied, 8);  // 2 scenarios × 2 methods × 2 amounts
+  EXPECT_EQ(m.kept, 0);
+  EXPECT_EQ(m.duplicates, 0);
+  EXPECT_EQ(m.finished, 8);
+  EXPECT_EQ(rows_without_timings(dir / "merged" / "cells.csv"), rows_without_timings(dir / "whole" / "cells.csv"));
+  for (const auto& c : enumerate_cells(spec)) {
+    const json a = read_complete_record(dir / "whole", c), b = read_complete_record(dir / "merged", c);
+    EXPECT_EQ(a.is_null(), b.is_null()) << c.id;
+    if (!a.is_null()) {
+      EXPECT_EQ(without_timings(a), without_timings(b)) << c.id;
+    }
+  }
+  // Merging again keeps what is there; a shard seen twice is counted, not copied.
+  const MergeResult again = merge_shards(spec, dir / "merged", {shards[0], shards[0]});
+  EXPECT_EQ(again.copied, 0);
+  EXPECT_EQ(again.kept, 8);
+  EXPECT_GT(again.duplicates, 0);
+  EXPECT_EQ(again.finished, 8);
+  // The expected count leaves out the missing optional scenario and the unknown optional method.
+  EXPECT_EQ(available_cell_count(spec, settings_for(dir).make_method), 8);
+  EXPECT_THROW(merge_shards(spec, dir / "merged", {dir / "no_such_folder"}), InvalidInput);
+}
+
 TEST(Reports, FitExponent) {
   EXPECT_NEAR(fit_exponent({1e4, 1e5, 1e6}, {2, 20, 200}), 1.0, 1e-12);
   EXPECT_NEAR(fit_exponent({10, 100}, {3, 300}), 2.0, 1e-12);
