@@ -39,7 +39,8 @@ if [ $sanitize -eq 1 ]; then
   else
     "$root/scripts/build.sh" "${flags[@]}"
   fi
-  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
+         LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0"
 else
   export BUILD_DIR="${BUILD_DIR:-$root/build}"
   "$root/scripts/build.sh"

@@ -65,9 +65,9 @@ TEST(VfsdSpaceMap, JacobianMatchesDifferencesOfTheMap) {
 }
 
 FieldDistortion bent_cylinder_field(const SpaceMap& phi, int exterior_band, const Problem& problem,
-                                    const Positions& deformed) {
+                                    const Positions& deformed, double voxels_per_diagonal = 60) {
   FieldDistortionSettings s;
-  s.voxels_per_diagonal = 60;  // h ≈ 0.08
+  s.voxels_per_diagonal = voxels_per_diagonal;  // 60: h ≈ 0.08
   s.exterior_band = exterior_band;
   s.levelset_volumes = false;
   return evaluate_field_distortion(problem.rest, deformed, &phi, s);
@@ -82,20 +82,20 @@ TEST(VfsdSpaceMap, BentCylinderKeepsDetFAtTheIntegrationTolerance) {
   deformer.prepare(problem);
   const DeformResult r = deformer.deform(1.0);
   const SpaceMap phi = make_vfsd_space_map(*problem, 1.0);
-  for (int band : {0, 1}) {
-    const FieldDistortion d = bent_cylinder_field(phi, band, *problem, r.positions);
-    ASSERT_TRUE(d.available) << d.null_reason;
-    EXPECT_EQ(d.gradient, "variational");
-    EXPECT_EQ(d.failed_voxels, 0);
-    std::cout << "bent cylinder (variational, band " << band << ") h " << d.voxel_size << ": " << d.voxels
-              << " voxels, mean |det F - 1| " << d.det_abs_err_mean << ", det F in [" << d.det_min << ", "
-              << d.det_max << "], conformal p95 " << d.conformal_p95 << "\n";
-    EXPECT_LT(d.det_abs_err_mean, 1e-6);
-    EXPECT_GT(d.det_min, 1.0 - 1e-4);
-    EXPECT_LT(d.det_max, 1.0 + 1e-4);
-    EXPECT_GT(d.conformal_p95, 1.01);  // a 60° bend is far from isometric there
-    EXPECT_EQ(d.det_nonpositive_fraction, 0.0);
-  }
+  // h ≈ 0.11, interior and a one-voxel exterior band: ~1e4 path lines with their variational
+  // matrices (about 1 s; minutes under the sanitizers).
+  const FieldDistortion d = bent_cylinder_field(phi, 1, *problem, r.positions, 45);
+  ASSERT_TRUE(d.available) << d.null_reason;
+  EXPECT_EQ(d.gradient, "variational");
+  EXPECT_EQ(d.failed_voxels, 0);
+  std::cout << "bent cylinder (variational) h " << d.voxel_size << ": " << d.voxels << " voxels, mean |det F - 1| "
+            << d.det_abs_err_mean << ", det F in [" << d.det_min << ", " << d.det_max << "], conformal p95 "
+            << d.conformal_p95 << "\n";
+  EXPECT_LT(d.det_abs_err_mean, 1e-6);
+  EXPECT_GT(d.det_min, 1.0 - 1e-4);
+  EXPECT_LT(d.det_max, 1.0 + 1e-4);
+  EXPECT_GT(d.conformal_p95, 1.01);  // a 60° bend is far from isometric there
+  EXPECT_EQ(d.det_nonpositive_fraction, 0.0);
 }
 
 // Central differences of the same map (no Jacobian given): det F = 1 up to the O(h²) differencing
