@@ -28,11 +28,15 @@ if [ $sanitize -eq 1 ]; then
     cmake -S "$root" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" "${flags[@]}" > "$BUILD_DIR/configure.log" 2>&1 \
       || { cat "$BUILD_DIR/configure.log" >&2; echo "test: configure failed (log: $BUILD_DIR/configure.log)" >&2; exit 1; }
     targets=()
+    # The target list is read once: `cmake ... help | grep -q` under pipefail fails whenever grep exits
+    # before cmake has written everything (SIGPIPE), which silently dropped most targets.
+    help="$(cmake --build "$BUILD_DIR" --target help 2>/dev/null || true)"
     for t in vfsd vfsd_core_test vfsd_mesh_test vfsd_field_test vfsd_deform_test vfsd_scenario_test \
              vfsd_experiments_test vfsd_cli_test vfsd_reliability_test; do
       # Only targets this configuration has (a module may be skipped or not written yet).
-      if cmake --build "$BUILD_DIR" --target help 2>/dev/null | grep -q "\.\.\. $t$"; then targets+=("$t"); fi
+      if grep -q "\.\.\. $t\$" <<< "$help"; then targets+=("$t"); fi
     done
+    echo "test: sanitizer subset: ${targets[*]}"
     cmake --build "$BUILD_DIR" -j "${JOBS:-$(nproc)}" --target "${targets[@]}"
     # gtest_discover_tests registers "<target>_NOT_BUILT" for the executables left out.
     exclude="_NOT_BUILT"
