@@ -99,8 +99,8 @@ def main():
 
     panels = []
 
-    def panel(name, title, draw):
-        fig, ax = plt.subplots(figsize=(4.2, 4.2), dpi=110)
+    def draw_panel(ax, title, draw):
+        """One panel on the [-2, 2]² square, as alone and in the combined row."""
         draw(ax)
         ax.set_title(title, fontsize=10)
         ax.set_aspect("equal")
@@ -108,6 +108,10 @@ def main():
         ax.set_ylim(-2, 2)
         ax.set_xticks([])
         ax.set_yticks([])
+
+    def panel(name, title, draw):
+        fig, ax = plt.subplots(figsize=(4.2, 4.2), dpi=110)
+        draw_panel(ax, title, draw)
         fig.tight_layout()
         fig.savefig(os.path.join(out, f"fig1_{name}.png"))
         plt.close(fig)
@@ -141,13 +145,7 @@ def main():
 
     fig, axes = plt.subplots(1, 4, figsize=(16, 4.3), dpi=100)
     for ax, (title, draw) in zip(axes, panels):
-        draw(ax)
-        ax.set_title(title, fontsize=10)
-        ax.set_aspect("equal")
-        ax.set_xlim(-2, 2)
-        ax.set_ylim(-2, 2)
-        ax.set_xticks([])
-        ax.set_yticks([])
+        draw_panel(ax, title, draw)
     fig.suptitle("Fig. 1: blending the deformation (2-D; red: inner boundary, blue: outer boundary)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "fig1_construction.png"))

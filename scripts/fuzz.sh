@@ -15,22 +15,7 @@ build="${BUILD_DIR:-$root/build-fuzz}"
 
 # Toolchain: clang-14 and its runtime (libFuzzer, sanitizers), installed only for fuzzing.
 mapfile -t packages < <(grep -v '^\s*#' "$root/scripts/fuzz-packages.txt" | grep -v '^\s*$')
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "fuzz: installing ${missing[*]}"
-  SUDO=""
-  if [ "$(id -u)" -ne 0 ]; then
-    command -v sudo >/dev/null || { echo "fuzz: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
-    SUDO="sudo"
-  fi
-  export DEBIAN_FRONTEND=noninteractive
-  $SUDO apt-get update -qq
-  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
-"$root/scripts/setup.sh" >/dev/null
+"$root/scripts/setup.sh" "${packages[@]}"
 
 mkdir -p "$build"
 CC=clang-14 CXX=clang++-14 cmake -S "$root/tests/fuzz" -B "$build" > "$build/configure.log" 2>&1 \

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the testbed builds against. A quick no-op when they are present.
-# Usage: scripts/setup.sh            (as root, or with sudo available)
+# Usage: scripts/setup.sh [EXTRA_PACKAGE ...]   (as root, or with sudo available)
+#   EXTRA_PACKAGE: more packages to ensure in the same way (scripts/fuzz.sh passes clang-14 and its runtime).
 set -euo pipefail
 
 PACKAGES=(
@@ -14,6 +15,7 @@ PACKAGES=(
   libcgal-demo
   python3-matplotlib
 )
+PACKAGES+=("$@")
 
 missing=()
 for p in "${PACKAGES[@]}"; do
