@@ -18,11 +18,21 @@ test::CylinderCase bend60() {
   return c;
 }
 
-TEST(VfsdSpaceMap, AgreesWithTheDeformerOnSupportVertices) {
-  const auto problem = test::cylinder_problem(bend60());
+/// The bend60() problem and its VFSD deformation at λ = 1.
+struct BentCylinder {
+  std::shared_ptr<const Problem> problem;
+  DeformResult result;
+};
+BentCylinder bent_cylinder() {
+  BentCylinder b{test::cylinder_problem(bend60()), {}};
   VfsdDeformer deformer;
-  deformer.prepare(problem);
-  const DeformResult r = deformer.deform(1.0);
+  deformer.prepare(b.problem);
+  b.result = deformer.deform(1.0);
+  return b;
+}
+
+TEST(VfsdSpaceMap, AgreesWithTheDeformerOnSupportVertices) {
+  const auto [problem, r] = bent_cylinder();
   const SpaceMap phi = make_vfsd_space_map(*problem, 1.0);
   double worst = 0.0;
   for (int v : problem->regions.vertices(Region::Support))
@@ -77,10 +87,7 @@ FieldDistortion bent_cylinder_field(const SpaceMap& phi, int exterior_band, cons
 // (1e-8 of the diagonal) everywhere the flow is smooth, handle side and exterior band included.
 TEST(VfsdSpaceMap, BentCylinderKeepsDetFAtTheIntegrationTolerance) {
   if (!field_distortion_supported()) GTEST_SKIP() << "built without OpenVDB";
-  const auto problem = test::cylinder_problem(bend60());
-  VfsdDeformer deformer;
-  deformer.prepare(problem);
-  const DeformResult r = deformer.deform(1.0);
+  const auto [problem, r] = bent_cylinder();
   const SpaceMap phi = make_vfsd_space_map(*problem, 1.0);
   // h ≈ 0.11, interior and a one-voxel exterior band: ~1e4 path lines with their variational
   // matrices (about 1 s; minutes under the sanitizers).
@@ -102,10 +109,7 @@ TEST(VfsdSpaceMap, BentCylinderKeepsDetFAtTheIntegrationTolerance) {
 // error of a strongly bent map, about 1e-3 at h = 0.08.
 TEST(VfsdSpaceMap, CentralDifferencesOfTheFlowApproachOne) {
   if (!field_distortion_supported()) GTEST_SKIP() << "built without OpenVDB";
-  const auto problem = test::cylinder_problem(bend60());
-  VfsdDeformer deformer;
-  deformer.prepare(problem);
-  const DeformResult r = deformer.deform(1.0);
+  const auto [problem, r] = bent_cylinder();
   const SpaceMap phi(make_vfsd_space_map(*problem, 1.0).map);
   ASSERT_FALSE(phi.with_jacobian);
   const FieldDistortion d = bent_cylinder_field(phi, 0, *problem, r.positions);
