@@ -12,6 +12,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "deform/reference_error.h"
 #include "deform/vfsd_deformer.h"
 #include "field/deformation_field.h"
 #include "field/field_kernel.h"
@@ -149,19 +150,10 @@ void BM_FieldKernel(benchmark::State& state) {
 }
 BENCHMARK(BM_FieldKernel)->Arg(8)->Arg(17)->Arg(23)->Arg(32)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
-// Accuracy gate: sampled support vertices against RK4 with 2000 steps.
+// Accuracy gate: 200 sampled support vertices against RK4 with 2000 steps (vfsd_reference_error).
 bool accurate(const Problem& P, const DeformResult& r, double* worst_out) {
-  const DeformationField f(P.boundaries.inner, P.boundaries.outer, P.boundaries.params, P.motion,
-                           MotionField::from_motion(P.motion));
-  const auto v = [&](const Eigen::Vector3d& x, double t) { return f.velocity(x, t); };
-  const auto support = P.regions.vertices(Region::Support);
-  double worst = 0;
-  const size_t stride = std::max<size_t>(1, support.size() / 200);
-  for (size_t i = 0; i < support.size(); i += stride)
-    worst = std::max(worst, (integrate_rk4(v, P.rest.V.row(support[i]).transpose(), 0, 1, 2000) -
-                             r.positions.row(support[i]).transpose()).norm());
-  *worst_out = worst / P.bbox_diagonal;
-  return worst <= 1e-5 * P.bbox_diagonal;
+  *worst_out = vfsd_reference_error(P, 1.0, r.positions).max_relative;
+  return *worst_out <= 1e-5;
 }
 
 void BM_Bend50k(benchmark::State& state) {

@@ -14,6 +14,7 @@
 #include "apps/methods.h"
 #include "apps/report.h"
 #include "core/errors.h"
+#include "deform/reference_error.h"
 #include "experiments/cells.h"
 #include "experiments/experiment_spec.h"
 #include "experiments/reports.h"
@@ -58,8 +59,8 @@ struct ExperimentOptions {
 nlohmann::json experiment_report(const Problem& problem, const Deformer& deformer, double amount,
                                  const DeformResult& result, const std::vector<std::string>& metrics) {
   nlohmann::json report = make_report(problem, deformer, amount, result);
-#ifdef VFSD_HAVE_METRICS
   auto wants = [&](const char* m) { return std::find(metrics.begin(), metrics.end(), m) != metrics.end(); };
+#ifdef VFSD_HAVE_METRICS
   MetricsSettings ms;
   ms.volume = wants("volume");
   ms.self_intersections = wants("self_intersections");
@@ -75,9 +76,15 @@ nlohmann::json experiment_report(const Problem& problem, const Deformer& deforme
   const MetricsReport mr = evaluate_metrics(problem.rest, result.positions, &problem.regions, ms, space_map);
   report["metrics"] = metrics_to_json(mr);
 #else
-  (void)metrics;
   add_metrics(report, problem, result.positions);  // volume only without the metrics module
 #endif
+  // The accuracy a VFSD timing was measured at (issue 8): null for the other methods.
+  report["metrics"]["reference_error"] = nullptr;
+  if (wants("reference_error") && deformer.method().rfind("vfsd", 0) == 0) {
+    const ReferenceError e = vfsd_reference_error(problem, amount, result.positions);
+    report["metrics"]["reference_error"] = {
+        {"max_relative", e.max_relative}, {"samples", e.samples}, {"rk4_steps", e.rk4_steps}};
+  }
   return report;
 }
 

@@ -9,6 +9,7 @@
 #include "core/errors.h"
 #include "core/timer.h"
 #include "deform/path_line_batch.h"
+#include "deform/vfsd_field.h"
 #include "field/deformation_field.h"
 #include "field/field_kernel.h"
 
@@ -31,6 +32,11 @@ void VfsdDeformer::prepare(std::shared_ptr<const Problem> problem) {
   setup_ms_ = watch.elapsed_ms();
 }
 
+std::vector<std::pair<std::string, std::string>> VfsdDeformer::backend_info() const {
+  if (kernel_code_.empty()) return {};
+  return {{"kernel", kernel_code_}};
+}
+
 DeformResult VfsdDeformer::deform(double amount) {
   require_deformable(problem_ != nullptr, amount);
   const Problem& P = *problem_;
@@ -46,12 +52,7 @@ DeformResult VfsdDeformer::deform(double amount) {
     }
     for (int v : rigid_) result.positions.row(v) = motion.apply(P.rest.V.row(v).transpose()).transpose();
 
-    MotionField mf = MotionField::from_motion(motion);
-    if (P.quadratic_twist) {
-      const double s_h = motion.axis.dot(P.boundaries.inner.barycenter() - motion.centre);
-      mf = MotionField::quadratic_twist(motion, s_h);
-    }
-    const DeformationField field(P.boundaries.inner, P.boundaries.outer, P.boundaries.params, motion, mf);
+    const DeformationField field = make_vfsd_field(P, amount);
     const auto velocity = [&field](const Eigen::Vector3d& x, double t) { return field.velocity(x, t); };
     const IntegratorSettings& is = P.integration;
     const int ns = static_cast<int>(support_.size());
@@ -59,7 +60,8 @@ DeformResult VfsdDeformer::deform(double amount) {
     std::vector<unsigned char> violation(ns, 0);
     const bool batched = settings_.vectorized && is.method == Integrator::Dopri5 && FieldKernel::supports(field);
     std::optional<FieldKernel> kernel;
-    if (batched) kernel.emplace(field);
+    if (batched) kernel.emplace(field, settings_.kernel);
+    kernel_code_ = batched ? kernel_code_name(kernel->code()) : "scalar";
     auto work = [&](const tbb::blocked_range<int>& range) {
       if (batched) {
         integrate_path_lines(*kernel, is, P.rest.V, support_, range.begin(), range.end(), result.positions, per_vertex,

@@ -7,6 +7,7 @@
 
 #include "deform/deformer.h"
 #include "deform/preflight.h"
+#include "field/field_kernel.h"
 
 namespace vfsd {
 
@@ -17,6 +18,9 @@ struct VfsdSettings {
   /// Integrate DOPRI5 path lines kLanes at a time through the vectorised FieldKernel (translation and
   /// rotation fields); false, RK4 and the quadratic twist use the scalar DeformationField path.
   bool vectorized = true;
+  /// Code of the vectorised kernel: Fastest sums the segment distances in single precision on AVX-512
+  /// CPUs where that keeps the accuracy (FieldKernel), Double and Portable stay in double precision.
+  KernelPath kernel = KernelPath::Fastest;
 };
 
 class VfsdDeformer final : public Deformer {
@@ -29,6 +33,9 @@ class VfsdDeformer final : public Deformer {
   DeformResult deform(double amount) override;
   /// The pre-flight report of the last deform().
   const PreflightReport& last_preflight() const { return preflight_; }
+  /// {"kernel", "avx512-single" | "avx512-double" | "portable" | "scalar"}: the code the last deform() ran
+  /// ("scalar": DeformationField per vertex, for RK4, the quadratic twist or vectorized = false).
+  std::vector<std::pair<std::string, std::string>> backend_info() const override;
 
  private:
   VfsdSettings settings_;
@@ -37,6 +44,7 @@ class VfsdDeformer final : public Deformer {
   std::vector<int> rigid_;
   PreflightReport preflight_;
   TubeRadii radii_;  ///< of the problem's tubes, for the per-amount pre-flight check
+  std::string kernel_code_;  ///< of the last deform(); empty before the first
 };
 
 }  // namespace vfsd

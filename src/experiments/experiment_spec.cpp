@@ -165,7 +165,8 @@ std::vector<double> parse_amounts(const Reader& r, const json& j) {
 }  // namespace
 
 const std::vector<std::string>& known_metric_names() {
-  static const std::vector<std::string> names = {"volume", "self_intersections", "distortion", "field_distortion"};
+  static const std::vector<std::string> names = {"volume", "self_intersections", "distortion", "field_distortion",
+                                                   "reference_error"};
   return names;
 }
 

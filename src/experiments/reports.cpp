@@ -152,15 +152,29 @@ std::string summary_markdown(const ExperimentSpec& spec, const std::vector<json>
   return os.str();
 }
 
+namespace {
+/// "3.1e-06 (200 vertices)" when the record has the RK4 reference error (metric "reference_error"), else "–".
+std::string reference_error_cell(const json& r) {
+  const json* e = r.contains("report") && r["report"].contains("metrics") ? &r["report"]["metrics"] : nullptr;
+  if (!e || !e->contains("reference_error") || !(*e)["reference_error"].is_object()) return "–";
+  const json& ref = (*e)["reference_error"];
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2g (%d vertices)", ref.value("max_relative", NAN), ref.value("samples", 0));
+  return buf;
+}
+}  // namespace
+
 std::string table1_markdown(const ExperimentSpec& spec, const std::vector<json>& records) {
   std::ostringstream os;
   os << "# Table 1: vertices per second (von Funck, Theisel, Seidel)\n\n";
   os << "Ours: " << describe_machine() << "; median of " << spec.repetitions
      << " repetitions, range in brackets; all mesh vertices counted, as in the paper. "
-        "Paper: 2.6 GHz Opteron CPU and a GeForce 6800GT (GLSL).\n\n";
+        "Paper: 2.6 GHz Opteron CPU and a GeForce 6800GT (GLSL). The last column is the largest distance of "
+        "sampled support vertices from RK4 path lines with many fixed steps, relative to the bounding-box "
+        "diagonal (the issue 8 target is 1e-5).\n\n";
   os << "| shape | vertices (ours / paper) | boundary points | method | amount | v/s integration | paper | "
-        "v/s integration + normals | paper |\n";
-  os << "|---|---|---|---|---|---|---|---|---|\n";
+        "v/s integration + normals | paper | max error vs RK4 / diag |\n";
+  os << "|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<std::string> skipped;
   for (const auto& sc : spec.scenarios)
     for (const auto& m : spec.methods) {
@@ -179,7 +193,7 @@ std::string table1_markdown(const ExperimentSpec& spec, const std::vector<json>&
         if (!ok(r)) {
           std::string e = r["error"].is_string() ? r["error"].get<std::string>().substr(0, 120) : "failed";
           std::replace(e.begin(), e.end(), '|', '/');
-          os << "failed: " << e << " | " << paper("integration_vps") << " | | " << paper("normals_vps") << " |\n";
+          os << "failed: " << e << " | " << paper("integration_vps") << " | | " << paper("normals_vps") << " | |\n";
           continue;
         }
         const double dmed = num(r, {"timing", "deform_ms", "median"});
@@ -195,7 +209,7 @@ std::string table1_markdown(const ExperimentSpec& spec, const std::vector<json>&
         os << thousands(V * 1000 / dmed) << " [" << thousands(V * 1000 / dmax) << "–" << thousands(V * 1000 / dmin)
            << "] | " << paper("integration_vps") << " | " << thousands(V * 1000 / (dmed + nmed)) << " ["
            << thousands(V * 1000 / tmax) << "–" << thousands(V * 1000 / tmin) << "] | " << paper("normals_vps")
-           << " |\n";
+           << " | " << reference_error_cell(r) << " |\n";
       }
       if (!any) skipped.push_back(sc.label + " × " + m.name);
     }

@@ -156,6 +156,7 @@ const std::vector<std::pair<std::string, std::string>>& column_sources() {
       {"field_conformal_p95", "report.metrics.field_distortion.conformal_p95"},
       {"handle_rigidity_error", "report.metrics.handle_rigidity_error"},
       {"fixed_max_displacement", "report.metrics.fixed_max_displacement"},
+      {"reference_error", "report.metrics.reference_error.max_relative"},
       {"steps_mean", "report.integration.steps_mean"},
       {"band_violations", "report.integration.band_violations"},
       {"repetitions", "timing.repetitions"},

@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "core/errors.h"
+#include "field/segment_lanes_avx512.h"
 
 // Each lane loop below is written so GCC vectorises it; the hot functions are cloned for AVX-512,
 // AVX2 and baseline x86-64 and dispatched at load time (ifunc), so no -march flag is needed.
@@ -140,9 +142,21 @@ bool FieldKernel::supports(const DeformationField& field) {
   return field.field().kind != FieldKind::QuadraticTwist;
 }
 
+const char* kernel_code_name(KernelCode code) {
+  switch (code) {
+    case KernelCode::Portable: return "portable";
+    case KernelCode::Avx512Double: return "avx512-double";
+    case KernelCode::Avx512Single: return "avx512-single";
+  }
+  return "?";
+}
+
 FieldKernel::Segments FieldKernel::pack(const PolygonDistance& poly) {
   Segments s;
   s.n = static_cast<int>(poly.segments().size());
+  if (s.n > 0) s.ox = poly.segments()[0].p.x(), s.oy = poly.segments()[0].p.y(), s.oz = poly.segments()[0].p.z();
+  const Eigen::Vector3d o(s.ox, s.oy, s.oz);
+  for (const auto& seg : poly.segments()) s.extent = std::max(s.extent, (seg.p - o).norm());
   for (const auto& seg : poly.segments()) {
     s.px.push_back(seg.p.x());
     s.py.push_back(seg.p.y());
@@ -153,17 +167,35 @@ FieldKernel::Segments FieldKernel::pack(const PolygonDistance& poly) {
     s.inv_len2.push_back(seg.degenerate ? 0.0 : seg.inv_len2);
     const double tol = std::max(seg.on_curve_tol, 1e-300);
     s.tol2.push_back(tol * tol);
+    const Eigen::Vector3d p = seg.p - o;
+    s.fpx.push_back(static_cast<float>(p.x()));
+    s.fpy.push_back(static_cast<float>(p.y()));
+    s.fpz.push_back(static_cast<float>(p.z()));
+    s.fsx.push_back(static_cast<float>(seg.s.x()));
+    s.fsy.push_back(static_cast<float>(seg.s.y()));
+    s.fsz.push_back(static_cast<float>(seg.s.z()));
+    s.finv_len2.push_back(static_cast<float>(seg.degenerate ? 0.0 : seg.inv_len2));
+    // On the curve in float: within a few float ulps of the polygon's extent (double resolves far less).
+    const double ftol = std::max(tol, 8.0 * std::numeric_limits<float>::epsilon() * (p.norm() + seg.s.norm() + 1e-30));
+    s.ftol2.push_back(static_cast<float>(ftol * ftol));
   }
   return s;
 }
 
-FieldKernel::FieldKernel(const DeformationField& field) {
+FieldKernel::FieldKernel(const DeformationField& field, KernelPath path) {
   VFSD_CHECK(supports(field), "field kernel: the quadratic twist field is evaluated by the scalar path");
   inner_ = pack(field.inner());
   outer_ = pack(field.outer());
+  params_ = field.params();
   k_ = field.inner().k();
   VFSD_CHECK(field.outer().k() == k_, "field kernel: inner and outer polygons must share k");
-  params_ = field.params();
+  if (k_ == 2 && path != KernelPath::Portable && detail::avx512_available()) {
+    const double extent = std::max({inner_.extent, outer_.extent, 1e-300});
+    const bool single_ok = kLanes == 16 &&
+                           std::min(params_.t_inner, params_.t_outer) >= kSingleMinThreshold * extent &&
+                           extent < 1e15;
+    code_ = path == KernelPath::Fastest && single_ok ? KernelCode::Avx512Single : KernelCode::Avx512Double;
+  }
   const RigidMotion& m = field.motion();
   const MotionField& f = field.field();
   rotation_ = f.kind == FieldKind::Rotation;
@@ -182,8 +214,10 @@ struct KernelContext {
   const double *ipx, *ipy, *ipz, *isx, *isy, *isz, *iil, *itol;
   const double *opx, *opy, *opz, *osx, *osy, *osz, *oil, *otol;
   int ni, no, k;
+  KernelCode code;
   bool rotation;
   double cx, cy, cz, ax, ay, az, angle, ox, oy, oz;
+  detail::SegmentArraysF32 finner, fouter;  // used when code is Avx512Single
 };
 
 VFSD_LANE_CLONES
@@ -212,7 +246,18 @@ void distances_lanes(const KernelContext& c, const LanePoints& p, const LaneArra
       q.z[l] = p.z[l] - t[l] * c.oz;
     }
   }
-  if (c.k == 2) {
+  if (c.code != KernelCode::Portable) {
+    detail::PolygonLanes oi{di.d.v.data(), di.gx.v.data(), di.gy.v.data(), di.gz.v.data()};
+    detail::PolygonLanes oo{dd.d.v.data(), dd.gx.v.data(), dd.gy.v.data(), dd.gz.v.data()};
+    const detail::PointLanes pq{q.x.v.data(), q.y.v.data(), q.z.v.data()}, pp{p.x.v.data(), p.y.v.data(), p.z.v.data()};
+    if (c.code == KernelCode::Avx512Single) {
+      detail::polygon_pair_distance2_avx512_f32(c.finner, pq, oi, c.fouter, pp, oo);
+    } else {
+      detail::polygon_pair_distance2_avx512(kLanes, {c.ipx, c.ipy, c.ipz, c.isx, c.isy, c.isz, c.iil, c.itol, c.ni}, pq,
+                                            oi, {c.opx, c.opy, c.opz, c.osx, c.osy, c.osz, c.oil, c.otol, c.no}, pp,
+                                            oo);
+    }
+  } else if (c.k == 2) {
     polygon_distance_lanes<2>(c.ipx, c.ipy, c.ipz, c.isx, c.isy, c.isz, c.iil, c.itol, c.ni, 2, q.x, q.y, q.z, di);
     polygon_distance_lanes<2>(c.opx, c.opy, c.opz, c.osx, c.osy, c.osz, c.oil, c.otol, c.no, 2, p.x, p.y, p.z, dd);
   } else {
@@ -238,9 +283,13 @@ void velocity_lanes(const KernelContext& c, const BlendParams& bp, double magnit
   DistanceLanes di, dd;
   distances_lanes(c, p, t, di, dd);
   const double r = bp.w_outer / bp.w_inner;
+  // Plain pointers: GCC 12 does not vectorise loads from the DistanceLanes members here ("no vectype").
+  const double *did = di.d.v.data(), *dix = di.gx.v.data(), *diy = di.gy.v.data(), *diz = di.gz.v.data();
+  const double *ddd = dd.d.v.data(), *ddx = dd.gx.v.data(), *ddy = dd.gy.v.data(), *ddz = dd.gz.v.data();
+  LaneArray b, gbx, gby, gbz;
   VFSD_LANES {
     // Blend (Eq. 7) and ∇b = 3(β/δ_o ∇d_o − β/δ_i ∇d_i), formed through the bounded ratio q as in blend.cpp.
-    const double a = di.d[l] - bp.t_inner, o = dd.d[l] - bp.t_outer;
+    const double a = did[l] - bp.t_inner, o = ddd[l] - bp.t_outer;
     const bool in_inner = a <= 0.0, in_outer = !in_inner && o <= 0.0;
     const double as = in_inner || in_outer ? 1.0 : a, os = in_inner || in_outer ? 1.0 : o;
     const double q = as / os;
@@ -250,43 +299,54 @@ void velocity_lanes(const KernelContext& c, const BlendParams& bp, double magnit
     const double b0 = small ? 1.0 / (1.0 + rho) : sigma / (1.0 + sigma);
     const double den = small ? (1.0 + rho) * (1.0 + rho) : (1.0 + sigma) * (1.0 + sigma);
     const double qi = os / as;
-    // β/δ_i and β/δ_o
-    const double bi = small ? r * q * q / (den * os) : qi * qi * qi / (r * den * as);
-    const double bo = small ? r * q * q * q / (den * os) : qi * qi / (r * den * as);
-    const double b = in_inner ? 1.0 : (in_outer ? 0.0 : b0);
-    const double gbx = in_inner || in_outer ? 0.0 : 3.0 * (bo * dd.gx[l] - bi * di.gx[l]);
-    const double gby = in_inner || in_outer ? 0.0 : 3.0 * (bo * dd.gy[l] - bi * di.gy[l]);
-    const double gbz = in_inner || in_outer ? 0.0 : 3.0 * (bo * dd.gz[l] - bi * di.gz[l]);
-    const double yx = p.x[l] - c.cx, yy = p.y[l] - c.cy, yz = p.z[l] - c.cz;
-    const double b2 = b * b;
-    if (c.rotation) {
+    // 3β/δ_i and 3β/δ_o, zero where b is constant
+    const double w = in_inner || in_outer ? 0.0 : 3.0;
+    const double bi = w * (small ? r * q * q / (den * os) : qi * qi * qi / (r * den * as));
+    const double bo = w * (small ? r * q * q * q / (den * os) : qi * qi / (r * den * as));
+    b[l] = in_inner ? 1.0 : (in_outer ? 0.0 : b0);
+    gbx[l] = bo * ddx[l] - bi * dix[l];
+    gby[l] = bo * ddy[l] - bi * diy[l];
+    gbz[l] = bo * ddz[l] - bi * diz[l];
+  }
+  if (c.rotation) {
+    VFSD_LANES {
       // v = θ[ b² (â×y) + ½ b ∇b × (2 s y⊥ − |y⊥|² â) ]
+      const double yx = p.x[l] - c.cx, yy = p.y[l] - c.cy, yz = p.z[l] - c.cz;
       const double s = c.ax * yx + c.ay * yy + c.az * yz;
       const double px = yx - s * c.ax, py = yy - s * c.ay, pz = yz - s * c.az;
       const double pp = px * px + py * py + pz * pz;
       const double wx = 2.0 * s * px - pp * c.ax, wy = 2.0 * s * py - pp * c.ay, wz = 2.0 * s * pz - pp * c.az;
-      const double hb = 0.5 * b;
-      v.x[l] = magnitude * (b2 * (c.ay * yz - c.az * yy) + hb * (gby * wz - gbz * wy));
-      v.y[l] = magnitude * (b2 * (c.az * yx - c.ax * yz) + hb * (gbz * wx - gbx * wz));
-      v.z[l] = magnitude * (b2 * (c.ax * yy - c.ay * yx) + hb * (gbx * wy - gby * wx));
-    } else {
+      const double b2 = b[l] * b[l], hb = 0.5 * b[l];
+      v.x[l] = magnitude * (b2 * (c.ay * yz - c.az * yy) + hb * (gby[l] * wz - gbz[l] * wy));
+      v.y[l] = magnitude * (b2 * (c.az * yx - c.ax * yz) + hb * (gbz[l] * wx - gbx[l] * wz));
+      v.z[l] = magnitude * (b2 * (c.ax * yy - c.ay * yx) + hb * (gbx[l] * wy - gby[l] * wx));
+    }
+  } else {
+    VFSD_LANES {
       // v = L[ b² d̂ + b ∇b × (d̂ × y) ]
+      const double yx = p.x[l] - c.cx, yy = p.y[l] - c.cy, yz = p.z[l] - c.cz;
       const double wx = c.ay * yz - c.az * yy, wy = c.az * yx - c.ax * yz, wz = c.ax * yy - c.ay * yx;
-      v.x[l] = magnitude * (b2 * c.ax + b * (gby * wz - gbz * wy));
-      v.y[l] = magnitude * (b2 * c.ay + b * (gbz * wx - gbx * wz));
-      v.z[l] = magnitude * (b2 * c.az + b * (gbx * wy - gby * wx));
+      const double b2 = b[l] * b[l];
+      v.x[l] = magnitude * (b2 * c.ax + b[l] * (gby[l] * wz - gbz[l] * wy));
+      v.y[l] = magnitude * (b2 * c.ay + b[l] * (gbz[l] * wx - gbx[l] * wz));
+      v.z[l] = magnitude * (b2 * c.az + b[l] * (gbx[l] * wy - gby[l] * wx));
     }
   }
 }
 
 }  // namespace
 
+detail::SegmentArraysF32 FieldKernel::single_view(const Segments& s) {
+  return {s.fpx.data(), s.fpy.data(), s.fpz.data(), s.fsx.data(), s.fsy.data(), s.fsz.data(), s.finv_len2.data(),
+          s.ftol2.data(), s.ox, s.oy, s.oz, s.n};
+}
+
 #define VFSD_KERNEL_CONTEXT                                                                                    \
   KernelContext c{inner_.px.data(), inner_.py.data(), inner_.pz.data(), inner_.sx.data(), inner_.sy.data(),  \
                   inner_.sz.data(), inner_.inv_len2.data(), inner_.tol2.data(), outer_.px.data(),            \
                   outer_.py.data(), outer_.pz.data(), outer_.sx.data(), outer_.sy.data(), outer_.sz.data(),  \
-                  outer_.inv_len2.data(), outer_.tol2.data(), inner_.n, outer_.n, k_, rotation_, cx_, cy_,  \
-                  cz_, ax_, ay_, az_, angle_, ox_, oy_, oz_}
+                  outer_.inv_len2.data(), outer_.tol2.data(), inner_.n, outer_.n, k_, code_, rotation_, cx_, cy_,    \
+                  cz_, ax_, ay_, az_, angle_, ox_, oy_, oz_, single_view(inner_), single_view(outer_)}
 
 void FieldKernel::velocity(const LanePoints& p, const LaneArray& t, LanePoints& v) const {
   VFSD_KERNEL_CONTEXT;

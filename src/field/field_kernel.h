@@ -12,10 +12,13 @@
 #include <vector>
 
 #include "field/deformation_field.h"
+#include "field/segment_lanes_avx512.h"
 
 namespace vfsd {
 
-constexpr int kLanes = 8;
+/// Path lines per batch: two AVX-512 vectors, so every step of the evaluation has two independent
+/// dependency chains (one 8-lane vector leaves the evaluation latency-bound; measured in issue 8).
+constexpr int kLanes = 16;
 
 /// kLanes values of one quantity, aligned for vector loads.
 struct alignas(64) LaneArray {
@@ -28,10 +31,37 @@ struct LanePoints {
   LaneArray x, y, z;
 };
 
+/// Which code evaluates the k = 2 segment loop (the other k always use the portable loop).
+enum class KernelPath {
+  /// Single-precision AVX-512 segment sums where they keep the accuracy (see FieldKernel), else Double.
+  Fastest,
+  /// Explicit AVX-512 in double precision when the CPU has it, else Portable.
+  Double,
+  /// The compiler-vectorised double loop (AVX-512/AVX2/baseline clones); the reference for parity tests.
+  Portable,
+};
+
+/// The code a FieldKernel runs (see KernelPath).
+enum class KernelCode { Portable, Avx512Double, Avx512Single };
+
+/// "portable", "avx512-double" or "avx512-single" (for reports).
+const char* kernel_code_name(KernelCode code);
+
 class FieldKernel {
  public:
+  /// Single precision (KernelPath::Fastest) is chosen when k = 2, the CPU has AVX-512 and both tube
+  /// thresholds are at least kSingleMinThreshold × the polygon's extent: float then resolves distances to
+  /// about 1e-6 of the threshold, so the blend and velocity keep about 6 digits, well inside the
+  /// 1e-5 × diagonal accuracy target (checked by the reference error in Table 1 and by tests).
   /// \throw InvalidInput when the field is not supported (see supports()).
-  explicit FieldKernel(const DeformationField& field);
+  explicit FieldKernel(const DeformationField& field, KernelPath path = KernelPath::Fastest);
+
+  static constexpr double kSingleMinThreshold = 1e-3;
+
+  /// The code velocity() and deltas() run.
+  KernelCode code() const { return code_; }
+  /// True when that code is one of the explicit AVX-512 loops.
+  bool explicit_simd() const { return code_ != KernelCode::Portable; }
 
   /// The kernel covers translation and rotation fields with any k; the quadratic twist uses the scalar
   /// DeformationField path instead.
@@ -46,12 +76,17 @@ class FieldKernel {
  private:
   struct Segments {
     std::vector<double> px, py, pz, sx, sy, sz, inv_len2, tol2;
+    // Single precision, relative to the origin o (the first point); tol2 widened to float resolution.
+    std::vector<float> fpx, fpy, fpz, fsx, fsy, fsz, finv_len2, ftol2;
+    double ox = 0, oy = 0, oz = 0, extent = 0;
     int n = 0;
   };
   static Segments pack(const PolygonDistance& poly);
+  static detail::SegmentArraysF32 single_view(const Segments& s);
 
   Segments inner_, outer_;
   int k_ = 2;
+  KernelCode code_ = KernelCode::Portable;
   BlendParams params_;
   bool rotation_ = true;
   double cx_ = 0, cy_ = 0, cz_ = 0;  // field / rotation centre

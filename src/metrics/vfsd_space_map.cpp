@@ -5,6 +5,7 @@
 
 #include "core/errors.h"
 #include "deform/integrator.h"
+#include "deform/vfsd_field.h"
 #include "field/deformation_field.h"
 
 namespace vfsd {
@@ -24,14 +25,7 @@ SpaceMap make_vfsd_space_map(const Problem& problem, double amount) {
                       F.setIdentity();
                       return x;
                     });
-  // Same field construction as VfsdDeformer::deform.
-  MotionField mf = MotionField::from_motion(motion);
-  if (problem.quadratic_twist) {
-    const double s_h = motion.axis.dot(problem.boundaries.inner.barycenter() - motion.centre);
-    mf = MotionField::quadratic_twist(motion, s_h);
-  }
-  auto field = std::make_shared<const DeformationField>(problem.boundaries.inner, problem.boundaries.outer,
-                                                        problem.boundaries.params, motion, mf);
+  auto field = std::make_shared<const DeformationField>(make_vfsd_field(problem, amount));
   const IntegratorSettings is = problem.integration;
   const Eigen::Vector3d extent = problem.rest.V.colwise().maxCoeff() - problem.rest.V.colwise().minCoeff();
   const double length = extent.norm() > 0.0 ? extent.norm() : 1.0;

@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <string>
 
+#include "deform/reference_error.h"
 #include "deform/vfsd_deformer.h"
 #include "field/deformation_field.h"
 #include "support/scenarios.h"
@@ -16,21 +19,34 @@ namespace {
 TEST(PathLineBatch, MatchesScalarDeformerWithinTolerance) {
   for (const char* motion : {R"({"type":"rotate","axis":[1,0,0],"angle_deg":90})", R"({"type":"translate","offset":[0,0.8,0.4]})"}) {
     const auto P = test::cylinder_problem({.motion = motion});
-    VfsdDeformer scalar({.vectorized = false}), batched({.vectorized = true});
+    VfsdDeformer scalar({.vectorized = false});
     scalar.prepare(P);
-    batched.prepare(P);
-    const DeformResult a = scalar.deform(1.0), b = batched.deform(1.0);
-    std::vector<double> diff;
-    for (int v : P->regions.vertices(Region::Support)) diff.push_back((a.positions.row(v) - b.positions.row(v)).norm());
-    std::sort(diff.begin(), diff.end());
-    // The two evaluate the same field with different rounding (1e-14 relative); a flipped accept/reject
-    // decision moves a path line by at most its global error (≤ 150·atol, see integrator_test).
-    EXPECT_LT(diff.back(), 150 * P->integration.atol) << motion;
-    EXPECT_LT(diff[diff.size() / 2], 1e-3 * P->integration.atol) << motion;
-    EXPECT_EQ(b.integration->band_violations, 0);
-    // Rigid and fixed vertices are produced by the same code in both.
-    for (int v = 0; v < P->rest.num_vertices(); ++v)
-      if (P->regions.labels[v] != Region::Support) EXPECT_EQ(a.positions.row(v), b.positions.row(v));
+    const DeformResult a = scalar.deform(1.0);
+    for (KernelPath path : {KernelPath::Fastest, KernelPath::Double, KernelPath::Portable}) {
+      VfsdDeformer batched({.vectorized = true, .kernel = path});
+      batched.prepare(P);
+      const DeformResult b = batched.deform(1.0);
+      const std::string code = batched.backend_info().at(0).second;
+      std::vector<double> diff;
+      for (int v : P->regions.vertices(Region::Support)) diff.push_back((a.positions.row(v) - b.positions.row(v)).norm());
+      std::sort(diff.begin(), diff.end());
+      // The double paths evaluate the same field with different rounding (1e-14 relative); a flipped
+      // accept/reject decision moves a path line by at most its global error (≤ 150·atol, see
+      // integrator_test). Single-precision segment sums perturb v by about 1e-6 relative, so the median
+      // path line moves by up to about 0.1·atol (measured 0.02·atol) and the worst stays within 150·atol.
+      const double median_tol = code == "avx512-single" ? 0.1 : 1e-3;
+      EXPECT_LT(diff.back(), 150 * P->integration.atol) << motion << " " << code;
+      EXPECT_LT(diff[diff.size() / 2], median_tol * P->integration.atol) << motion << " " << code;
+      std::printf("  %s %s: median %.3g atol, max %.3g atol\n", code.c_str(), motion,
+                  diff[diff.size() / 2] / P->integration.atol, diff.back() / P->integration.atol);
+      EXPECT_EQ(b.integration->band_violations, 0);
+      // Rigid and fixed vertices are produced by the same code in both.
+      for (int v = 0; v < P->rest.num_vertices(); ++v) {
+        if (P->regions.labels[v] != Region::Support) {
+          EXPECT_EQ(a.positions.row(v), b.positions.row(v));
+        }
+      }
+    }
   }
 }
 
@@ -58,20 +74,17 @@ TEST(PathLineBatch, ResultDoesNotDependOnBatchComposition) {
 TEST(PathLineBatch, AccurateAgainstRk4Reference) {
   // Issue 8's accuracy target: final positions within 1e-5 × bbox diagonal of RK4 with many steps.
   // The default 1e-7 gives 1.05e-5 on the worst path line (114·atol, on the compressed side of the
-  // bend); 5e-8 meets the target, and is what the speed figures use.
+  // bend); 5e-8 meets the target, and is what the speed figures use. Every kernel code meets it.
   const auto P = test::cylinder_problem({.integration = R"({"method":"dopri5","tolerance":5e-8})"});
-  VfsdDeformer d;
-  d.prepare(P);
-  const DeformResult r = d.deform(1.0);
-  const DeformationField f(P->boundaries.inner, P->boundaries.outer, P->boundaries.params, P->motion,
-                           MotionField::from_motion(P->motion));
-  const auto v = [&](const Eigen::Vector3d& x, double t) { return f.velocity(x, t); };
-  double worst = 0;
-  const auto support = P->regions.vertices(Region::Support);
-  for (size_t i = 0; i < support.size(); i += 3)
-    worst = std::max(worst, (integrate_rk4(v, P->rest.V.row(support[i]).transpose(), 0, 1, 2000) -
-                             r.positions.row(support[i]).transpose()).norm());
-  EXPECT_LT(worst, 1e-5 * P->bbox_diagonal);
+  const int every_third = static_cast<int>(P->regions.count(Region::Support)) / 3;
+  for (KernelPath path : {KernelPath::Fastest, KernelPath::Double, KernelPath::Portable}) {
+    VfsdDeformer d({.kernel = path});
+    d.prepare(P);
+    const DeformResult r = d.deform(1.0);
+    const ReferenceError e = vfsd_reference_error(*P, 1.0, r.positions, {.samples = every_third, .rk4_steps = 2000});
+    EXPECT_GE(e.samples, every_third);
+    EXPECT_LT(e.max_relative, 1e-5) << d.backend_info().at(0).second;
+  }
 }
 
 }  // namespace

@@ -3,8 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "core/errors.h"
 
@@ -28,7 +32,7 @@ TEST(FieldKernel, SincosMatchesTheLibrary) {
   std::uniform_real_distribution<double> u(-200.0, 200.0);
   for (int rep = 0; rep < 2000; ++rep) {
     LaneArray x, s, c;
-    for (int l = 0; l < kLanes; ++l) x[l] = rep < 2 ? (l - 4) * M_PI / 4 : u(rng);
+    for (int l = 0; l < kLanes; ++l) x[l] = rep < 2 ? (l - kLanes / 2) * M_PI / 4 : u(rng);
     lane_sincos(x, s, c);
     for (int l = 0; l < kLanes; ++l) {
       EXPECT_NEAR(s[l], std::sin(x[l]), 1e-15) << x[l];
@@ -37,11 +41,20 @@ TEST(FieldKernel, SincosMatchesTheLibrary) {
   }
 }
 
-void expect_parity(const DeformationField& f) {
-  const FieldKernel kernel(f);
+// Same formulas, different rounding order (no per-segment sqrt, own sincos): 1e-11 relative in double.
+// Single-precision segment sums: the distances carry float rounding of positions relative to the polygon
+// (about 1e-7 of its extent) and of sums of up to 50 terms: δ within 1e-6 and v within 2e-6 of the
+// field's largest speed over the samples (measured 1.2e-7 and 2.4e-7; relative to |v| itself the
+// difference reaches 9e-5 where v nearly cancels).
+void expect_parity_on(const DeformationField& f, KernelPath path) {
+  const FieldKernel kernel(f, path);
+  SCOPED_TRACE(kernel_code_name(kernel.code()));
+  const bool single = kernel.code() == KernelCode::Avx512Single;
+  const double delta_tol = single ? 1e-6 : 1e-13, velocity_tol = single ? 2e-6 : 1e-11;
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-1.2, 1.2), z(0.0, 4.0), t01(0.0, 1.0);
-  double worst = 0;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> v_pairs;  // (kernel, scalar)
+  double worst_delta = 0, v_max = 0;
   for (int rep = 0; rep < 500; ++rep) {
     LanePoints p, v;
     LaneArray t;
@@ -50,18 +63,30 @@ void expect_parity(const DeformationField& f) {
     LaneArray di, dd;
     kernel.deltas(p, t, di, dd);
     for (int l = 0; l < kLanes; ++l) {
-      const Eigen::Vector3d x(p.x[l], p.y[l], p.z[l]);
-      const FieldState s = f.evaluate(x, t[l]);
+      const FieldState s = f.evaluate(Eigen::Vector3d(p.x[l], p.y[l], p.z[l]), t[l]);
       const Eigen::Vector3d vk(v.x[l], v.y[l], v.z[l]);
-      // Same formulas, different rounding order (no per-segment sqrt, own sincos): 1e-12 relative.
-      const double scale = std::max(1e-12, s.velocity.norm());
-      worst = std::max(worst, (vk - s.velocity).norm() / scale);
-      EXPECT_NEAR(di[l], s.delta_inner, 1e-13);
-      EXPECT_NEAR(dd[l], s.delta_outer, 1e-13);
       EXPECT_TRUE(vk.allFinite());
+      v_pairs.emplace_back(vk, s.velocity);
+      v_max = std::max(v_max, s.velocity.norm());
+      worst_delta = std::max({worst_delta, std::abs(di[l] - s.delta_inner), std::abs(dd[l] - s.delta_outer)});
     }
   }
-  EXPECT_LT(worst, 1e-11);
+  double worst = 0;
+  for (const auto& [vk, vs] : v_pairs) {
+    const double scale = single ? std::max(vs.norm(), v_max) : std::max(1e-12, vs.norm());
+    worst = std::max(worst, (vk - vs).norm() / scale);
+  }
+  EXPECT_LT(worst_delta, delta_tol);
+  EXPECT_LT(worst, velocity_tol);
+  std::printf("  %s: worst |Δv| %.3g (of %s), worst |Δδ| %.3g\n", kernel_code_name(kernel.code()), worst,
+              single ? "max |v|" : "|v|", worst_delta);
+}
+
+// Both code paths: on an AVX-512 machine Fastest is the explicit-SIMD loop, so each is checked here.
+void expect_parity(const DeformationField& f) {
+  expect_parity_on(f, KernelPath::Fastest);
+  expect_parity_on(f, KernelPath::Double);
+  expect_parity_on(f, KernelPath::Portable);
 }
 
 TEST(FieldKernel, RotationMatchesScalarField) {
@@ -75,24 +100,50 @@ TEST(FieldKernel, TranslationMatchesScalarField) {
 TEST(FieldKernel, GenericExponentAndManyPointsMatchScalarField) {
   expect_parity(make_field(RigidMotion::rotation(Eigen::Vector3d(0, 1, 0), 1.0, Eigen::Vector3d(0, 0, 2)), 3, 23));
   expect_parity(make_field(RigidMotion::rotation(Eigen::Vector3d(0, 1, 0), 1.0, Eigen::Vector3d(0, 0, 2)), 1, 5));
+  // k = 2 with unequal polygons exercises the single-precision loop's remainder segments.
+  expect_parity(DeformationField(PolygonDistance(ring(3.4, 23), 2), PolygonDistance(ring(0.6, 17), 2),
+                                 BlendParams{0.1, 0.12, 2.0, 1.0},
+                                 RigidMotion::rotation(Eigen::Vector3d(0, 1, 0), 1.0, Eigen::Vector3d(0, 0, 2)),
+                                 MotionField::from_motion(RigidMotion::rotation(Eigen::Vector3d(0, 1, 0), 1.0,
+                                                                                Eigen::Vector3d(0, 0, 2)))));
 }
 
 TEST(FieldKernel, PointsOnThePolygonGiveFiniteRigidVelocity) {
   const auto m = RigidMotion::rotation(Eigen::Vector3d::UnitX(), 1.0, Eigen::Vector3d(0, 0, 2));
   const DeformationField f = make_field(m, 2);
-  const FieldKernel kernel(f);
-  LanePoints p, v;
-  LaneArray t;
-  for (int l = 0; l < kLanes; ++l) {
-    const Eigen::Vector3d q = f.inner().points()[l];
-    p.x[l] = q.x(), p.y[l] = q.y(), p.z[l] = q.z(), t[l] = 0.0;
+  for (KernelPath path : {KernelPath::Fastest, KernelPath::Double, KernelPath::Portable}) {
+    const FieldKernel kernel(f, path);
+    LanePoints p, v;
+    LaneArray t;
+    for (int l = 0; l < kLanes; ++l) {
+      const Eigen::Vector3d q = f.inner().points()[l % f.inner().points().size()];
+      p.x[l] = q.x(), p.y[l] = q.y(), p.z[l] = q.z(), t[l] = 0.0;
+    }
+    kernel.velocity(p, t, v);
+    for (int l = 0; l < kLanes; ++l) {
+      const Eigen::Vector3d x(p.x[l], p.y[l], p.z[l]);
+      const Eigen::Vector3d rigid = 1.0 * Eigen::Vector3d::UnitX().cross(x - m.centre);
+      EXPECT_LT((Eigen::Vector3d(v.x[l], v.y[l], v.z[l]) - rigid).norm(), 1e-14);
+    }
   }
-  kernel.velocity(p, t, v);
-  for (int l = 0; l < kLanes; ++l) {
-    const Eigen::Vector3d x(p.x[l], p.y[l], p.z[l]);
-    const Eigen::Vector3d rigid = 1.0 * Eigen::Vector3d::UnitX().cross(x - m.centre);
-    EXPECT_LT((Eigen::Vector3d(v.x[l], v.y[l], v.z[l]) - rigid).norm(), 1e-14);
+}
+
+TEST(FieldKernel, CodeChoice) {
+  const auto m = RigidMotion::rotation(Eigen::Vector3d::UnitX(), 1.0, Eigen::Vector3d(0, 0, 2));
+  const FieldKernel portable(make_field(m, 2), KernelPath::Portable), k3(make_field(m, 3));
+  EXPECT_EQ(portable.code(), KernelCode::Portable);
+  EXPECT_EQ(k3.code(), KernelCode::Portable);
+#if defined(__x86_64__)
+  // On a CPU with AVX-512 the explicit loops must be the ones in use (the speed targets rely on them).
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) {
+    EXPECT_EQ(FieldKernel(make_field(m, 2)).code(), KernelCode::Avx512Single);
+    EXPECT_EQ(FieldKernel(make_field(m, 2), KernelPath::Double).code(), KernelCode::Avx512Double);
+    // Thresholds below 1e-3 of the polygon's extent (≈ 2 here): float would not resolve them; double it is.
+    const DeformationField thin(PolygonDistance(ring(3.4, 8), 2), PolygonDistance(ring(0.6, 8), 2),
+                                BlendParams{1e-3, 0.12, 2.0, 1.0}, m, MotionField::from_motion(m));
+    EXPECT_EQ(FieldKernel(thin).code(), KernelCode::Avx512Double);
   }
+#endif
 }
 
 TEST(FieldKernel, QuadraticTwistIsLeftToTheScalarPath) {

@@ -46,7 +46,8 @@ struct Parity {
 
 Parity compare(const std::shared_ptr<Problem>& P, const GlslSettings& s, double amount = 1.0) {
   Parity p;
-  VfsdDeformer cpu;
+  // The CPU reference in double precision throughout (the default kernel sums distances in float).
+  VfsdDeformer cpu({.kernel = KernelPath::Double});
   cpu.prepare(P);
   p.cpu = cpu.deform(amount);
   GlslDeformer gpu(s);

@@ -19,8 +19,8 @@ using ::testing::AllOf;
 using ::testing::AnyOf;
 using ::testing::HasSubstr;
 
-DeformResult deform(const std::shared_ptr<Problem>& p, double amount = 1.0) {
-  VfsdDeformer d;
+DeformResult deform(const std::shared_ptr<Problem>& p, double amount = 1.0, KernelPath kernel = KernelPath::Fastest) {
+  VfsdDeformer d({.kernel = kernel});
   d.prepare(p);
   return d.deform(amount);
 }
@@ -185,26 +185,33 @@ TEST(Extremes, ThresholdFarAboveTheEdgeLengthIsRefused) {
 
 TEST(Extremes, ScalingTheWholeScenarioScalesTheResult) {
   // Tolerances are relative to the bounding box, so a scenario scaled by s gives s × the result (to the
-  // integration tolerance) and the same relative volume change.
-  for (const char* motion : {"rotate", "translate", "twist"}) {
-    CylinderScenario base;
-    base.motion = motion;
-    base.angle_deg = std::string(motion) == "twist" ? 120 : 60;
-    base.offset = {0, 0.8, 0.4};
-    const auto p1 = cylinder_problem(base);
-    const DeformResult r1 = deform(p1);
-    const double dv1 = volume_change(*p1, r1.positions);
-    for (double s : {1e-6, 1e6}) {
-      SCOPED_TRACE(std::string(motion) + " scale " + std::to_string(s));
-      CylinderScenario c = base;
-      c.scale = s;
-      const auto ps = cylinder_problem(c);
-      ASSERT_EQ(ps->regions.labels, p1->regions.labels);
-      const DeformResult rs = deform(ps);
-      expect_valid(ps, rs, 1e-2);
-      const double err = (rs.positions / s - r1.positions).cwiseAbs().maxCoeff();
-      EXPECT_LT(err, 1e-6 * p1->bbox_diagonal);
-      EXPECT_NEAR(volume_change(*ps, rs.positions), dv1, 1e-6);
+  // integration tolerance) and the same relative volume change. In double precision the scaled runs
+  // take the same steps (1e-6 × diagonal); single-precision segment sums round differently at each
+  // scale, and a flipped accept/reject moves a path line by at most its global error (150·atol; measured
+  // at most 7.1e-6 × diagonal = 71·atol).
+  for (KernelPath kernel : {KernelPath::Double, KernelPath::Fastest}) {
+    for (const char* motion : {"rotate", "translate", "twist"}) {
+      CylinderScenario base;
+      base.motion = motion;
+      base.angle_deg = std::string(motion) == "twist" ? 120 : 60;
+      base.offset = {0, 0.8, 0.4};
+      const auto p1 = cylinder_problem(base);
+      const DeformResult r1 = deform(p1, 1.0, kernel);
+      const double dv1 = volume_change(*p1, r1.positions);
+      const double tol = kernel == KernelPath::Double ? 1e-6 * p1->bbox_diagonal : 150 * p1->integration.atol;
+      for (double s : {1e-6, 1e6}) {
+        SCOPED_TRACE(std::string(motion) + " scale " + std::to_string(s) +
+                     (kernel == KernelPath::Double ? " double" : " fastest"));
+        CylinderScenario c = base;
+        c.scale = s;
+        const auto ps = cylinder_problem(c);
+        ASSERT_EQ(ps->regions.labels, p1->regions.labels);
+        const DeformResult rs = deform(ps, 1.0, kernel);
+        expect_valid(ps, rs, 1e-2);
+        const double err = (rs.positions / s - r1.positions).cwiseAbs().maxCoeff();
+        EXPECT_LT(err, tol);
+        EXPECT_NEAR(volume_change(*ps, rs.positions), dv1, 1e-6);
+      }
     }
   }
 }

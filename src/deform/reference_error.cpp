@@ -1,0 +1,59 @@
+#include "deform/reference_error.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.h"
+#include "deform/integrator.h"
+#include "deform/vfsd_field.h"
+
+namespace vfsd {
+
+ReferenceError vfsd_reference_error(const Problem& problem, double amount, const Positions& deformed,
+                                    const ReferenceErrorSettings& settings) {
+  VFSD_CHECK(std::isfinite(amount), "reference error: amount must be finite, got ", amount);
+  VFSD_CHECK(settings.samples > 0, "reference error: samples must be > 0, got ", settings.samples);
+  VFSD_CHECK(settings.rk4_steps > 0, "reference error: rk4_steps must be > 0, got ", settings.rk4_steps);
+  VFSD_CHECK(deformed.rows() == problem.rest.num_vertices(), "reference error: ", deformed.rows(),
+             " deformed vertices for a rest mesh of ", problem.rest.num_vertices());
+  ReferenceError out;
+  out.rk4_steps = settings.rk4_steps;
+  const std::vector<int> support = problem.regions.vertices(Region::Support);
+  if (support.empty()) return out;
+  const std::size_t stride = std::max<std::size_t>(1, support.size() / static_cast<std::size_t>(settings.samples));
+  std::vector<int> picked;
+  for (std::size_t i = 0; i < support.size() && picked.size() < static_cast<std::size_t>(settings.samples); i += stride)
+    picked.push_back(support[i]);
+  out.samples = static_cast<int>(picked.size());
+  if (problem.motion.scaled(amount).is_identity()) {
+    for (int v : picked)
+      out.max_relative = std::max(out.max_relative, (deformed.row(v) - problem.rest.V.row(v)).norm());
+    for (int v : picked)
+      if (!deformed.row(v).allFinite()) out.max_relative = INFINITY;
+  } else {
+    const DeformationField field = make_vfsd_field(problem, amount);
+    const auto velocity = [&field](const Eigen::Vector3d& x, double t) { return field.velocity(x, t); };
+    out.max_relative = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, picked.size(), 4), 0.0,
+        [&](const tbb::blocked_range<std::size_t>& r, double worst) {
+          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            const int v = picked[i];
+            const Eigen::Vector3d ref = integrate_rk4(velocity, problem.rest.V.row(v).transpose(), 0.0, 1.0,
+                                                      settings.rk4_steps);
+            const double dev = (ref - deformed.row(v).transpose()).norm();
+            worst = std::isfinite(dev) ? std::max(worst, dev) : INFINITY;
+          }
+          return worst;
+        },
+        [](double a, double b) { return std::max(a, b); });
+  }
+  const double diag = problem.bbox_diagonal > 0.0 ? problem.bbox_diagonal : 1.0;
+  out.max_relative /= diag;
+  VFSD_CHECK(std::isfinite(out.max_relative), "reference error: non-finite deviation (a NaN or infinite deformed position?)");
+  return out;
+}
+
+}  // namespace vfsd
