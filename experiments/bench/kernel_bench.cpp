@@ -1,14 +1,16 @@
 // Issue 8: the CPU VFSD speed targets, measured with their own yardsticks in the same run:
-//  - BM_FmaPeak: the machine's double-precision FMA peak (8-wide independent chains, both cores);
+//  - BM_FmaPeak: the machine's FMA peak in double and single precision (independent chains, 1 and 2 cores);
 //  - BM_FieldKernel: the vectorised field kernel in GFLOP/s (analytic flop count) and as a fraction
-//    of the peak measured in this process;
+//    of the peak measured in this process, in the precision its segment loop runs in;
 //  - BM_Bend50k: a 90° bend of a 50k-vertex box, normals included, after checking the accuracy target
 //    (final positions within 1e-5 × bbox diagonal of RK4 with 2000 steps on sampled support vertices);
 //  - BM_ScalingCylinder: vertices/s from 10k to 1M vertices with the peak resident memory.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -46,29 +48,57 @@ VFSD_BENCH_CLONES double fma_chains(long iterations) {
   return s;
 }
 
-double measure_peak_gflops(int threads) {
+// The same in single precision: 16 chains of 16-lane FMAs, 512 flops per iteration.
+VFSD_BENCH_CLONES float fma_chains_f32(long iterations) {
+  alignas(64) float acc[16][16];
+  for (int c = 0; c < 16; ++c)
+    for (int l = 0; l < 16; ++l) acc[c][l] = 1.0f + 1e-3f * (c + l);
+  const float a = 0.999999f, b = 1e-7f;
+  for (long i = 0; i < iterations; ++i)
+    for (int c = 0; c < 16; ++c) {
+#pragma omp simd
+      for (int l = 0; l < 16; ++l) acc[c][l] = acc[c][l] * a + b;
+    }
+  float s = 0;
+  for (int c = 0; c < 16; ++c)
+    for (int l = 0; l < 16; ++l) s += acc[c][l];
+  return s;
+}
+
+double measure_peak_gflops(int threads, bool single = false) {
   const long iters = 2000000;
   const auto t0 = std::chrono::steady_clock::now();
-  tbb::parallel_for(0, threads, [&](int) { benchmark::DoNotOptimize(fma_chains(iters)); });
+  tbb::parallel_for(0, threads, [&](int) {
+    if (single) benchmark::DoNotOptimize(fma_chains_f32(iters));
+    else benchmark::DoNotOptimize(fma_chains(iters));
+  });
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return 256.0 * iters * threads / s * 1e-9;
+  return (single ? 512.0 : 256.0) * iters * threads / s * 1e-9;
 }
 
-double peak_gflops() {
-  static const double peak = [] {
-    double best = 0;
-    for (int rep = 0; rep < 3; ++rep) best = std::max(best, measure_peak_gflops(2));
-    return best;
-  }();
-  return peak;
+/// Best of three runs on both cores, measured once per process (double or single precision).
+double peak_gflops(bool single = false) {
+  static const double peak[2] = {[] {
+                                   double best = 0;
+                                   for (int rep = 0; rep < 3; ++rep) best = std::max(best, measure_peak_gflops(2));
+                                   return best;
+                                 }(),
+                                 [] {
+                                   double best = 0;
+                                   for (int rep = 0; rep < 3; ++rep) best = std::max(best, measure_peak_gflops(2, true));
+                                   return best;
+                                 }()};
+  return peak[single ? 1 : 0];
 }
 
+// Arg(threads), Arg(0 = double, 1 = single precision).
 void BM_FmaPeak(benchmark::State& state) {
   double g = 0;
-  for (auto _ : state) g = measure_peak_gflops(static_cast<int>(state.range(0)));
+  for (auto _ : state) g = measure_peak_gflops(static_cast<int>(state.range(0)), state.range(1) != 0);
   state.counters["GFLOPs"] = g;
 }
-BENCHMARK(BM_FmaPeak)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_FmaPeak)->ArgNames({"threads", "single"})->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)->Iterations(3);
 
 std::string ring_json(double z, int n, double r = 1.0) {
   std::ostringstream os;
@@ -121,34 +151,51 @@ double kernel_flops(const Problem& P) {
   return 30.0 * (P.boundaries.inner.segments().size() + P.boundaries.outer.segments().size()) + 150.0;
 }
 
+// Arg(boundary points), Arg(KernelPath: 0 = Fastest (single-precision segment sums), 1 = Double).
+// Each iteration evaluates every support vertex at 8 times in one parallel_for, so the fork/join of the
+// thread pool (about 5 µs) is not part of the kernel's time.
 void BM_FieldKernel(benchmark::State& state) {
   const auto P = cylinder(64, 80, static_cast<int>(state.range(0)), 1e-7);
   const DeformationField f(P->boundaries.inner, P->boundaries.outer, P->boundaries.params, P->motion,
                            MotionField::from_motion(P->motion));
-  const FieldKernel kernel(f);
+  const FieldKernel kernel(f, state.range(1) == 0 ? KernelPath::Fastest : KernelPath::Double);
   const auto support = P->regions.vertices(Region::Support);
   const int batches = static_cast<int>(support.size()) / kLanes;
+  constexpr int kTimes = 8;
   std::vector<LanePoints> points(batches);
   for (int b = 0; b < batches; ++b)
     for (int l = 0; l < kLanes; ++l) {
       const int v = support[b * kLanes + l];
       points[b].x[l] = P->rest.V(v, 0), points[b].y[l] = P->rest.V(v, 1), points[b].z[l] = P->rest.V(v, 2);
     }
-  LaneArray t;
-  for (int l = 0; l < kLanes; ++l) t[l] = 0.5;
+  double seconds = 0;
   for (auto _ : state) {
-    tbb::parallel_for(0, batches, [&](int b) {
+    const auto t0 = std::chrono::steady_clock::now();
+    tbb::parallel_for(tbb::blocked_range<int>(0, batches, 16), [&](const tbb::blocked_range<int>& r) {
+      LaneArray t;
       LanePoints v;
-      kernel.velocity(points[b], t, v);
-      benchmark::DoNotOptimize(v);
+      for (int i = 0; i < kTimes; ++i) {
+        for (int l = 0; l < kLanes; ++l) t[l] = (i + 0.5) / kTimes;
+        for (int b = r.begin(); b != r.end(); ++b) {
+          kernel.velocity(points[b], t, v);
+          benchmark::DoNotOptimize(v);
+        }
+      }
     });
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  const double evals = static_cast<double>(batches) * kLanes * state.iterations();
+  const bool single = kernel.code() == KernelCode::Avx512Single;
+  const double evals = static_cast<double>(batches) * kLanes * kTimes * state.iterations();
+  const double gflops = evals * kernel_flops(*P) * 1e-9;
+  state.SetLabel(kernel_code_name(kernel.code()));
   state.counters["evals/s"] = benchmark::Counter(evals, benchmark::Counter::kIsRate);
-  state.counters["GFLOPs"] = benchmark::Counter(evals * kernel_flops(*P) * 1e-9, benchmark::Counter::kIsRate);
-  state.counters["peak_GFLOPs"] = peak_gflops();
+  state.counters["GFLOPs"] = benchmark::Counter(gflops, benchmark::Counter::kIsRate);
+  // The fraction of the peak of the precision the segment loop runs in (the conservative yardstick).
+  state.counters["peak_GFLOPs"] = peak_gflops(single);
+  state.counters["frac_of_peak"] = gflops / seconds / peak_gflops(single);
 }
-BENCHMARK(BM_FieldKernel)->Arg(8)->Arg(17)->Arg(23)->Arg(32)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_FieldKernel)->ArgNames({"points", "double"})->ArgsProduct({{8, 17, 23, 32}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 // Accuracy gate: 200 sampled support vertices against RK4 with 2000 steps (vfsd_reference_error).
 bool accurate(const Problem& P, const DeformResult& r, double* worst_out) {

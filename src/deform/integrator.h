@@ -101,7 +101,7 @@ State integrate_dopri5_state(const Field& v, State x, double t0, double t1, cons
     const double err = err_vec.cwiseAbs().maxCoeff() / s.atol;
     if (!std::isfinite(err) || !x_new.allFinite())
       VFSD_THROW(IntegrationFailure, "DOPRI5: non-finite state at t = ", t, " (field singular? tubes touching?)");
-    const double factor = err == 0.0 ? 5.0 : std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0);
+    const double factor = step_factor(err);
     if (err <= 1.0) {
       t = last ? t1 : t + h;
       x = x_new;

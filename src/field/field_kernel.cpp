@@ -279,9 +279,11 @@ void distances_lanes(const KernelContext& c, const LanePoints& p, const LaneArra
 
 VFSD_LANE_CLONES
 void velocity_lanes(const KernelContext& c, const BlendParams& bp, double magnitude, const LanePoints& p,
-                    const LaneArray& t, LanePoints& v) {
+                    const LaneArray& t, LanePoints& v, LaneArray* delta_inner, LaneArray* delta_outer) {
   DistanceLanes di, dd;
   distances_lanes(c, p, t, di, dd);
+  if (delta_inner) VFSD_LANES { (*delta_inner)[l] = di.d[l] - bp.t_inner; }
+  if (delta_outer) VFSD_LANES { (*delta_outer)[l] = dd.d[l] - bp.t_outer; }
   const double r = bp.w_outer / bp.w_inner;
   // Plain pointers: GCC 12 does not vectorise loads from the DistanceLanes members here ("no vectype").
   const double *did = di.d.v.data(), *dix = di.gx.v.data(), *diy = di.gy.v.data(), *diz = di.gz.v.data();
@@ -348,9 +350,10 @@ detail::SegmentArraysF32 FieldKernel::single_view(const Segments& s) {
                   outer_.inv_len2.data(), outer_.tol2.data(), inner_.n, outer_.n, k_, code_, rotation_, cx_, cy_,    \
                   cz_, ax_, ay_, az_, angle_, ox_, oy_, oz_, single_view(inner_), single_view(outer_)}
 
-void FieldKernel::velocity(const LanePoints& p, const LaneArray& t, LanePoints& v) const {
+void FieldKernel::velocity(const LanePoints& p, const LaneArray& t, LanePoints& v, LaneArray* delta_inner,
+                           LaneArray* delta_outer) const {
   VFSD_KERNEL_CONTEXT;
-  velocity_lanes(c, params_, magnitude_, p, t, v);
+  velocity_lanes(c, params_, magnitude_, p, t, v, delta_inner, delta_outer);
 }
 
 void FieldKernel::deltas(const LanePoints& p, const LaneArray& t, LaneArray& delta_inner, LaneArray& delta_outer) const {

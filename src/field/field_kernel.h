@@ -67,8 +67,10 @@ class FieldKernel {
   /// DeformationField path instead.
   static bool supports(const DeformationField& field);
 
-  /// v(p_l, t_l) for every lane l.
-  void velocity(const LanePoints& p, const LaneArray& t, LanePoints& v) const;
+  /// v(p_l, t_l) for every lane l; with the δ arrays also δ_i(p_l, t_l) and δ_o(p_l), the same values
+  /// deltas() gives (they come from the same distance evaluation).
+  void velocity(const LanePoints& p, const LaneArray& t, LanePoints& v, LaneArray* delta_inner = nullptr,
+                LaneArray* delta_outer = nullptr) const;
 
   /// δ_i(p_l, t_l) and δ_o(p_l) for every lane (the band check at t = 1).
   void deltas(const LanePoints& p, const LaneArray& t, LaneArray& delta_inner, LaneArray& delta_outer) const;

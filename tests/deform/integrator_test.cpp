@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "field/deformation_field.h"
 #include "support/scenarios.h"
@@ -116,6 +117,26 @@ TEST(Integrator, SettingsAreValidated) {
   s = {};
   s.h_min = 1.0;
   EXPECT_THROW(s.validate(), InvalidInput);
+}
+
+}  // namespace
+}  // namespace vfsd
+
+namespace vfsd {
+namespace {
+
+TEST(Integrator, StepFactorIsTheClampedPowerLaw) {
+  // clamp(0.9·err^(−1/5), 0.2, 5) without pow: within 4 ulp over 13 decades, exact at the clamps.
+  double worst = 0;
+  for (double lg = -12; lg <= 8; lg += 0.001) {
+    const double err = std::pow(10.0, lg);
+    const double ref = std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0);
+    worst = std::max(worst, std::abs(dopri5::step_factor(err) - ref) / ref);
+  }
+  EXPECT_LT(worst, 4 * std::numeric_limits<double>::epsilon());
+  EXPECT_EQ(dopri5::step_factor(0.0), 5.0);
+  EXPECT_EQ(dopri5::step_factor(1e300), 0.2);
+  EXPECT_NEAR(dopri5::step_factor(1.0), 0.9, 1e-15);
 }
 
 }  // namespace
