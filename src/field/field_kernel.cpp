@@ -174,7 +174,10 @@ FieldKernel::Segments FieldKernel::pack(const PolygonDistance& poly) {
     s.fsx.push_back(static_cast<float>(seg.s.x()));
     s.fsy.push_back(static_cast<float>(seg.s.y()));
     s.fsz.push_back(static_cast<float>(seg.s.z()));
-    s.finv_len2.push_back(static_cast<float>(seg.degenerate ? 0.0 : seg.inv_len2));
+    const double il = seg.degenerate ? 0.0 : seg.inv_len2;
+    s.fux.push_back(static_cast<float>(seg.s.x() * il));
+    s.fuy.push_back(static_cast<float>(seg.s.y() * il));
+    s.fuz.push_back(static_cast<float>(seg.s.z() * il));
     // On the curve in float: within a few float ulps of the polygon's extent (double resolves far less).
     const double ftol = std::max(tol, 8.0 * std::numeric_limits<float>::epsilon() * (p.norm() + seg.s.norm() + 1e-30));
     s.ftol2.push_back(static_cast<float>(ftol * ftol));
@@ -339,8 +342,8 @@ void velocity_lanes(const KernelContext& c, const BlendParams& bp, double magnit
 }  // namespace
 
 detail::SegmentArraysF32 FieldKernel::single_view(const Segments& s) {
-  return {s.fpx.data(), s.fpy.data(), s.fpz.data(), s.fsx.data(), s.fsy.data(), s.fsz.data(), s.finv_len2.data(),
-          s.ftol2.data(), s.ox, s.oy, s.oz, s.n};
+  return {s.fpx.data(), s.fpy.data(), s.fpz.data(), s.fsx.data(), s.fsy.data(), s.fsz.data(), s.fux.data(),
+          s.fuy.data(), s.fuz.data(), s.ftol2.data(), s.ox, s.oy, s.oz, s.n};
 }
 
 #define VFSD_KERNEL_CONTEXT                                                                                    \

@@ -79,7 +79,7 @@ class FieldKernel {
   struct Segments {
     std::vector<double> px, py, pz, sx, sy, sz, inv_len2, tol2;
     // Single precision, relative to the origin o (the first point); tol2 widened to float resolution.
-    std::vector<float> fpx, fpy, fpz, fsx, fsy, fsz, finv_len2, ftol2;
+    std::vector<float> fpx, fpy, fpz, fsx, fsy, fsz, fux, fuy, fuz, ftol2;  // fu = s/|s|²
     double ox = 0, oy = 0, oz = 0, extent = 0;
     int n = 0;
   };

@@ -120,14 +120,15 @@ VFSD_AVX512_INLINE void add_segment_f32(const SegmentArraysF32& s, int j, __m512
   const __m512 xp = _mm512_sub_ps(X, _mm512_set1_ps(s.px[j]));
   const __m512 yp = _mm512_sub_ps(Y, _mm512_set1_ps(s.py[j]));
   const __m512 zp = _mm512_sub_ps(Z, _mm512_set1_ps(s.pz[j]));
-  __m512 tau = _mm512_fmadd_ps(zp, sz, _mm512_fmadd_ps(yp, sy, _mm512_mul_ps(xp, sx)));
-  tau = _mm512_maskz_min_ps(0xFFFF, _mm512_maskz_max_ps(0xFFFF, _mm512_mul_ps(tau, _mm512_set1_ps(s.inv_len2[j])), zero),
-                            one);  // zero-masked: see max_pd
+  // τ = clamp((x − p)·ŝ, 0, 1) with ŝ = s/|s|² precomputed (0 for degenerate segments).
+  __m512 tau = _mm512_fmadd_ps(zp, _mm512_set1_ps(s.uz[j]),
+                               _mm512_fmadd_ps(yp, _mm512_set1_ps(s.uy[j]), _mm512_mul_ps(xp, _mm512_set1_ps(s.ux[j]))));
+  tau = _mm512_maskz_min_ps(0xFFFF, _mm512_maskz_max_ps(0xFFFF, tau, zero), one);  // zero-masked: see max_pd
   const __m512 rx = _mm512_fnmadd_ps(tau, sx, xp), ry = _mm512_fnmadd_ps(tau, sy, yp), rz = _mm512_fnmadd_ps(tau, sz, zp);
   const __m512 r2 = _mm512_fmadd_ps(rz, rz, _mm512_fmadd_ps(ry, ry, _mm512_mul_ps(rx, rx)));
   const __mmask16 off = _mm512_cmp_ps_mask(r2, _mm512_set1_ps(s.tol2[j]), _CMP_GT_OQ);
   a.on |= static_cast<__mmask16>(~off);
-  const __m512 inv = _mm512_div_ps(one, _mm512_mask_mov_ps(one, off, r2));
+  const __m512 inv = _mm512_mask_div_ps(one, off, one, r2);  // 1/r² off the curve, 1 on it (never used)
   const __m512 inv2 = _mm512_mul_ps(inv, inv);
   a.s2 = _mm512_add_ps(a.s2, inv);
   a.ax = _mm512_fmadd_ps(rx, inv2, a.ax);

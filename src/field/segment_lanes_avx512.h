@@ -19,7 +19,9 @@ bool avx512_available();
 /// One polygon's segments in single precision, relative to an origin near the polygon (its first point),
 /// so float resolves positions relative to the polygon's size, not to the coordinates' magnitude.
 struct SegmentArraysF32 {
-  const float *px, *py, *pz, *sx, *sy, *sz, *inv_len2, *tol2;
+  const float *px, *py, *pz, *sx, *sy, *sz;
+  const float *ux, *uy, *uz;  // ŝ = s/|s|² (0 for a degenerate segment)
+  const float *tol2;
   double ox, oy, oz;
   int n;
 };
