@@ -168,6 +168,9 @@ FieldKernel::Segments FieldKernel::pack(const PolygonDistance& poly) {
     const double tol = std::max(seg.on_curve_tol, 1e-300);
     s.tol2.push_back(tol * tol);
     const Eigen::Vector3d p = seg.p - o;
+    const double il0 = seg.degenerate ? 0.0 : seg.inv_len2;
+    s.rpx.push_back(p.x()), s.rpy.push_back(p.y()), s.rpz.push_back(p.z());
+    s.ux.push_back(seg.s.x() * il0), s.uy.push_back(seg.s.y() * il0), s.uz.push_back(seg.s.z() * il0);
     s.fpx.push_back(static_cast<float>(p.x()));
     s.fpy.push_back(static_cast<float>(p.y()));
     s.fpz.push_back(static_cast<float>(p.z()));
@@ -194,7 +197,8 @@ FieldKernel::FieldKernel(const DeformationField& field, KernelPath path) {
   VFSD_CHECK(field.outer().k() == k_, "field kernel: inner and outer polygons must share k");
   if (k_ == 2 && path != KernelPath::Portable && detail::avx512_available()) {
     const double extent = std::max({inner_.extent, outer_.extent, 1e-300});
-    const bool single_ok = kLanes == 16 &&
+    static_assert(kLanes == detail::kPairLanes, "the explicit loops take kPairLanes points per call");
+    const bool single_ok =
                            std::min(params_.t_inner, params_.t_outer) >= kSingleMinThreshold * extent &&
                            extent < 1e15;
     code_ = path == KernelPath::Fastest && single_ok ? KernelCode::Avx512Single : KernelCode::Avx512Double;
@@ -220,7 +224,8 @@ struct KernelContext {
   KernelCode code;
   bool rotation;
   double cx, cy, cz, ax, ay, az, angle, ox, oy, oz;
-  detail::SegmentArraysF32 finner, fouter;  // used when code is Avx512Single
+  detail::SegmentSoA<double> dinner, douter;  // used when code is Avx512Double
+  detail::SegmentSoA<float> finner, fouter;   // used when code is Avx512Single
 };
 
 VFSD_LANE_CLONES
@@ -254,11 +259,9 @@ void distances_lanes(const KernelContext& c, const LanePoints& p, const LaneArra
     detail::PolygonLanes oo{dd.d.v.data(), dd.gx.v.data(), dd.gy.v.data(), dd.gz.v.data()};
     const detail::PointLanes pq{q.x.v.data(), q.y.v.data(), q.z.v.data()}, pp{p.x.v.data(), p.y.v.data(), p.z.v.data()};
     if (c.code == KernelCode::Avx512Single) {
-      detail::polygon_pair_distance2_avx512_f32(c.finner, pq, oi, c.fouter, pp, oo);
+      detail::polygon_pair_distance2_avx512(c.finner, pq, oi, c.fouter, pp, oo);
     } else {
-      detail::polygon_pair_distance2_avx512(kLanes, {c.ipx, c.ipy, c.ipz, c.isx, c.isy, c.isz, c.iil, c.itol, c.ni}, pq,
-                                            oi, {c.opx, c.opy, c.opz, c.osx, c.osy, c.osz, c.oil, c.otol, c.no}, pp,
-                                            oo);
+      detail::polygon_pair_distance2_avx512(c.dinner, pq, oi, c.douter, pp, oo);
     }
   } else if (c.k == 2) {
     polygon_distance_lanes<2>(c.ipx, c.ipy, c.ipz, c.isx, c.isy, c.isz, c.iil, c.itol, c.ni, 2, q.x, q.y, q.z, di);
@@ -341,7 +344,12 @@ void velocity_lanes(const KernelContext& c, const BlendParams& bp, double magnit
 
 }  // namespace
 
-detail::SegmentArraysF32 FieldKernel::single_view(const Segments& s) {
+detail::SegmentSoA<double> FieldKernel::double_view(const Segments& s) {
+  return {s.rpx.data(), s.rpy.data(), s.rpz.data(), s.sx.data(), s.sy.data(), s.sz.data(), s.ux.data(),
+          s.uy.data(),  s.uz.data(),  s.tol2.data(), s.ox, s.oy, s.oz, s.n};
+}
+
+detail::SegmentSoA<float> FieldKernel::single_view(const Segments& s) {
   return {s.fpx.data(), s.fpy.data(), s.fpz.data(), s.fsx.data(), s.fsy.data(), s.fsz.data(), s.fux.data(),
           s.fuy.data(), s.fuz.data(), s.ftol2.data(), s.ox, s.oy, s.oz, s.n};
 }
@@ -351,7 +359,8 @@ detail::SegmentArraysF32 FieldKernel::single_view(const Segments& s) {
                   inner_.sz.data(), inner_.inv_len2.data(), inner_.tol2.data(), outer_.px.data(),            \
                   outer_.py.data(), outer_.pz.data(), outer_.sx.data(), outer_.sy.data(), outer_.sz.data(),  \
                   outer_.inv_len2.data(), outer_.tol2.data(), inner_.n, outer_.n, k_, code_, rotation_, cx_, cy_,    \
-                  cz_, ax_, ay_, az_, angle_, ox_, oy_, oz_, single_view(inner_), single_view(outer_)}
+                  cz_, ax_, ay_, az_, angle_, ox_, oy_, oz_, double_view(inner_), double_view(outer_),       \
+                  single_view(inner_), single_view(outer_)}
 
 void FieldKernel::velocity(const LanePoints& p, const LaneArray& t, LanePoints& v, LaneArray* delta_inner,
                            LaneArray* delta_outer) const {

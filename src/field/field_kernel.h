@@ -77,14 +77,18 @@ class FieldKernel {
 
  private:
   struct Segments {
+    // The portable loop: absolute points, s and 1/|s|².
     std::vector<double> px, py, pz, sx, sy, sz, inv_len2, tol2;
-    // Single precision, relative to the origin o (the first point); tol2 widened to float resolution.
-    std::vector<float> fpx, fpy, fpz, fsx, fsy, fsz, fux, fuy, fuz, ftol2;  // fu = s/|s|²
+    // The explicit loops: points relative to the origin o (the first point), s, ŝ = s/|s|², tolerance²
+    // (widened to float resolution in the float copy).
+    std::vector<double> rpx, rpy, rpz, ux, uy, uz;
+    std::vector<float> fpx, fpy, fpz, fsx, fsy, fsz, fux, fuy, fuz, ftol2;
     double ox = 0, oy = 0, oz = 0, extent = 0;
     int n = 0;
   };
   static Segments pack(const PolygonDistance& poly);
-  static detail::SegmentArraysF32 single_view(const Segments& s);
+  static detail::SegmentSoA<double> double_view(const Segments& s);
+  static detail::SegmentSoA<float> single_view(const Segments& s);
 
   Segments inner_, outer_;
   int k_ = 2;

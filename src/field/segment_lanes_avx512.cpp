@@ -23,49 +23,92 @@ bool avx512_available() {
 
 namespace {
 
-#define VFSD_AVX512_INLINE __attribute__((target("avx512f,avx512dq"), always_inline)) inline
+#define VFSD_AVX512 __attribute__((target("avx512f,avx512dq"), always_inline)) inline
 
-// GCC 12 warns that _mm512_undefined_pd() is uninitialised inside the unmasked min/max/sqrt/cvt/insert
-// intrinsics (GCC PR 105593); the zero-masked forms with a full mask are the same instructions.
-VFSD_AVX512_INLINE __m512d max_pd(__m512d a, __m512d b) { return _mm512_maskz_max_pd(0xFF, a, b); }
-VFSD_AVX512_INLINE __m512d min_pd(__m512d a, __m512d b) { return _mm512_maskz_min_pd(0xFF, a, b); }
-VFSD_AVX512_INLINE __m512d sqrt_pd(__m512d a) { return _mm512_maskz_sqrt_pd(0xFF, a); }
-VFSD_AVX512_INLINE __m256 narrow(__m512d a) { return _mm512_maskz_cvtpd_ps(0xFF, a); }
-VFSD_AVX512_INLINE __m512d widen_lo(__m512 a) { return _mm512_maskz_cvtps_pd(0xFF, _mm512_maskz_extractf32x8_ps(0xFF, a, 0)); }
-VFSD_AVX512_INLINE __m512d widen_hi(__m512 a) { return _mm512_maskz_cvtps_pd(0xFF, _mm512_maskz_extractf32x8_ps(0xFF, a, 1)); }
+// The operations of the segment loop for one precision. GCC 12 warns that _mm512_undefined_*() is
+// uninitialised inside the unmasked min/max/sqrt/cvt/insert intrinsics (GCC PR 105593); the zero-masked
+// forms with a full mask are the same instructions.
+template <class T>
+struct Simd;
 
-// Σ|r|⁻², Σ r/|r|⁴ and the on-curve mask of one polygon at 8 points, accumulated segment by segment.
-struct Sums {
-  __m512d s2, ax, ay, az;
-  __mmask8 on;
+template <>
+struct Simd<double> {
+  using V = __m512d;
+  using M = __mmask8;
+  static constexpr int kWidth = 8;
+  static constexpr M kAll = 0xFF;
+  VFSD_AVX512 static V set1(double x) { return _mm512_set1_pd(x); }
+  VFSD_AVX512 static V zero() { return _mm512_setzero_pd(); }
+  VFSD_AVX512 static V sub(V a, V b) { return _mm512_sub_pd(a, b); }
+  VFSD_AVX512 static V add(V a, V b) { return _mm512_add_pd(a, b); }
+  VFSD_AVX512 static V mul(V a, V b) { return _mm512_mul_pd(a, b); }
+  VFSD_AVX512 static V fmadd(V a, V b, V c) { return _mm512_fmadd_pd(a, b, c); }
+  VFSD_AVX512 static V fnmadd(V a, V b, V c) { return _mm512_fnmadd_pd(a, b, c); }
+  VFSD_AVX512 static V clamp01(V x) { return _mm512_maskz_min_pd(kAll, _mm512_maskz_max_pd(kAll, x, zero()), set1(1)); }
+  VFSD_AVX512 static M greater(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
+  VFSD_AVX512 static V reciprocal_where(M m, V x) { return _mm512_mask_div_pd(set1(1), m, set1(1), x); }
+  // kWidth coordinates minus the origin.
+  VFSD_AVX512 static V load_relative(const double* c, double origin) { return sub(_mm512_load_pd(c), set1(origin)); }
 };
 
-VFSD_AVX512_INLINE void add_segment(const SegmentArrays& s, int j, __m512d X, __m512d Y, __m512d Z, Sums& a) {
-  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
-  const __m512d sx = _mm512_set1_pd(s.sx[j]), sy = _mm512_set1_pd(s.sy[j]), sz = _mm512_set1_pd(s.sz[j]);
-  const __m512d xp = _mm512_sub_pd(X, _mm512_set1_pd(s.px[j]));
-  const __m512d yp = _mm512_sub_pd(Y, _mm512_set1_pd(s.py[j]));
-  const __m512d zp = _mm512_sub_pd(Z, _mm512_set1_pd(s.pz[j]));
-  // τ = clamp((x − p)·s / |s|², 0, 1); degenerate segments have inv_len2 = 0, so τ = 0.
-  __m512d tau = _mm512_fmadd_pd(zp, sz, _mm512_fmadd_pd(yp, sy, _mm512_mul_pd(xp, sx)));
-  tau = min_pd(max_pd(_mm512_mul_pd(tau, _mm512_set1_pd(s.inv_len2[j])), zero), one);
-  const __m512d rx = _mm512_fnmadd_pd(tau, sx, xp), ry = _mm512_fnmadd_pd(tau, sy, yp),
-                rz = _mm512_fnmadd_pd(tau, sz, zp);
-  const __m512d r2 = _mm512_fmadd_pd(rz, rz, _mm512_fmadd_pd(ry, ry, _mm512_mul_pd(rx, rx)));
-  const __mmask8 off = _mm512_cmp_pd_mask(r2, _mm512_set1_pd(s.tol2[j]), _CMP_GT_OQ);
-  a.on |= static_cast<__mmask8>(~off);
-  // 1/r² on the lanes off the curve (1 elsewhere, never used). vdivpd measured faster here than a
-  // 14-bit reciprocal with two Newton steps (3.9 against 4.8 ns per segment and 8 lanes).
-  const __m512d inv = _mm512_div_pd(one, _mm512_mask_mov_pd(one, off, r2));
-  const __m512d inv2 = _mm512_mul_pd(inv, inv);
-  a.s2 = _mm512_add_pd(a.s2, inv);
-  a.ax = _mm512_fmadd_pd(rx, inv2, a.ax);
-  a.ay = _mm512_fmadd_pd(ry, inv2, a.ay);
-  a.az = _mm512_fmadd_pd(rz, inv2, a.az);
+template <>
+struct Simd<float> {
+  using V = __m512;
+  using M = __mmask16;
+  static constexpr int kWidth = 16;
+  static constexpr M kAll = 0xFFFF;
+  VFSD_AVX512 static V set1(float x) { return _mm512_set1_ps(x); }
+  VFSD_AVX512 static V zero() { return _mm512_setzero_ps(); }
+  VFSD_AVX512 static V sub(V a, V b) { return _mm512_sub_ps(a, b); }
+  VFSD_AVX512 static V add(V a, V b) { return _mm512_add_ps(a, b); }
+  VFSD_AVX512 static V mul(V a, V b) { return _mm512_mul_ps(a, b); }
+  VFSD_AVX512 static V fmadd(V a, V b, V c) { return _mm512_fmadd_ps(a, b, c); }
+  VFSD_AVX512 static V fnmadd(V a, V b, V c) { return _mm512_fnmadd_ps(a, b, c); }
+  VFSD_AVX512 static V clamp01(V x) { return _mm512_maskz_min_ps(kAll, _mm512_maskz_max_ps(kAll, x, zero()), set1(1)); }
+  VFSD_AVX512 static M greater(V a, V b) { return _mm512_cmp_ps_mask(a, b, _CMP_GT_OQ); }
+  VFSD_AVX512 static V reciprocal_where(M m, V x) { return _mm512_mask_div_ps(set1(1), m, set1(1), x); }
+  // 16 double coordinates minus the origin (in double), rounded to one float vector.
+  VFSD_AVX512 static V load_relative(const double* c, double origin) {
+    const __m512d o = _mm512_set1_pd(origin);
+    const __m256 lo = _mm512_maskz_cvtpd_ps(0xFF, _mm512_sub_pd(_mm512_load_pd(c), o));
+    const __m256 hi = _mm512_maskz_cvtpd_ps(0xFF, _mm512_sub_pd(_mm512_load_pd(c + 8), o));
+    return _mm512_maskz_insertf32x8(kAll, _mm512_maskz_insertf32x8(kAll, zero(), lo, 0), hi, 1);
+  }
+};
+
+// Σ|r|⁻², Σ r/|r|⁴ and the on-curve mask of one polygon at kWidth points, accumulated segment by segment.
+template <class T>
+struct Sums {
+  typename Simd<T>::V s2, ax, ay, az;
+  typename Simd<T>::M on;
+};
+
+template <class T>
+VFSD_AVX512 void add_segment(const SegmentSoA<T>& s, int j, typename Simd<T>::V X, typename Simd<T>::V Y,
+                             typename Simd<T>::V Z, Sums<T>& a) {
+  using S = Simd<T>;
+  const auto sx = S::set1(s.sx[j]), sy = S::set1(s.sy[j]), sz = S::set1(s.sz[j]);
+  const auto xp = S::sub(X, S::set1(s.px[j])), yp = S::sub(Y, S::set1(s.py[j])), zp = S::sub(Z, S::set1(s.pz[j]));
+  // τ = clamp((x − p)·s/|s|², 0, 1)
+  const auto tau = S::clamp01(
+      S::fmadd(zp, S::set1(s.uz[j]), S::fmadd(yp, S::set1(s.uy[j]), S::mul(xp, S::set1(s.ux[j])))));
+  const auto rx = S::fnmadd(tau, sx, xp), ry = S::fnmadd(tau, sy, yp), rz = S::fnmadd(tau, sz, zp);
+  const auto r2 = S::fmadd(rz, rz, S::fmadd(ry, ry, S::mul(rx, rx)));
+  const auto off = S::greater(r2, S::set1(s.tol2[j]));
+  a.on |= static_cast<typename S::M>(~off);
+  // 1/r² off the curve (1 on it, never used). vdivpd measured faster here than a 14-bit reciprocal with
+  // two Newton steps (3.9 against 4.8 ns per segment and 8 lanes).
+  const auto inv = S::reciprocal_where(off, r2);
+  const auto inv2 = S::mul(inv, inv);
+  a.s2 = S::add(a.s2, inv);
+  a.ax = S::fmadd(rx, inv2, a.ax);
+  a.ay = S::fmadd(ry, inv2, a.ay);
+  a.az = S::fmadd(rz, inv2, a.az);
 }
 
-VFSD_AVX512_INLINE void finish(const Sums& a, PolygonLanes& out, int offset) {
-  const __m512d dist = _mm512_div_pd(_mm512_set1_pd(1.0), sqrt_pd(a.s2));
+// d = Σ^(−1/2), ∇d = d³ Σ r/r⁴ (0 on the curve) for 8 lanes from double sums, stored at out + offset.
+VFSD_AVX512 void finish(const Sums<double>& a, PolygonLanes& out, int offset) {
+  const __m512d dist = _mm512_div_pd(_mm512_set1_pd(1.0), _mm512_maskz_sqrt_pd(0xFF, a.s2));
   const __m512d d3 = _mm512_mul_pd(dist, _mm512_mul_pd(dist, dist));
   const __mmask8 keep = static_cast<__mmask8>(~a.on);
   _mm512_store_pd(out.d + offset, _mm512_maskz_mov_pd(keep, dist));
@@ -74,125 +117,77 @@ VFSD_AVX512_INLINE void finish(const Sums& a, PolygonLanes& out, int offset) {
   _mm512_store_pd(out.gz + offset, _mm512_maskz_mul_pd(keep, d3, a.az));
 }
 
-#undef VFSD_AVX512_INLINE
+VFSD_AVX512 __m512d widen_lo(__m512 v) { return _mm512_maskz_cvtps_pd(0xFF, _mm512_maskz_extractf32x8_ps(0xFF, v, 0)); }
+VFSD_AVX512 __m512d widen_hi(__m512 v) { return _mm512_maskz_cvtps_pd(0xFF, _mm512_maskz_extractf32x8_ps(0xFF, v, 1)); }
 
-// V vectors of 8 lanes per polygon and both polygons interleaved: 2V independent dependency chains per
-// segment step, which hides the latency that short loops (8 to 50 segments) are otherwise bound by.
-template <int V>
-__attribute__((target("avx512f,avx512dq"))) void pair_distance(const SegmentArrays& a, const PointLanes& pa,
-                                                              PolygonLanes& da, const SegmentArrays& b,
+// Float sums of 16 lanes: widened to two double Sums (lanes 0–7, 8–15).
+VFSD_AVX512 void finish(const Sums<float>& a, PolygonLanes& out, int offset) {
+  finish(Sums<double>{widen_lo(a.s2), widen_lo(a.ax), widen_lo(a.ay), widen_lo(a.az), static_cast<__mmask8>(a.on)},
+         out, offset);
+  finish(Sums<double>{widen_hi(a.s2), widen_hi(a.ax), widen_hi(a.ay), widen_hi(a.az), static_cast<__mmask8>(a.on >> 8)},
+         out, offset + 8);
+}
+
+#undef VFSD_AVX512
+
+// kPairLanes points per polygon as kPairLanes/kWidth vectors, both polygons interleaved: 2 (double) or 4
+// independent dependency chains per segment step hide the latency that short loops (8 to 50 segments)
+// are otherwise bound by.
+template <class T>
+__attribute__((target("avx512f,avx512dq"))) void pair_distance(const SegmentSoA<T>& a, const PointLanes& pa,
+                                                              PolygonLanes& da, const SegmentSoA<T>& b,
                                                               const PointLanes& pb, PolygonLanes& db) {
-  __m512d AX[V], AY[V], AZ[V], BX[V], BY[V], BZ[V];
-  Sums sa[V], sb[V];
-  for (int v = 0; v < V; ++v) {
-    AX[v] = _mm512_load_pd(pa.x + 8 * v), AY[v] = _mm512_load_pd(pa.y + 8 * v), AZ[v] = _mm512_load_pd(pa.z + 8 * v);
-    BX[v] = _mm512_load_pd(pb.x + 8 * v), BY[v] = _mm512_load_pd(pb.y + 8 * v), BZ[v] = _mm512_load_pd(pb.z + 8 * v);
-    const __m512d zero = _mm512_setzero_pd();
-    sa[v] = sb[v] = Sums{zero, zero, zero, zero, 0};
+  using S = Simd<T>;
+  constexpr int W = S::kWidth, N = kPairLanes / W;
+  typename S::V AX[N], AY[N], AZ[N], BX[N], BY[N], BZ[N];
+  Sums<T> sa[N], sb[N];
+  for (int v = 0; v < N; ++v) {
+    AX[v] = S::load_relative(pa.x + W * v, a.ox), AY[v] = S::load_relative(pa.y + W * v, a.oy);
+    AZ[v] = S::load_relative(pa.z + W * v, a.oz);
+    BX[v] = S::load_relative(pb.x + W * v, b.ox), BY[v] = S::load_relative(pb.y + W * v, b.oy);
+    BZ[v] = S::load_relative(pb.z + W * v, b.oz);
+    sa[v] = sb[v] = Sums<T>{S::zero(), S::zero(), S::zero(), S::zero(), 0};
   }
   const int common = a.n < b.n ? a.n : b.n;
   for (int j = 0; j < common; ++j)
-    for (int v = 0; v < V; ++v) {
+    for (int v = 0; v < N; ++v) {
       add_segment(a, j, AX[v], AY[v], AZ[v], sa[v]);
       add_segment(b, j, BX[v], BY[v], BZ[v], sb[v]);
     }
   for (int j = common; j < a.n; ++j)
-    for (int v = 0; v < V; ++v) add_segment(a, j, AX[v], AY[v], AZ[v], sa[v]);
+    for (int v = 0; v < N; ++v) add_segment(a, j, AX[v], AY[v], AZ[v], sa[v]);
   for (int j = common; j < b.n; ++j)
-    for (int v = 0; v < V; ++v) add_segment(b, j, BX[v], BY[v], BZ[v], sb[v]);
-  for (int v = 0; v < V; ++v) {
-    finish(sa[v], da, 8 * v);
-    finish(sb[v], db, 8 * v);
+    for (int v = 0; v < N; ++v) add_segment(b, j, BX[v], BY[v], BZ[v], sb[v]);
+  for (int v = 0; v < N; ++v) {
+    finish(sa[v], da, W * v);
+    finish(sb[v], db, W * v);
   }
 }
-
-// Single precision: Σ|r|⁻², Σ r/|r|⁴ and the on-curve mask of one polygon at 16 points.
-struct SumsF32 {
-  __m512 s2, ax, ay, az;
-  __mmask16 on;
-};
-
-#define VFSD_AVX512_INLINE __attribute__((target("avx512f,avx512dq"), always_inline)) inline
-
-VFSD_AVX512_INLINE void add_segment_f32(const SegmentArraysF32& s, int j, __m512 X, __m512 Y, __m512 Z, SumsF32& a) {
-  const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f);
-  const __m512 sx = _mm512_set1_ps(s.sx[j]), sy = _mm512_set1_ps(s.sy[j]), sz = _mm512_set1_ps(s.sz[j]);
-  const __m512 xp = _mm512_sub_ps(X, _mm512_set1_ps(s.px[j]));
-  const __m512 yp = _mm512_sub_ps(Y, _mm512_set1_ps(s.py[j]));
-  const __m512 zp = _mm512_sub_ps(Z, _mm512_set1_ps(s.pz[j]));
-  // τ = clamp((x − p)·ŝ, 0, 1) with ŝ = s/|s|² precomputed (0 for degenerate segments).
-  __m512 tau = _mm512_fmadd_ps(zp, _mm512_set1_ps(s.uz[j]),
-                               _mm512_fmadd_ps(yp, _mm512_set1_ps(s.uy[j]), _mm512_mul_ps(xp, _mm512_set1_ps(s.ux[j]))));
-  tau = _mm512_maskz_min_ps(0xFFFF, _mm512_maskz_max_ps(0xFFFF, tau, zero), one);  // zero-masked: see max_pd
-  const __m512 rx = _mm512_fnmadd_ps(tau, sx, xp), ry = _mm512_fnmadd_ps(tau, sy, yp), rz = _mm512_fnmadd_ps(tau, sz, zp);
-  const __m512 r2 = _mm512_fmadd_ps(rz, rz, _mm512_fmadd_ps(ry, ry, _mm512_mul_ps(rx, rx)));
-  const __mmask16 off = _mm512_cmp_ps_mask(r2, _mm512_set1_ps(s.tol2[j]), _CMP_GT_OQ);
-  a.on |= static_cast<__mmask16>(~off);
-  const __m512 inv = _mm512_mask_div_ps(one, off, one, r2);  // 1/r² off the curve, 1 on it (never used)
-  const __m512 inv2 = _mm512_mul_ps(inv, inv);
-  a.s2 = _mm512_add_ps(a.s2, inv);
-  a.ax = _mm512_fmadd_ps(rx, inv2, a.ax);
-  a.ay = _mm512_fmadd_ps(ry, inv2, a.ay);
-  a.az = _mm512_fmadd_ps(rz, inv2, a.az);
-}
-
-// 16 double coordinates minus the polygon origin, rounded to one float vector.
-VFSD_AVX512_INLINE __m512 relative_f32(const double* c, double origin) {
-  const __m512d o = _mm512_set1_pd(origin);
-  const __m256 lo = narrow(_mm512_sub_pd(_mm512_load_pd(c), o));
-  const __m256 hi = narrow(_mm512_sub_pd(_mm512_load_pd(c + 8), o));
-  return _mm512_maskz_insertf32x8(0xFFFF, _mm512_maskz_insertf32x8(0xFFFF, _mm512_setzero_ps(), lo, 0), hi, 1);
-}
-
-// Widens the float sums to two double Sums (lanes 0–7 and 8–15) and stores d, ∇d as finish() does.
-VFSD_AVX512_INLINE void finish_f32(const SumsF32& a, PolygonLanes& out) {
-  const Sums lo{widen_lo(a.s2), widen_lo(a.ax), widen_lo(a.ay), widen_lo(a.az), static_cast<__mmask8>(a.on)};
-  const Sums hi{widen_hi(a.s2), widen_hi(a.ax), widen_hi(a.ay), widen_hi(a.az), static_cast<__mmask8>(a.on >> 8)};
-  finish(lo, out, 0);
-  finish(hi, out, 8);
-}
-
-#undef VFSD_AVX512_INLINE
 
 }  // namespace
 
-__attribute__((target("avx512f,avx512dq"))) void polygon_pair_distance2_avx512_f32(
-    const SegmentArraysF32& a, const PointLanes& pa, PolygonLanes& da, const SegmentArraysF32& b,
-    const PointLanes& pb, PolygonLanes& db) {
-  const __m512 AX = relative_f32(pa.x, a.ox), AY = relative_f32(pa.y, a.oy), AZ = relative_f32(pa.z, a.oz);
-  const __m512 BX = relative_f32(pb.x, b.ox), BY = relative_f32(pb.y, b.oy), BZ = relative_f32(pb.z, b.oz);
-  const __m512 zero = _mm512_setzero_ps();
-  SumsF32 sa{zero, zero, zero, zero, 0}, sb{zero, zero, zero, zero, 0};
-  const int common = a.n < b.n ? a.n : b.n;
-  for (int j = 0; j < common; ++j) {
-    add_segment_f32(a, j, AX, AY, AZ, sa);
-    add_segment_f32(b, j, BX, BY, BZ, sb);
-  }
-  for (int j = common; j < a.n; ++j) add_segment_f32(a, j, AX, AY, AZ, sa);
-  for (int j = common; j < b.n; ++j) add_segment_f32(b, j, BX, BY, BZ, sb);
-  finish_f32(sa, da);
-  finish_f32(sb, db);
+void polygon_pair_distance2_avx512(const SegmentSoA<double>& a, const PointLanes& pa, PolygonLanes& da,
+                                   const SegmentSoA<double>& b, const PointLanes& pb, PolygonLanes& db) {
+  pair_distance(a, pa, da, b, pb, db);
 }
 
-void polygon_pair_distance2_avx512(int lanes, const SegmentArrays& a, const PointLanes& pa, PolygonLanes& da,
-                                   const SegmentArrays& b, const PointLanes& pb, PolygonLanes& db) {
-  switch (lanes) {
-    case 8: return pair_distance<1>(a, pa, da, b, pb, db);
-    case 16: return pair_distance<2>(a, pa, da, b, pb, db);
-    default: throw std::logic_error("polygon_pair_distance2_avx512: lanes must be 8 or 16");
-  }
+void polygon_pair_distance2_avx512(const SegmentSoA<float>& a, const PointLanes& pa, PolygonLanes& da,
+                                   const SegmentSoA<float>& b, const PointLanes& pb, PolygonLanes& db) {
+  pair_distance(a, pa, da, b, pb, db);
 }
 
 #else
 
 bool avx512_available() { return false; }
-void polygon_pair_distance2_avx512(int, const SegmentArrays&, const PointLanes&, PolygonLanes&, const SegmentArrays&,
-                                   const PointLanes&, PolygonLanes&) {
+
+void polygon_pair_distance2_avx512(const SegmentSoA<double>&, const PointLanes&, PolygonLanes&,
+                                   const SegmentSoA<double>&, const PointLanes&, PolygonLanes&) {
   throw std::logic_error("polygon_pair_distance2_avx512: not compiled for this target (check avx512_available())");
 }
-void polygon_pair_distance2_avx512_f32(const SegmentArraysF32&, const PointLanes&, PolygonLanes&,
-                                       const SegmentArraysF32&, const PointLanes&, PolygonLanes&) {
-  throw std::logic_error("polygon_pair_distance2_avx512_f32: not compiled for this target (check avx512_available())");
+
+void polygon_pair_distance2_avx512(const SegmentSoA<float>&, const PointLanes&, PolygonLanes&,
+                                   const SegmentSoA<float>&, const PointLanes&, PolygonLanes&) {
+  throw std::logic_error("polygon_pair_distance2_avx512: not compiled for this target (check avx512_available())");
 }
 
 #endif
