@@ -50,7 +50,8 @@ void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s
                           std::vector<PathStats>& stats, std::vector<unsigned char>& violation) {
   Lane lanes[kLanes];
   LanePoints x, k1, k2, k3, k4, k5, k6, k7, xs, xn;
-  LaneArray t, h, h_next, ts, err, factor, di, dd;  // per lane: time, step, next step; stage time; controller; δ
+  LaneArray t, h, h_next, ts, di, dd;  // per lane: time, step, next step; stage time; δ
+  alignas(64) double err[kLanes], factor[kLanes];  // plain arrays: GCC 12 vectorises step_factor over these
   bool last[kLanes];
   int next = begin;
   const double h0 = std::min(s.h_initial, s.h_max);
@@ -121,12 +122,13 @@ void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s
     combine(x, h, {b1, b3, b4, b5, b6}, {&k1, &k3, &k4, &k5, &k6}, xn);
     for (int l = 0; l < kLanes; ++l) ts[l] = last[l] ? 1.0 : t[l] + h[l];
     kernel.velocity(xn, ts, k7, &di, &dd);
+    const double atol = s.atol;
     VFSD_LANES {
       const double ex = h[l] * (e1 * k1.x[l] + e3 * k3.x[l] + e4 * k4.x[l] + e5 * k5.x[l] + e6 * k6.x[l] + e7 * k7.x[l]);
       const double ey = h[l] * (e1 * k1.y[l] + e3 * k3.y[l] + e4 * k4.y[l] + e5 * k5.y[l] + e6 * k6.y[l] + e7 * k7.y[l]);
       const double ez = h[l] * (e1 * k1.z[l] + e3 * k3.z[l] + e4 * k4.z[l] + e5 * k5.z[l] + e6 * k6.z[l] + e7 * k7.z[l]);
       const double ax = std::abs(ex), ay = std::abs(ey), az = std::abs(ez);
-      err[l] = (ax > ay ? (ax > az ? ax : az) : (ay > az ? ay : az)) / s.atol;
+      err[l] = (ax > ay ? (ax > az ? ax : az) : (ay > az ? ay : az)) / atol;
     }
     VFSD_LANES { factor[l] = step_factor(std::isfinite(err[l]) ? err[l] : 0.0); }
     for (int l = 0; l < kLanes; ++l) {
