@@ -18,7 +18,7 @@
 ///   "methods": [ "vfsd", { "name": "vfsd-glsl", "optional": true } ],  (optional: unknown → skipped)
 ///   "amounts": [0.25, 0.5, 1] | { "from": 0, "to": 1, "steps": 4 },   (steps intervals: 5 values)
 ///   "repetitions": 3,                                                 (timed deform() repeats, ≥ 1)
-///   "metrics": ["volume", "self_intersections", "distortion", "field_distortion"],
+///   "metrics": ["volume", "self_intersections", "distortion", "field_distortion", "reference_error"],
 ///   "reports": ["summary", "table1", "scaling"],                      (post-processing, default summary)
 ///   "output": "../results/comparison"                                 (default -o, relative to this file)
 /// }

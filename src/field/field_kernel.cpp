@@ -142,6 +142,15 @@ bool FieldKernel::supports(const DeformationField& field) {
   return field.field().kind != FieldKind::QuadraticTwist;
 }
 
+namespace {
+// double → float without the undefined behaviour of an out-of-range cast (values beyond FLT_MAX only
+// occur for polygons the single-precision path is not chosen for: extent ≥ 1e15).
+float to_float(double x) {
+  constexpr double kMax = std::numeric_limits<float>::max();
+  return static_cast<float>(x > kMax ? kMax : (x < -kMax ? -kMax : x));
+}
+}  // namespace
+
 const char* kernel_code_name(KernelCode code) {
   switch (code) {
     case KernelCode::Portable: return "portable";
@@ -171,19 +180,19 @@ FieldKernel::Segments FieldKernel::pack(const PolygonDistance& poly) {
     const double il0 = seg.degenerate ? 0.0 : seg.inv_len2;
     s.rpx.push_back(p.x()), s.rpy.push_back(p.y()), s.rpz.push_back(p.z());
     s.ux.push_back(seg.s.x() * il0), s.uy.push_back(seg.s.y() * il0), s.uz.push_back(seg.s.z() * il0);
-    s.fpx.push_back(static_cast<float>(p.x()));
-    s.fpy.push_back(static_cast<float>(p.y()));
-    s.fpz.push_back(static_cast<float>(p.z()));
-    s.fsx.push_back(static_cast<float>(seg.s.x()));
-    s.fsy.push_back(static_cast<float>(seg.s.y()));
-    s.fsz.push_back(static_cast<float>(seg.s.z()));
+    s.fpx.push_back(to_float(p.x()));
+    s.fpy.push_back(to_float(p.y()));
+    s.fpz.push_back(to_float(p.z()));
+    s.fsx.push_back(to_float(seg.s.x()));
+    s.fsy.push_back(to_float(seg.s.y()));
+    s.fsz.push_back(to_float(seg.s.z()));
     const double il = seg.degenerate ? 0.0 : seg.inv_len2;
-    s.fux.push_back(static_cast<float>(seg.s.x() * il));
-    s.fuy.push_back(static_cast<float>(seg.s.y() * il));
-    s.fuz.push_back(static_cast<float>(seg.s.z() * il));
+    s.fux.push_back(to_float(seg.s.x() * il));
+    s.fuy.push_back(to_float(seg.s.y() * il));
+    s.fuz.push_back(to_float(seg.s.z() * il));
     // On the curve in float: within a few float ulps of the polygon's extent (double resolves far less).
     const double ftol = std::max(tol, 8.0 * std::numeric_limits<float>::epsilon() * (p.norm() + seg.s.norm() + 1e-30));
-    s.ftol2.push_back(static_cast<float>(ftol * ftol));
+    s.ftol2.push_back(to_float(ftol * ftol));
   }
   return s;
 }

@@ -7,9 +7,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "experiments/cells.h"
@@ -154,6 +156,50 @@ TEST(Cli, MergedShardsGiveTheWholeSweep) {
   ASSERT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / "whole").string(), "--report-only"}, dir), 0);
   EXPECT_EQ(slurp(dir / "whole" / "summary.md").find("**Partial:**"), std::string::npos);
   EXPECT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / "m").string(), "--merge", (dir / "nope").string()}, dir), 2);
+}
+
+// The accuracy gate of issue 8: "reference_error" gives VFSD cells their RK4 deviation (relative to the
+// diagonal) and leaves the column empty for a baseline.
+TEST(Cli, ReferenceErrorColumn) {
+  const fs::path dir = fresh_dir("reference_error");
+  test::CylinderCase c;
+  c.segments = 16;
+  c.rings = 20;
+  std::ofstream(dir / "a.json") << test::cylinder_json(c);
+  std::ofstream(dir / "e.json") << R"({"name":"acc","scenarios":["a.json"],
+      "methods":["vfsd",{"name":"membrane","optional":true}],"amounts":[1],"repetitions":1,
+      "metrics":["volume","reference_error"]})";
+  ASSERT_EQ(run_vfsd({"experiment", (dir / "e.json").string(), "-o", (dir / "out").string(), "--allow-debug", "-q"},
+                     dir / "out"), 0);
+  std::ifstream in(dir / "out" / "cells.csv");
+  std::string header, row;
+  std::getline(in, header);
+  const auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    return cells;
+  };
+  const auto names = split(header);
+  const auto at = [&](const char* name) {
+    return static_cast<size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+  };
+  ASSERT_LT(at("reference_error"), names.size());
+  int rows = 0;
+  while (std::getline(in, row)) {
+    const auto cells = split(row);
+    ASSERT_EQ(cells.size(), names.size()) << row;
+    ++rows;
+    if (cells[at("method")] == "vfsd") {
+      const double e = std::stod(cells[at("reference_error")]);
+      EXPECT_GT(e, 0.0);
+      EXPECT_LT(e, 1e-4);  // default tolerance 1e-7 on a coarse cylinder: about 1e-5
+    } else {
+      EXPECT_EQ(cells[at("reference_error")], "") << cells[at("method")];
+    }
+  }
+  EXPECT_GE(rows, 1);
 }
 
 #else
