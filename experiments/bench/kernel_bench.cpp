@@ -3,7 +3,7 @@
 //  - BM_FieldKernel: the vectorised field kernel in GFLOP/s (analytic flop count) and as a fraction
 //    of the peak measured in this process, in the precision its segment loop runs in;
 //  - BM_Bend50k: a 90° bend of a 50k-vertex box, normals included, after checking the accuracy target
-//    (final positions within 1e-5 × bbox diagonal of RK4 with 2000 steps on sampled support vertices);
+//    (final positions within 1e-5 × bbox diagonal of RK4 with 1000 steps on 1000 support vertices);
 //  - BM_ScalingCylinder: vertices/s from 10k to 1M vertices with the peak resident memory.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -197,7 +197,7 @@ void BM_FieldKernel(benchmark::State& state) {
 BENCHMARK(BM_FieldKernel)->ArgNames({"points", "double"})->ArgsProduct({{8, 17, 23, 32}, {0, 1}})
     ->Unit(benchmark::kMicrosecond)->UseRealTime();
 
-// Accuracy gate: 200 sampled support vertices against RK4 with 2000 steps (vfsd_reference_error).
+// Accuracy gate: 1000 support vertices against RK4 path lines (vfsd_reference_error's defaults).
 bool accurate(const Problem& P, const DeformResult& r, double* worst_out) {
   *worst_out = vfsd_reference_error(P, 1.0, r.positions).max_relative;
   return *worst_out <= 1e-5;

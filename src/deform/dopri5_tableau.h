@@ -1,7 +1,8 @@
 #pragma once
 /// \file dopri5_tableau.h
 /// The Dormand–Prince 5(4) Butcher tableau (Dormand & Prince 1980), shared by the scalar integrator
-/// (integrator.h) and the lane-batched one (path_line_batch.cpp) so both take identical steps.
+/// (integrator.h) and the lane-batched one (path_line_batch.cpp), so both use the same tableau and
+/// controller.
 
 #include <bit>
 #include <cstdint>
@@ -25,8 +26,7 @@ constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -
 /// the clamp saturates outside err ∈ [1.89e-4, 1845], so err is clamped to [1.8e-4, 1900] and
 /// err^(−1/5) is formed from a bit-level first guess and five Newton steps on y⁵·err = 1 (within
 /// 2.2 ulp of std::pow over 2 million samples of err in [1e-12, 1e8]). Branch-free, so lane loops
-/// vectorise (always_inline: a call inside a lane loop would stop that); both integrators use it, so
-/// they take the same steps.
+/// vectorise (always_inline: a call inside a lane loop would stop that); both integrators use it.
 __attribute__((always_inline)) inline double step_factor(double err) {
   const double e = err < 1.8e-4 ? 1.8e-4 : (err > 1900.0 ? 1900.0 : err);
   // bits(x^p) ≈ (1 − p)·bits(1) + p·bits(x) with p = −1/5 (the exponent field is a scaled log2).

@@ -23,10 +23,10 @@ ReferenceError vfsd_reference_error(const Problem& problem, double amount, const
   out.rk4_steps = settings.rk4_steps;
   const std::vector<int> support = problem.regions.vertices(Region::Support);
   if (support.empty()) return out;
-  const std::size_t stride = std::max<std::size_t>(1, support.size() / static_cast<std::size_t>(settings.samples));
-  std::vector<int> picked;
-  for (std::size_t i = 0; i < support.size() && picked.size() < static_cast<std::size_t>(settings.samples); i += stride)
-    picked.push_back(support[i]);
+  // Evenly spread over the support (all of it when it has at most `samples` vertices).
+  const std::size_t n = support.size(), m = std::min(n, static_cast<std::size_t>(settings.samples));
+  std::vector<int> picked(m);
+  for (std::size_t i = 0; i < m; ++i) picked[i] = support[i * n / m];
   out.samples = static_cast<int>(picked.size());
   if (problem.motion.scaled(amount).is_identity()) {
     for (int v : picked)

@@ -9,8 +9,12 @@
 namespace vfsd {
 
 struct ReferenceErrorSettings {
-  int samples = 200;      ///< support vertices compared, evenly strided over the support (all if fewer)
-  int rk4_steps = 2000;   ///< fixed RK4 steps of the reference path lines
+  /// Support vertices compared, evenly spread over the support (all if fewer). The worst path lines are
+  /// rare: on the Table 1 stand-ins 200 samples missed errors that 2000 samples found (1.0e-5 against
+  /// 1.2e-5 × diagonal on leg 1 at tolerance 1e-7), so the default is 1000.
+  int samples = 1000;
+  /// Fixed RK4 steps of the reference path lines (1000 and 8000 steps agree to 1e-8 × diagonal on leg 1).
+  int rk4_steps = 1000;
 };
 
 struct ReferenceError {

@@ -43,6 +43,7 @@ DeformResult VfsdDeformer::deform(double amount) {
   DeformResult result;
   Stopwatch watch;
   result.positions = P.rest.V;  // O ∪ Fx (and everything, for the identity) stay bit-identical
+  kernel_code_.clear();          // no kernel runs for the identity
   const RigidMotion motion = P.motion.scaled(amount);
   IntegrationStats stats;
   if (!motion.is_identity()) {

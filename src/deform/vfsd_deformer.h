@@ -34,7 +34,8 @@ class VfsdDeformer final : public Deformer {
   /// The pre-flight report of the last deform().
   const PreflightReport& last_preflight() const { return preflight_; }
   /// {"kernel", "avx512-single" | "avx512-double" | "portable" | "scalar"}: the code the last deform() ran
-  /// ("scalar": DeformationField per vertex, for RK4, the quadratic twist or vectorized = false).
+  /// ("scalar": DeformationField per vertex, for RK4, the quadratic twist or vectorized = false); empty
+  /// before the first deform() and after an identity motion (nothing is integrated).
   std::vector<std::pair<std::string, std::string>> backend_info() const override;
 
  private:

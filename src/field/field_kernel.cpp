@@ -143,8 +143,8 @@ bool FieldKernel::supports(const DeformationField& field) {
 }
 
 namespace {
-// double → float without the undefined behaviour of an out-of-range cast (values beyond FLT_MAX only
-// occur for polygons the single-precision path is not chosen for: extent ≥ 1e15).
+// double → float without the undefined behaviour of an out-of-range cast (the float copies are in units
+// of the polygon's extent, so only degenerate inputs come near FLT_MAX).
 float to_float(double x) {
   constexpr double kMax = std::numeric_limits<float>::max();
   return static_cast<float>(x > kMax ? kMax : (x < -kMax ? -kMax : x));
@@ -166,6 +166,8 @@ FieldKernel::Segments FieldKernel::pack(const PolygonDistance& poly) {
   if (s.n > 0) s.ox = poly.segments()[0].p.x(), s.oy = poly.segments()[0].p.y(), s.oz = poly.segments()[0].p.z();
   const Eigen::Vector3d o(s.ox, s.oy, s.oz);
   for (const auto& seg : poly.segments()) s.extent = std::max(s.extent, (seg.p - o).norm());
+  const double unit = s.extent > 0.0 ? s.extent : 1.0;  // length unit of the float copies
+  s.unit = unit;
   for (const auto& seg : poly.segments()) {
     s.px.push_back(seg.p.x());
     s.py.push_back(seg.p.y());
@@ -180,18 +182,19 @@ FieldKernel::Segments FieldKernel::pack(const PolygonDistance& poly) {
     const double il0 = seg.degenerate ? 0.0 : seg.inv_len2;
     s.rpx.push_back(p.x()), s.rpy.push_back(p.y()), s.rpz.push_back(p.z());
     s.ux.push_back(seg.s.x() * il0), s.uy.push_back(seg.s.y() * il0), s.uz.push_back(seg.s.z() * il0);
-    s.fpx.push_back(to_float(p.x()));
-    s.fpy.push_back(to_float(p.y()));
-    s.fpz.push_back(to_float(p.z()));
-    s.fsx.push_back(to_float(seg.s.x()));
-    s.fsy.push_back(to_float(seg.s.y()));
-    s.fsz.push_back(to_float(seg.s.z()));
-    const double il = seg.degenerate ? 0.0 : seg.inv_len2;
-    s.fux.push_back(to_float(seg.s.x() * il));
-    s.fuy.push_back(to_float(seg.s.y() * il));
-    s.fuz.push_back(to_float(seg.s.z() * il));
+    // Float copies in units of the extent E: p/E, s/E, ŝ·E, tol/E.
+    s.fpx.push_back(to_float(p.x() / unit));
+    s.fpy.push_back(to_float(p.y() / unit));
+    s.fpz.push_back(to_float(p.z() / unit));
+    s.fsx.push_back(to_float(seg.s.x() / unit));
+    s.fsy.push_back(to_float(seg.s.y() / unit));
+    s.fsz.push_back(to_float(seg.s.z() / unit));
+    s.fux.push_back(to_float(seg.s.x() * il0 * unit));
+    s.fuy.push_back(to_float(seg.s.y() * il0 * unit));
+    s.fuz.push_back(to_float(seg.s.z() * il0 * unit));
     // On the curve in float: within a few float ulps of the polygon's extent (double resolves far less).
-    const double ftol = std::max(tol, 8.0 * std::numeric_limits<float>::epsilon() * (p.norm() + seg.s.norm() + 1e-30));
+    const double ftol =
+        std::max(tol / unit, 8.0 * std::numeric_limits<float>::epsilon() * ((p.norm() + seg.s.norm()) / unit + 1e-30));
     s.ftol2.push_back(to_float(ftol * ftol));
   }
   return s;
@@ -207,9 +210,7 @@ FieldKernel::FieldKernel(const DeformationField& field, KernelPath path) {
   if (k_ == 2 && path != KernelPath::Portable && detail::avx512_available()) {
     const double extent = std::max({inner_.extent, outer_.extent, 1e-300});
     static_assert(kLanes == detail::kPairLanes, "the explicit loops take kPairLanes points per call");
-    const bool single_ok =
-                           std::min(params_.t_inner, params_.t_outer) >= kSingleMinThreshold * extent &&
-                           extent < 1e15;
+    const bool single_ok = std::min(params_.t_inner, params_.t_outer) >= kSingleMinThreshold * extent;
     code_ = path == KernelPath::Fastest && single_ok ? KernelCode::Avx512Single : KernelCode::Avx512Double;
   }
   const RigidMotion& m = field.motion();
@@ -299,7 +300,7 @@ void velocity_lanes(const KernelContext& c, const BlendParams& bp, double magnit
   distances_lanes(c, p, t, di, dd);
   if (delta_inner) VFSD_LANES { (*delta_inner)[l] = di.d[l] - bp.t_inner; }
   if (delta_outer) VFSD_LANES { (*delta_outer)[l] = dd.d[l] - bp.t_outer; }
-  const double r = bp.w_outer / bp.w_inner;
+  const double r = bp.w_outer / bp.w_inner, inv_r = bp.w_inner / bp.w_outer;
   // Plain pointers: GCC 12 does not vectorise loads from the DistanceLanes members here ("no vectype").
   const double *did = di.d.v.data(), *dix = di.gx.v.data(), *diy = di.gy.v.data(), *diz = di.gz.v.data();
   const double *ddd = dd.d.v.data(), *ddx = dd.gx.v.data(), *ddy = dd.gy.v.data(), *ddz = dd.gz.v.data();
@@ -309,17 +310,19 @@ void velocity_lanes(const KernelContext& c, const BlendParams& bp, double magnit
     const double a = did[l] - bp.t_inner, o = ddd[l] - bp.t_outer;
     const bool in_inner = a <= 0.0, in_outer = !in_inner && o <= 0.0;
     const double as = in_inner || in_outer ? 1.0 : a, os = in_inner || in_outer ? 1.0 : o;
-    const double q = as / os;
+    // Three divisions (both selects are evaluated in the vector loop): 1/δ_i, 1/δ_o and 1/(1 + z), with
+    // z = ρ = r q³ where ρ ≤ 1 and z = σ = 1/ρ = q⁻³/r otherwise, so nothing overflows.
+    const double inv_as = 1.0 / as, inv_os = 1.0 / os;
+    const double q = as * inv_os, qi = os * inv_as;
     const double rho = r * q * q * q;
     const bool small = rho <= 1.0;
-    const double sigma = 1.0 / rho;
-    const double b0 = small ? 1.0 / (1.0 + rho) : sigma / (1.0 + sigma);
-    const double den = small ? (1.0 + rho) * (1.0 + rho) : (1.0 + sigma) * (1.0 + sigma);
-    const double qi = os / as;
+    const double z = small ? rho : inv_r * qi * qi * qi;
+    const double u = 1.0 / (1.0 + z), u2 = u * u;  // 1/(1 + z) and 1/den
+    const double b0 = small ? u : z * u;
     // 3β/δ_i and 3β/δ_o, zero where b is constant
     const double w = in_inner || in_outer ? 0.0 : 3.0;
-    const double bi = w * (small ? r * q * q / (den * os) : qi * qi * qi / (r * den * as));
-    const double bo = w * (small ? r * q * q * q / (den * os) : qi * qi / (r * den * as));
+    const double bi = w * u2 * (small ? r * q * q * inv_os : inv_r * qi * qi * qi * inv_as);
+    const double bo = w * u2 * (small ? r * q * q * q * inv_os : inv_r * qi * qi * inv_as);
     b[l] = in_inner ? 1.0 : (in_outer ? 0.0 : b0);
     gbx[l] = bo * ddx[l] - bi * dix[l];
     gby[l] = bo * ddy[l] - bi * diy[l];
@@ -355,12 +358,12 @@ void velocity_lanes(const KernelContext& c, const BlendParams& bp, double magnit
 
 detail::SegmentSoA<double> FieldKernel::double_view(const Segments& s) {
   return {s.rpx.data(), s.rpy.data(), s.rpz.data(), s.sx.data(), s.sy.data(), s.sz.data(), s.ux.data(),
-          s.uy.data(),  s.uz.data(),  s.tol2.data(), s.ox, s.oy, s.oz, s.n};
+          s.uy.data(),  s.uz.data(),  s.tol2.data(), s.ox, s.oy, s.oz, 1.0, s.n};
 }
 
 detail::SegmentSoA<float> FieldKernel::single_view(const Segments& s) {
   return {s.fpx.data(), s.fpy.data(), s.fpz.data(), s.fsx.data(), s.fsy.data(), s.fsz.data(), s.fux.data(),
-          s.fuy.data(), s.fuz.data(), s.ftol2.data(), s.ox, s.oy, s.oz, s.n};
+          s.fuy.data(), s.fuz.data(), s.ftol2.data(), s.ox, s.oy, s.oz, s.unit, s.n};
 }
 
 #define VFSD_KERNEL_CONTEXT                                                                                    \

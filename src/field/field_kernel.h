@@ -50,9 +50,11 @@ const char* kernel_code_name(KernelCode code);
 class FieldKernel {
  public:
   /// Single precision (KernelPath::Fastest) is chosen when k = 2, the CPU has AVX-512 and both tube
-  /// thresholds are at least kSingleMinThreshold × the polygon's extent: float then resolves distances to
-  /// about 1e-6 of the threshold, so the blend and velocity keep about 6 digits, well inside the
-  /// 1e-5 × diagonal accuracy target (checked by the reference error in Table 1 and by tests).
+  /// thresholds are at least kSingleMinThreshold × the polygon's extent E. Float copies are kept in units
+  /// of E, so their range holds for any polygon size; positions round to about 6e-8·E, i.e. distances to
+  /// about 1e-4 of the smallest allowed threshold. The velocity then differs from double by about 2e-7
+  /// of the field's largest speed (field_kernel_test), and deformations stay within the 1e-5 × diagonal
+  /// target (the reference error in Table 1 and path_line_batch_test check it).
   /// \throw InvalidInput when the field is not supported (see supports()).
   explicit FieldKernel(const DeformationField& field, KernelPath path = KernelPath::Fastest);
 
@@ -83,7 +85,7 @@ class FieldKernel {
     // (widened to float resolution in the float copy).
     std::vector<double> rpx, rpy, rpz, ux, uy, uz;
     std::vector<float> fpx, fpy, fpz, fsx, fsy, fsz, fux, fuy, fuz, ftol2;
-    double ox = 0, oy = 0, oz = 0, extent = 0;
+    double ox = 0, oy = 0, oz = 0, extent = 0, unit = 1;  // unit: length unit of the float copies (extent)
     int n = 0;
   };
   static Segments pack(const PolygonDistance& poly);

@@ -47,8 +47,10 @@ struct Simd<double> {
   VFSD_AVX512 static V clamp01(V x) { return _mm512_maskz_min_pd(kAll, _mm512_maskz_max_pd(kAll, x, zero()), set1(1)); }
   VFSD_AVX512 static M greater(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
   VFSD_AVX512 static V reciprocal_where(M m, V x) { return _mm512_mask_div_pd(set1(1), m, set1(1), x); }
-  // kWidth coordinates minus the origin.
-  VFSD_AVX512 static V load_relative(const double* c, double origin) { return sub(_mm512_load_pd(c), set1(origin)); }
+  // kWidth coordinates minus the origin, times 1/scale.
+  VFSD_AVX512 static V load_relative(const double* c, double origin, double inv_scale) {
+    return mul(sub(_mm512_load_pd(c), set1(origin)), set1(inv_scale));
+  }
 };
 
 template <>
@@ -67,11 +69,11 @@ struct Simd<float> {
   VFSD_AVX512 static V clamp01(V x) { return _mm512_maskz_min_ps(kAll, _mm512_maskz_max_ps(kAll, x, zero()), set1(1)); }
   VFSD_AVX512 static M greater(V a, V b) { return _mm512_cmp_ps_mask(a, b, _CMP_GT_OQ); }
   VFSD_AVX512 static V reciprocal_where(M m, V x) { return _mm512_mask_div_ps(set1(1), m, set1(1), x); }
-  // 16 double coordinates minus the origin (in double), rounded to one float vector.
-  VFSD_AVX512 static V load_relative(const double* c, double origin) {
-    const __m512d o = _mm512_set1_pd(origin);
-    const __m256 lo = _mm512_maskz_cvtpd_ps(0xFF, _mm512_sub_pd(_mm512_load_pd(c), o));
-    const __m256 hi = _mm512_maskz_cvtpd_ps(0xFF, _mm512_sub_pd(_mm512_load_pd(c + 8), o));
+  // 16 double coordinates minus the origin, times 1/scale (in double), rounded to one float vector.
+  VFSD_AVX512 static V load_relative(const double* c, double origin, double inv_scale) {
+    const __m512d o = _mm512_set1_pd(origin), k = _mm512_set1_pd(inv_scale);
+    const __m256 lo = _mm512_maskz_cvtpd_ps(0xFF, _mm512_mul_pd(_mm512_sub_pd(_mm512_load_pd(c), o), k));
+    const __m256 hi = _mm512_maskz_cvtpd_ps(0xFF, _mm512_mul_pd(_mm512_sub_pd(_mm512_load_pd(c + 8), o), k));
     return _mm512_maskz_insertf32x8(kAll, _mm512_maskz_insertf32x8(kAll, zero(), lo, 0), hi, 1);
   }
 };
@@ -106,12 +108,13 @@ VFSD_AVX512 void add_segment(const SegmentSoA<T>& s, int j, typename Simd<T>::V 
   a.az = S::fmadd(rz, inv2, a.az);
 }
 
-// d = Σ^(−1/2), ∇d = d³ Σ r/r⁴ (0 on the curve) for 8 lanes from double sums, stored at out + offset.
-VFSD_AVX512 void finish(const Sums<double>& a, PolygonLanes& out, int offset) {
+// d = scale·Σ^(−1/2) and ∇d = (Σ^(−1/2))³ Σ r/r⁴ (unitless; 0 on the curve) for 8 lanes from sums in
+// units of `scale`, stored at out + offset.
+VFSD_AVX512 void finish(const Sums<double>& a, PolygonLanes& out, int offset, double scale) {
   const __m512d dist = _mm512_div_pd(_mm512_set1_pd(1.0), _mm512_maskz_sqrt_pd(0xFF, a.s2));
   const __m512d d3 = _mm512_mul_pd(dist, _mm512_mul_pd(dist, dist));
   const __mmask8 keep = static_cast<__mmask8>(~a.on);
-  _mm512_store_pd(out.d + offset, _mm512_maskz_mov_pd(keep, dist));
+  _mm512_store_pd(out.d + offset, _mm512_maskz_mul_pd(keep, dist, _mm512_set1_pd(scale)));
   _mm512_store_pd(out.gx + offset, _mm512_maskz_mul_pd(keep, d3, a.ax));
   _mm512_store_pd(out.gy + offset, _mm512_maskz_mul_pd(keep, d3, a.ay));
   _mm512_store_pd(out.gz + offset, _mm512_maskz_mul_pd(keep, d3, a.az));
@@ -121,11 +124,11 @@ VFSD_AVX512 __m512d widen_lo(__m512 v) { return _mm512_maskz_cvtps_pd(0xFF, _mm5
 VFSD_AVX512 __m512d widen_hi(__m512 v) { return _mm512_maskz_cvtps_pd(0xFF, _mm512_maskz_extractf32x8_ps(0xFF, v, 1)); }
 
 // Float sums of 16 lanes: widened to two double Sums (lanes 0–7, 8–15).
-VFSD_AVX512 void finish(const Sums<float>& a, PolygonLanes& out, int offset) {
+VFSD_AVX512 void finish(const Sums<float>& a, PolygonLanes& out, int offset, double scale) {
   finish(Sums<double>{widen_lo(a.s2), widen_lo(a.ax), widen_lo(a.ay), widen_lo(a.az), static_cast<__mmask8>(a.on)},
-         out, offset);
+         out, offset, scale);
   finish(Sums<double>{widen_hi(a.s2), widen_hi(a.ax), widen_hi(a.ay), widen_hi(a.az), static_cast<__mmask8>(a.on >> 8)},
-         out, offset + 8);
+         out, offset + 8, scale);
 }
 
 #undef VFSD_AVX512
@@ -141,11 +144,12 @@ __attribute__((target("avx512f,avx512dq"))) void pair_distance(const SegmentSoA<
   constexpr int W = S::kWidth, N = kPairLanes / W;
   typename S::V AX[N], AY[N], AZ[N], BX[N], BY[N], BZ[N];
   Sums<T> sa[N], sb[N];
+  const double ka = 1.0 / a.scale, kb = 1.0 / b.scale;
   for (int v = 0; v < N; ++v) {
-    AX[v] = S::load_relative(pa.x + W * v, a.ox), AY[v] = S::load_relative(pa.y + W * v, a.oy);
-    AZ[v] = S::load_relative(pa.z + W * v, a.oz);
-    BX[v] = S::load_relative(pb.x + W * v, b.ox), BY[v] = S::load_relative(pb.y + W * v, b.oy);
-    BZ[v] = S::load_relative(pb.z + W * v, b.oz);
+    AX[v] = S::load_relative(pa.x + W * v, a.ox, ka), AY[v] = S::load_relative(pa.y + W * v, a.oy, ka);
+    AZ[v] = S::load_relative(pa.z + W * v, a.oz, ka);
+    BX[v] = S::load_relative(pb.x + W * v, b.ox, kb), BY[v] = S::load_relative(pb.y + W * v, b.oy, kb);
+    BZ[v] = S::load_relative(pb.z + W * v, b.oz, kb);
     sa[v] = sb[v] = Sums<T>{S::zero(), S::zero(), S::zero(), S::zero(), 0};
   }
   const int common = a.n < b.n ? a.n : b.n;
@@ -159,8 +163,8 @@ __attribute__((target("avx512f,avx512dq"))) void pair_distance(const SegmentSoA<
   for (int j = common; j < b.n; ++j)
     for (int v = 0; v < N; ++v) add_segment(b, j, BX[v], BY[v], BZ[v], sb[v]);
   for (int v = 0; v < N; ++v) {
-    finish(sa[v], da, W * v);
-    finish(sb[v], db, W * v);
+    finish(sa[v], da, W * v, a.scale);
+    finish(sb[v], db, W * v, b.scale);
   }
 }
 

@@ -12,15 +12,17 @@ namespace vfsd::detail {
 constexpr int kPairLanes = 16;
 
 /// One polygon's segments in structure-of-arrays form in precision T (double or float), relative to an
-/// origin o near the polygon (its first point), so float resolves positions relative to the polygon's
-/// size, not to the coordinates' magnitude.
+/// origin o near the polygon (its first point) and in units of `scale` (1 in double; the polygon's extent
+/// in float), so float resolves positions relative to the polygon's size and keeps |r|⁻⁴ in its range for
+/// any polygon size.
 template <class T>
 struct SegmentSoA {
-  const T *px, *py, *pz;  ///< p − o
-  const T *sx, *sy, *sz;  ///< s = q − p
-  const T *ux, *uy, *uz;  ///< s/|s|² (0 for a degenerate segment)
-  const T* tol2;          ///< squared on-curve tolerance
+  const T *px, *py, *pz;  ///< (p − o) / scale
+  const T *sx, *sy, *sz;  ///< s / scale, s = q − p
+  const T *ux, *uy, *uz;  ///< ŝ·scale, ŝ = s/|s|² (0 for a degenerate segment)
+  const T* tol2;          ///< squared on-curve tolerance / scale²
   double ox, oy, oz;
+  double scale;
   int n;
 };
 
@@ -39,9 +41,9 @@ struct PolygonLanes {
 
 /// For two polygons a and b, each at its own kPairLanes points: d = (Σ|r_j|⁻²)^(−1/2) and
 /// ∇d = d³ Σ r_j/|r_j|⁴, with d = 0 and ∇d = 0 on the polygon (some |r_j|² ≤ tol2_j). The points are moved
-/// to the polygon's origin in double (and rounded to float once, for T = float); the segment loop runs in
-/// T; d and ∇d are formed from the sums in double. In float the relative error is about 1e-6 near the
-/// polygon.
+/// to the polygon's origin and units in double (and rounded to float once, for T = float); the segment
+/// loop runs in T; d and ∇d are formed from the sums in double. In float, positions carry a rounding of
+/// about 6e-8 of the polygon's extent, so d is accurate to about 1e-7 of the extent.
 void polygon_pair_distance2_avx512(const SegmentSoA<double>& a, const PointLanes& pa, PolygonLanes& da,
                                    const SegmentSoA<double>& b, const PointLanes& pb, PolygonLanes& db);
 void polygon_pair_distance2_avx512(const SegmentSoA<float>& a, const PointLanes& pa, PolygonLanes& da,

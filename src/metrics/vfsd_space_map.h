@@ -12,9 +12,9 @@ namespace vfsd {
 
 /// φ_λ for `problem` (copied into the closure; the map outlives the problem): the flow of the
 /// blended divergence-free field over all of space, so det F = 1 up to the integrator and the finite
-/// differences. It equals the deformer's result on support vertices (to rounding with the double
-/// kernel, VfsdSettings::kernel = KernelPath::Double; to the integration tolerance with the default
-/// single-precision one) and on the inner band (b = 1 there); on the handle side away from the inner tube the blend b < 1, so there the flow
+/// differences. It equals the deformer's result on support vertices to the integration tolerance (and to
+/// rounding, 1e-12 on the test cylinder, with the double kernel, VfsdSettings::kernel = KernelPath::Double,
+/// where no accept/reject decision flips) and on the inner band (b = 1 there); on the handle side away from the inner tube the blend b < 1, so there the flow
 /// is not the closed-form T_λ the deformer applies to H. Where the polygon distance is not smooth
 /// (e.g. the axis of a ring polygon, its medial axis) neither is the flow, and det F shows spikes.
 /// With its Jacobian (SpaceMap::with_jacobian): the variational equation dF/dt = J_v F integrated with

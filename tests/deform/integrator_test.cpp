@@ -126,7 +126,7 @@ namespace vfsd {
 namespace {
 
 TEST(Integrator, StepFactorIsTheClampedPowerLaw) {
-  // clamp(0.9·err^(−1/5), 0.2, 5) without pow: within 4 ulp over 13 decades, exact at the clamps.
+  // clamp(0.9·err^(−1/5), 0.2, 5) without pow: within 4 ulp over 20 decades, exact at the clamps.
   double worst = 0;
   for (double lg = -12; lg <= 8; lg += 0.001) {
     const double err = std::pow(10.0, lg);

@@ -32,10 +32,12 @@ TEST(PathLineBatch, MatchesScalarDeformerWithinTolerance) {
       std::sort(diff.begin(), diff.end());
       // The double paths evaluate the same field with different rounding (1e-14 relative); a flipped
       // accept/reject decision moves a path line by at most its global error (≤ 150·atol, see
-      // integrator_test). Single-precision segment sums perturb v by about 1e-6 relative, so the median
-      // path line moves by up to about 0.1·atol (measured 0.02·atol) and the worst stays within 150·atol.
-      const double median_tol = code == "avx512-single" ? 0.1 : 1e-3;
-      EXPECT_LT(diff.back(), 150 * P->integration.atol) << motion << " " << code;
+      // integrator_test). Single-precision segment sums perturb v by about 1e-6 relative: the median path
+      // line moves by up to about 0.1·atol (measured 0.018·atol), and since both results are within their
+      // global error of the exact flow, the worst differs by at most twice that (measured 138·atol).
+      const bool single = code == "avx512-single";
+      const double median_tol = single ? 0.1 : 1e-3, max_tol = single ? 300.0 : 150.0;
+      EXPECT_LT(diff.back(), max_tol * P->integration.atol) << motion << " " << code;
       EXPECT_LT(diff[diff.size() / 2], median_tol * P->integration.atol) << motion << " " << code;
       std::printf("  %s %s: median %.3g atol, max %.3g atol\n", code.c_str(), motion,
                   diff[diff.size() / 2] / P->integration.atol, diff.back() / P->integration.atol);

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/errors.h"
@@ -16,7 +17,7 @@ TEST(ReferenceError, IdentityMotionComparesWithTheRestMesh) {
   const auto P = test::cylinder_problem();
   const ReferenceError e = vfsd_reference_error(*P, 0.0, P->rest.V);
   EXPECT_EQ(e.max_relative, 0.0);
-  EXPECT_EQ(e.samples, 200);
+  EXPECT_EQ(e.samples, std::min<int>(1000, static_cast<int>(P->regions.count(Region::Support))));
 }
 
 TEST(ReferenceError, MeasuresAKnownOffset) {

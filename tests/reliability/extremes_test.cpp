@@ -186,9 +186,9 @@ TEST(Extremes, ThresholdFarAboveTheEdgeLengthIsRefused) {
 TEST(Extremes, ScalingTheWholeScenarioScalesTheResult) {
   // Tolerances are relative to the bounding box, so a scenario scaled by s gives s × the result (to the
   // integration tolerance) and the same relative volume change. In double precision the scaled runs
-  // take the same steps (1e-6 × diagonal); single-precision segment sums round differently at each
-  // scale, and a flipped accept/reject moves a path line by at most its global error (150·atol; measured
-  // at most 7.1e-6 × diagonal = 71·atol).
+  // take the same steps (1e-6 × diagonal). Single-precision segment sums are kept in units of the
+  // polygon, so every scale fits float's range; they round differently at each scale, and a flipped
+  // accept/reject moves a path line by at most its global error (150·atol).
   for (KernelPath kernel : {KernelPath::Double, KernelPath::Fastest}) {
     for (const char* motion : {"rotate", "translate", "twist"}) {
       CylinderScenario base;
@@ -199,7 +199,7 @@ TEST(Extremes, ScalingTheWholeScenarioScalesTheResult) {
       const DeformResult r1 = deform(p1, 1.0, kernel);
       const double dv1 = volume_change(*p1, r1.positions);
       const double tol = kernel == KernelPath::Double ? 1e-6 * p1->bbox_diagonal : 150 * p1->integration.atol;
-      for (double s : {1e-6, 1e6}) {
+      for (double s : {1e-9, 1e-6, 1e6, 1e10}) {
         SCOPED_TRACE(std::string(motion) + " scale " + std::to_string(s) +
                      (kernel == KernelPath::Double ? " double" : " fastest"));
         CylinderScenario c = base;
