@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "core/errors.h"
 #include "deform/integrator.h"
@@ -28,28 +29,22 @@ ReferenceError vfsd_reference_error(const Problem& problem, double amount, const
   std::vector<int> picked(m);
   for (std::size_t i = 0; i < m; ++i) picked[i] = support[i * n / m];
   out.samples = static_cast<int>(picked.size());
-  if (problem.motion.scaled(amount).is_identity()) {
-    for (int v : picked)
-      out.max_relative = std::max(out.max_relative, (deformed.row(v) - problem.rest.V.row(v)).norm());
-    for (int v : picked)
-      if (!deformed.row(v).allFinite()) out.max_relative = INFINITY;
-  } else {
-    const DeformationField field = make_vfsd_field(problem, amount);
-    const auto velocity = [&field](const Eigen::Vector3d& x, double t) { return field.velocity(x, t); };
-    out.max_relative = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, picked.size(), 4), 0.0,
-        [&](const tbb::blocked_range<std::size_t>& r, double worst) {
-          for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            const int v = picked[i];
-            const Eigen::Vector3d ref = integrate_rk4(velocity, problem.rest.V.row(v).transpose(), 0.0, 1.0,
-                                                      settings.rk4_steps);
-            const double dev = (ref - deformed.row(v).transpose()).norm();
-            worst = std::isfinite(dev) ? std::max(worst, dev) : INFINITY;
-          }
-          return worst;
-        },
-        [](double a, double b) { return std::max(a, b); });
-  }
+  // The reference: the rest position for the identity, else the RK4 path line of the same field.
+  std::optional<DeformationField> field;
+  if (!problem.motion.scaled(amount).is_identity()) field.emplace(make_vfsd_field(problem, amount));
+  const auto velocity = [&field](const Eigen::Vector3d& x, double t) { return field->velocity(x, t); };
+  out.max_relative = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, picked.size(), 4), 0.0,
+      [&](const tbb::blocked_range<std::size_t>& r, double worst) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const Eigen::Vector3d x0 = problem.rest.V.row(picked[i]).transpose();
+          const Eigen::Vector3d ref = field ? integrate_rk4(velocity, x0, 0.0, 1.0, settings.rk4_steps) : x0;
+          const double dev = (ref - deformed.row(picked[i]).transpose()).norm();
+          worst = std::isfinite(dev) ? std::max(worst, dev) : INFINITY;
+        }
+        return worst;
+      },
+      [](double a, double b) { return std::max(a, b); });
   const double diag = problem.bbox_diagonal > 0.0 ? problem.bbox_diagonal : 1.0;
   out.max_relative /= diag;
   VFSD_CHECK(std::isfinite(out.max_relative), "reference error: non-finite deviation (a NaN or infinite deformed position?)");

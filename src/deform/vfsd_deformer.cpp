@@ -51,14 +51,7 @@ DeformResult VfsdDeformer::deform(double amount) {
       preflight_ = preflight_tubes(P.boundaries.inner, P.boundaries.outer, radii_, motion);
       if (!preflight_.ok) VFSD_THROW(InvalidInput, "pre-flight (amount ", amount, "): ", preflight_.message);
     }
-    if (motion.kind == RigidMotion::Kind::Rotation) {
-      // motion.apply's arithmetic with the rotation matrix formed once (bit-identical to apply()).
-      const Eigen::Matrix3d R = motion.rotation_at(1.0);
-      for (int v : rigid_)
-        result.positions.row(v) = (R * (P.rest.V.row(v).transpose() - motion.centre) + motion.centre).transpose();
-    } else {
-      for (int v : rigid_) result.positions.row(v) = motion.apply(P.rest.V.row(v).transpose()).transpose();
-    }
+    for (int v : rigid_) result.positions.row(v) = motion.apply(P.rest.V.row(v).transpose()).transpose();
 
     const DeformationField field = make_vfsd_field(P, amount);
     const auto velocity = [&field](const Eigen::Vector3d& x, double t) { return field.velocity(x, t); };

@@ -226,7 +226,7 @@ FieldKernel::FieldKernel(const DeformationField& field, KernelPath path) {
 
 namespace {
 
-// Everything one velocity evaluation shares between velocity() and deltas(): the two distances.
+// What velocity_lanes needs from a FieldKernel: segment arrays for the portable and the explicit loops, the motion.
 struct KernelContext {
   const double *ipx, *ipy, *ipz, *isx, *isy, *isz, *iil, *itol;
   const double *opx, *opy, *opz, *osx, *osy, *osz, *oil, *otol;
@@ -366,28 +366,18 @@ detail::SegmentSoA<float> FieldKernel::single_view(const Segments& s) {
           s.fuy.data(), s.fuz.data(), s.ftol2.data(), s.ox, s.oy, s.oz, s.unit, s.n};
 }
 
-#define VFSD_KERNEL_CONTEXT                                                                                    \
-  KernelContext c{inner_.px.data(), inner_.py.data(), inner_.pz.data(), inner_.sx.data(), inner_.sy.data(),  \
-                  inner_.sz.data(), inner_.inv_len2.data(), inner_.tol2.data(), outer_.px.data(),            \
-                  outer_.py.data(), outer_.pz.data(), outer_.sx.data(), outer_.sy.data(), outer_.sz.data(),  \
-                  outer_.inv_len2.data(), outer_.tol2.data(), inner_.n, outer_.n, k_, code_, rotation_, cx_, cy_,    \
-                  cz_, ax_, ay_, az_, angle_, ox_, oy_, oz_, double_view(inner_), double_view(outer_),       \
-                  single_view(inner_), single_view(outer_)}
-
 void FieldKernel::velocity(const LanePoints& p, const LaneArray& t, LanePoints& v, LaneArray* delta_inner,
                            LaneArray* delta_outer) const {
-  VFSD_KERNEL_CONTEXT;
+  const KernelContext c{inner_.px.data(),       inner_.py.data(),      inner_.pz.data(),     inner_.sx.data(),
+                        inner_.sy.data(),       inner_.sz.data(),      inner_.inv_len2.data(), inner_.tol2.data(),
+                        outer_.px.data(),       outer_.py.data(),      outer_.pz.data(),     outer_.sx.data(),
+                        outer_.sy.data(),       outer_.sz.data(),      outer_.inv_len2.data(), outer_.tol2.data(),
+                        inner_.n,               outer_.n,              k_,                   code_,
+                        rotation_,              cx_,                   cy_,                  cz_,
+                        ax_,                    ay_,                   az_,                  angle_,
+                        ox_,                    oy_,                   oz_,                  double_view(inner_),
+                        double_view(outer_),    single_view(inner_),   single_view(outer_)};
   velocity_lanes(c, params_, magnitude_, p, t, v, delta_inner, delta_outer);
-}
-
-void FieldKernel::deltas(const LanePoints& p, const LaneArray& t, LaneArray& delta_inner, LaneArray& delta_outer) const {
-  VFSD_KERNEL_CONTEXT;
-  DistanceLanes di, dd;
-  distances_lanes(c, p, t, di, dd);
-  VFSD_LANES {
-    delta_inner[l] = di.d[l] - params_.t_inner;
-    delta_outer[l] = dd.d[l] - params_.t_outer;
-  }
 }
 
 }  // namespace vfsd

@@ -60,22 +60,17 @@ class FieldKernel {
 
   static constexpr double kSingleMinThreshold = 1e-3;
 
-  /// The code velocity() and deltas() run.
+  /// The code velocity() runs.
   KernelCode code() const { return code_; }
-  /// True when that code is one of the explicit AVX-512 loops.
-  bool explicit_simd() const { return code_ != KernelCode::Portable; }
 
   /// The kernel covers translation and rotation fields with any k; the quadratic twist uses the scalar
   /// DeformationField path instead.
   static bool supports(const DeformationField& field);
 
-  /// v(p_l, t_l) for every lane l; with the δ arrays also δ_i(p_l, t_l) and δ_o(p_l), the same values
-  /// deltas() gives (they come from the same distance evaluation).
+  /// v(p_l, t_l) for every lane l; with the δ arrays also δ_i(p_l, t_l) and δ_o(p_l) from the same
+  /// distance evaluation (the band check at t = 1).
   void velocity(const LanePoints& p, const LaneArray& t, LanePoints& v, LaneArray* delta_inner = nullptr,
                 LaneArray* delta_outer = nullptr) const;
-
-  /// δ_i(p_l, t_l) and δ_o(p_l) for every lane (the band check at t = 1).
-  void deltas(const LanePoints& p, const LaneArray& t, LaneArray& delta_inner, LaneArray& delta_outer) const;
 
  private:
   struct Segments {

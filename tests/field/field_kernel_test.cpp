@@ -59,9 +59,8 @@ void expect_parity_on(const DeformationField& f, KernelPath path) {
     LanePoints p, v;
     LaneArray t;
     for (int l = 0; l < kLanes; ++l) p.x[l] = u(rng), p.y[l] = u(rng), p.z[l] = z(rng), t[l] = t01(rng);
-    kernel.velocity(p, t, v);
     LaneArray di, dd;
-    kernel.deltas(p, t, di, dd);
+    kernel.velocity(p, t, v, &di, &dd);
     for (int l = 0; l < kLanes; ++l) {
       const FieldState s = f.evaluate(Eigen::Vector3d(p.x[l], p.y[l], p.z[l]), t[l]);
       const Eigen::Vector3d vk(v.x[l], v.y[l], v.z[l]);
