@@ -3,7 +3,8 @@
 //  - BM_FieldKernel: the vectorised field kernel in GFLOP/s (analytic flop count) and as a fraction
 //    of the peak measured in this process, in the precision its segment loop runs in;
 //  - BM_Bend50k: a 90° bend of a 50k-vertex box, normals included, after checking the accuracy target
-//    (final positions within 1e-5 × bbox diagonal of RK4 with 1000 steps on 1000 support vertices);
+//    (final positions within 1e-5 × bbox diagonal of RK4 with 1000 steps, on every support vertex);
+//  - BM_Preflight: the tube-contact check every deform() runs first;
 //  - BM_ScalingCylinder: vertices/s from 10k to 1M vertices with the peak resident memory.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -14,6 +15,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "deform/preflight.h"
 #include "deform/reference_error.h"
 #include "deform/vfsd_deformer.h"
 #include "field/deformation_field.h"
@@ -197,14 +199,14 @@ void BM_FieldKernel(benchmark::State& state) {
 BENCHMARK(BM_FieldKernel)->ArgNames({"points", "double"})->ArgsProduct({{8, 17, 23, 32}, {0, 1}})
     ->Unit(benchmark::kMicrosecond)->UseRealTime();
 
-// Accuracy gate: 1000 support vertices against RK4 path lines (vfsd_reference_error's defaults).
+// Accuracy gate: every support vertex against its RK4 path line (vfsd_reference_error's defaults).
 bool accurate(const Problem& P, const DeformResult& r, double* worst_out) {
   *worst_out = vfsd_reference_error(P, 1.0, r.positions).max_relative;
   return *worst_out <= 1e-5;
 }
 
 void BM_Bend50k(benchmark::State& state) {
-  const auto P = box50k(5e-8);
+  const auto P = box50k(3e-8);  // the Table 1 tolerance
   VfsdDeformer d;
   d.prepare(P);
   double worst = 0;
@@ -226,6 +228,22 @@ void BM_Bend50k(benchmark::State& state) {
   state.counters["last_ms_incl_normals"] = ms;
 }
 BENCHMARK(BM_Bend50k)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+// The tube-contact pre-flight that every deform() runs before integrating (Arg: boundary points per
+// polygon; the 90° bend of the Table 1 stand-ins). On the 14-point finger stand-in it took 0.24 ms, a
+// fifth of the deformation, before the bounding-sphere pruning of preflight.cpp.
+void BM_Preflight(benchmark::State& state) {
+  const auto P = cylinder(16, 16, static_cast<int>(state.range(0)), 1e-7);
+  const Boundaries& b = P->boundaries;
+  const TubeRadii radii = tube_radii(b.inner, b.params.t_inner, b.outer, b.params.t_outer);
+  PreflightReport rep;
+  for (auto _ : state) {
+    rep = preflight_tubes(b.inner, b.outer, radii, P->motion);
+    benchmark::DoNotOptimize(rep.min_gap);
+  }
+  state.counters["time_samples"] = rep.time_samples;
+}
+BENCHMARK(BM_Preflight)->ArgName("points")->Arg(8)->Arg(14)->Arg(23)->Unit(benchmark::kMicrosecond);
 
 void BM_ScalingCylinder(benchmark::State& state) {
   const int segments = static_cast<int>(state.range(0));

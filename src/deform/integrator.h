@@ -69,8 +69,8 @@ class IntegrationFailure : public SolverFailure {
   using SolverFailure::SolverFailure;
 };
 
-/// Dormand–Prince 5(4) with FSAL, max-norm error against `atol`, controller
-/// h ← h·clamp(0.9·err^(−1/5), 0.2, 5), last step clipped to end exactly at t1 (t1 > t0). Any
+/// Dormand–Prince 5(4) with FSAL, max-norm error against `atol`, the predictive step-size controller of
+/// dopri5_tableau.h (next_step_factor), last step clipped to end exactly at t1 (t1 > t0). Any
 /// fixed-size state: every component is held to `atol` (scale components to the same units).
 template <class Field, class State>
 State integrate_dopri5_state(const Field& v, State x, double t0, double t1, const IntegratorSettings& s,
@@ -81,6 +81,7 @@ State integrate_dopri5_state(const Field& v, State x, double t0, double t1, cons
   double h = std::min(s.h_initial, s.h_max);
   State k1 = v(x, t);
   local.evaluations = 1;
+  StepHistory history;
   const double span = t1 - t0;
   while (t < t1) {
     bool last = false;
@@ -101,8 +102,11 @@ State integrate_dopri5_state(const Field& v, State x, double t0, double t1, cons
     const double err = err_vec.cwiseAbs().maxCoeff() / s.atol;
     if (!std::isfinite(err) || !x_new.allFinite())
       VFSD_THROW(IntegrationFailure, "DOPRI5: non-finite state at t = ", t, " (field singular? tubes touching?)");
-    const double factor = step_factor(err);
-    if (err <= 1.0) {
+    const bool accepted = err <= 1.0;
+    const double y = inv_fifth_root(err);
+    const double factor = next_step_factor(accepted, y, h, history.h_acc, history.y_acc, history.cap);
+    record_step(accepted, h, y, history.h_acc, history.y_acc, history.cap);
+    if (accepted) {
       t = last ? t1 : t + h;
       x = x_new;
       k1 = k7;  // FSAL
@@ -110,7 +114,7 @@ State integrate_dopri5_state(const Field& v, State x, double t0, double t1, cons
       h = std::min(h * factor, s.h_max);
     } else {
       ++local.rejected;
-      h *= std::min(factor, 1.0);
+      h *= factor;
       if (h < s.h_min)
         VFSD_THROW(IntegrationFailure, "DOPRI5: step ", h, " below h_min ", s.h_min, " at t = ", t,
                    " (atol ", s.atol, "): the field is too steep here (tubes nearly touching?)");

@@ -21,8 +21,16 @@ using namespace dopri5;
 
 struct Lane {
   int slot = -1;  // index into `vertices`, −1 when idle
-  bool needs_k1 = false;
   PathStats stats;
+};
+
+// Per-lane step history of the controller (StepHistory, as arrays the lane loops vectorise over).
+struct LaneHistory {
+  alignas(64) double h_acc[kLanes], y_acc[kLanes], cap[kLanes];
+  void reset(int l) {
+    const StepHistory fresh;
+    h_acc[l] = fresh.h_acc, y_acc[l] = fresh.y_acc, cap[l] = fresh.cap;
+  }
 };
 
 // x_s = x + h·Σ_j a_j k_j for the stage weights `a`.
@@ -51,21 +59,44 @@ void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s
   Lane lanes[kLanes];
   LanePoints x, k1, k2, k3, k4, k5, k6, k7, xs, xn;
   LaneArray t, h, h_next, ts, di, dd;  // per lane: time, step, next step; stage time; δ
-  alignas(64) double err[kLanes], factor[kLanes];  // plain arrays: GCC 12 vectorises step_factor over these
+  alignas(64) double err[kLanes], y[kLanes], factor[kLanes];  // plain arrays: GCC 12 vectorises over these
+  LaneHistory history;
   bool last[kLanes];
   int next = begin;
   const double h0 = std::min(s.h_initial, s.h_max);
+
+  // k1 = v(x₀, 0) of every path line of the range, in full batches up front: a lane refilled during
+  // the run then needs no evaluation of its own (a call for the one or two lanes refilled per step
+  // wasted the rest of its lanes, and came at almost every step).
+  std::vector<double> start_velocity(3 * static_cast<std::size_t>(std::max(0, end - begin)));
+  for (int first = begin; first < end; first += kLanes) {
+    LanePoints p, v;
+    LaneArray t0;
+    for (int l = 0; l < kLanes; ++l) {
+      const int row = vertices[std::min(first + l, end - 1)];  // a short last batch repeats its last point
+      p.x[l] = rest(row, 0), p.y[l] = rest(row, 1), p.z[l] = rest(row, 2);
+      t0[l] = 0.0;
+    }
+    kernel.velocity(p, t0, v);
+    for (int l = 0; l < kLanes && first + l < end; ++l) {
+      double* k = &start_velocity[3 * static_cast<std::size_t>(first + l - begin)];
+      k[0] = v.x[l], k[1] = v.y[l], k[2] = v.z[l];
+    }
+  }
 
   auto load = [&](int l) {
     Lane& L = lanes[l];
     if (next < end) {
       L = Lane{};
       L.slot = next++;
-      L.needs_k1 = true;
+      L.stats.evaluations = 1;  // k1, from start_velocity
       t[l] = 0.0;
       h_next[l] = h0;
+      history.reset(l);
       const int v = vertices[L.slot];
       x.x[l] = rest(v, 0), x.y[l] = rest(v, 1), x.z[l] = rest(v, 2);
+      const double* k = &start_velocity[3 * static_cast<std::size_t>(L.slot - begin)];
+      k1.x[l] = k[0], k1.y[l] = k[1], k1.z[l] = k[2];
     } else {
       L.slot = -1;
     }
@@ -73,6 +104,7 @@ void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s
   for (int l = 0; l < kLanes; ++l) {
     t[l] = 0.0, h_next[l] = h0;
     x.x[l] = x.y[l] = x.z[l] = 0.0;  // idle lanes evaluate a harmless point
+    k1.x[l] = k1.y[l] = k1.z[l] = 0.0;
     load(l);
   }
   // Idle lanes keep their last state and step h = 0; their results are never stored.
@@ -87,18 +119,6 @@ void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s
   };
 
   while (active()) {
-    bool any_new = false;
-    for (const Lane& L : lanes) any_new |= L.slot >= 0 && L.needs_k1;
-    if (any_new) {
-      LanePoints fresh;
-      kernel.velocity(x, t, fresh);
-      for (int l = 0; l < kLanes; ++l) {
-        if (lanes[l].slot < 0 || !lanes[l].needs_k1) continue;
-        k1.x[l] = fresh.x[l], k1.y[l] = fresh.y[l], k1.z[l] = fresh.z[l];
-        lanes[l].needs_k1 = false;
-        lanes[l].stats.evaluations += 1;
-      }
-    }
     for (int l = 0; l < kLanes; ++l) {
       last[l] = false;
       h[l] = lanes[l].slot < 0 ? 0.0 : h_next[l];
@@ -130,7 +150,10 @@ void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s
       const double ax = std::abs(ex), ay = std::abs(ey), az = std::abs(ez);
       err[l] = (ax > ay ? (ax > az ? ax : az) : (ay > az ? ay : az)) / atol;
     }
-    VFSD_LANES { factor[l] = step_factor(std::isfinite(err[l]) ? err[l] : 0.0); }
+    VFSD_LANES {
+      y[l] = inv_fifth_root(std::isfinite(err[l]) ? err[l] : 0.0);
+      factor[l] = next_step_factor(err[l] <= 1.0, y[l], h[l], history.h_acc[l], history.y_acc[l], history.cap[l]);
+    }
     for (int l = 0; l < kLanes; ++l) {
       Lane& L = lanes[l];
       if (L.slot < 0) continue;
@@ -138,6 +161,7 @@ void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s
       if (!std::isfinite(err[l]) || !std::isfinite(xn.x[l] + xn.y[l] + xn.z[l]))
         VFSD_THROW(IntegrationFailure, "DOPRI5: non-finite state at t = ", t[l], " for vertex ", vertices[L.slot],
                    " (field singular? tubes touching?)");
+      record_step(err[l] <= 1.0, h[l], y[l], history.h_acc[l], history.y_acc[l], history.cap[l]);
       if (err[l] <= 1.0) {
         t[l] = last[l] ? 1.0 : t[l] + h[l];
         x.x[l] = xn.x[l], x.y[l] = xn.y[l], x.z[l] = xn.z[l];
@@ -146,7 +170,7 @@ void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s
         h_next[l] = std::min(h[l] * factor[l], s.h_max);
       } else {
         ++L.stats.rejected;
-        h_next[l] = h[l] * std::min(factor[l], 1.0);
+        h_next[l] = h[l] * factor[l];
         if (h_next[l] < s.h_min)
           VFSD_THROW(IntegrationFailure, "DOPRI5: step ", h_next[l], " below h_min ", s.h_min, " at t = ", t[l],
                      " for vertex ", vertices[L.slot], " (atol ", s.atol,

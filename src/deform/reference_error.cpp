@@ -16,7 +16,7 @@ namespace vfsd {
 ReferenceError vfsd_reference_error(const Problem& problem, double amount, const Positions& deformed,
                                     const ReferenceErrorSettings& settings) {
   VFSD_CHECK(std::isfinite(amount), "reference error: amount must be finite, got ", amount);
-  VFSD_CHECK(settings.samples > 0, "reference error: samples must be > 0, got ", settings.samples);
+  VFSD_CHECK(settings.samples >= 0, "reference error: samples must be >= 0 (0 = all), got ", settings.samples);
   VFSD_CHECK(settings.rk4_steps > 0, "reference error: rk4_steps must be > 0, got ", settings.rk4_steps);
   VFSD_CHECK(deformed.rows() == problem.rest.num_vertices(), "reference error: ", deformed.rows(),
              " deformed vertices for a rest mesh of ", problem.rest.num_vertices());
@@ -24,8 +24,9 @@ ReferenceError vfsd_reference_error(const Problem& problem, double amount, const
   out.rk4_steps = settings.rk4_steps;
   const std::vector<int> support = problem.regions.vertices(Region::Support);
   if (support.empty()) return out;
-  // Evenly spread over the support (all of it when it has at most `samples` vertices).
-  const std::size_t n = support.size(), m = std::min(n, static_cast<std::size_t>(settings.samples));
+  // Evenly spread over the support (all of it for samples = 0 or at least its size).
+  const std::size_t n = support.size();
+  const std::size_t m = settings.samples == 0 ? n : std::min(n, static_cast<std::size_t>(settings.samples));
   std::vector<int> picked(m);
   for (std::size_t i = 0; i < m; ++i) picked[i] = support[i * n / m];
   out.samples = static_cast<int>(picked.size());

@@ -9,10 +9,12 @@
 namespace vfsd {
 
 struct ReferenceErrorSettings {
-  /// Support vertices compared, evenly spread over the support (all if fewer). The worst path lines are
-  /// rare: on the Table 1 stand-ins 200 samples missed errors that 2000 samples found (1.0e-5 against
-  /// 1.2e-5 × diagonal on leg 1 at tolerance 1e-7), so the default is 1000.
-  int samples = 1000;
+  /// Support vertices compared, evenly spread over the support; 0 (the default) compares all of them.
+  /// Sampling is not safe for a gate: the exact segment distance makes v only Lipschitz across the
+  /// end-cap planes of every segment, DOPRI5's error estimate misses the error of steps that cross
+  /// them (320× for one step on leg 1), and the worst path lines are scattered. At tolerance 5e-8,
+  /// 1000 samples reported 5.5e-6 on the dragon stand-in where all 49,118 support vertices give 1.35e-5.
+  int samples = 0;
   /// Fixed RK4 steps of the reference path lines (1000 and 8000 steps agree to 1e-8 × diagonal on leg 1).
   int rk4_steps = 1000;
 };
@@ -25,7 +27,7 @@ struct ReferenceError {
 
 /// Compares `deformed` (a VFSD result of `problem` at `amount`) with RK4 path lines of the same field.
 /// \throw InvalidInput when `deformed` does not have the rest mesh's vertex count, the amount is not
-///        finite or the settings are not positive.
+///        finite, samples is negative or rk4_steps is not positive.
 ReferenceError vfsd_reference_error(const Problem& problem, double amount, const Positions& deformed,
                                     const ReferenceErrorSettings& settings = {});
 

@@ -125,18 +125,83 @@ TEST(Integrator, SettingsAreValidated) {
 namespace vfsd {
 namespace {
 
-TEST(Integrator, StepFactorIsTheClampedPowerLaw) {
-  // clamp(0.9·err^(−1/5), 0.2, 5) without pow: within 4 ulp over 20 decades, exact at the clamps.
+TEST(Integrator, ElementaryFactorIsTheClampedPowerLaw) {
+  // SPEC §4h: clamp(0.9·err^(−1/5), 0.2, 5) without pow, within 4 ulp over 20 decades, exact at the
+  // clamps. It is the factor of a first accepted step (no history) and, capped at 1, of a rejection.
+  const auto first_accepted = [](double err) { return dopri5::next_step_factor(true, dopri5::inv_fifth_root(err), 0.1, 0.0, 1.0, 5.0); };
   double worst = 0;
   for (double lg = -12; lg <= 8; lg += 0.001) {
     const double err = std::pow(10.0, lg);
     const double ref = std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0);
-    worst = std::max(worst, std::abs(dopri5::step_factor(err) - ref) / ref);
+    const double got = err <= 1.0 ? first_accepted(err)
+                                  : dopri5::next_step_factor(false, dopri5::inv_fifth_root(err), 0.1, 0.0, 1.0, 5.0);
+    worst = std::max(worst, std::abs(got - ref) / ref);
   }
   EXPECT_LT(worst, 4 * std::numeric_limits<double>::epsilon());
-  EXPECT_EQ(dopri5::step_factor(0.0), 5.0);
-  EXPECT_EQ(dopri5::step_factor(1e300), 0.2);
-  EXPECT_NEAR(dopri5::step_factor(1.0), 0.9, 1e-15);
+  EXPECT_EQ(first_accepted(0.0), 5.0);
+  EXPECT_EQ(dopri5::next_step_factor(false, dopri5::inv_fifth_root(1e300), 0.1, 0.0, 1.0, 5.0), 0.2);
+  EXPECT_NEAR(first_accepted(1.0), 0.9, 1e-15);
+}
+
+TEST(Integrator, PredictiveFactorFollowsTheErrorTrend) {
+  using dopri5::inv_fifth_root, dopri5::next_step_factor;
+  // The same step, the same error as the previous one: the prediction is the elementary factor.
+  const double y = inv_fifth_root(0.5);
+  EXPECT_NEAR(next_step_factor(true, y, 0.1, 0.1, y, 5.0), 0.9 * std::pow(0.5, -0.2), 1e-14);
+  // The error grew 2× over an unchanged step: predicts a further rise, 0.9·0.25^(1/5)·... < elementary.
+  const double y_prev = inv_fifth_root(0.25);
+  EXPECT_NEAR(next_step_factor(true, y, 0.1, 0.1, y_prev, 5.0), 0.9 * std::pow(0.25, 0.2) * std::pow(0.5, -0.4), 1e-14);
+  // The history keeps err_acc ≥ 1e-2, so a tiny previous error does not shrink the next step to nothing;
+  // a rejection caps the growth of the next accepted step at 1.
+  dopri5::StepHistory history;
+  dopri5::record_step(true, 0.1, inv_fifth_root(1e-6), history.h_acc, history.y_acc, history.cap);
+  EXPECT_EQ(history.h_acc, 0.1);
+  EXPECT_NEAR(history.y_acc, std::pow(1e-2, -0.2), 1e-14);
+  EXPECT_NEAR(next_step_factor(true, y, 0.1, history.h_acc, history.y_acc, history.cap),
+              0.9 * std::pow(1e-2, 0.2) * std::pow(0.5, -0.4), 1e-14);
+  dopri5::record_step(false, 0.2, inv_fifth_root(3.0), history.h_acc, history.y_acc, history.cap);
+  EXPECT_EQ(history.h_acc, 0.1);  // a rejection does not change the accepted history
+  EXPECT_EQ(history.cap, 1.0);
+  EXPECT_EQ(next_step_factor(true, inv_fifth_root(1e-3), 0.1, 0.0, 1.0, history.cap), 1.0);
+  // Never above the elementary factor.
+  for (double err : {1e-3, 0.1, 0.5, 1.0})
+    for (double ratio : {0.5, 1.0, 3.0})
+      EXPECT_LE(next_step_factor(true, inv_fifth_root(err), 0.1 * ratio, 0.1, inv_fifth_root(0.3), 5.0),
+                std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0) * (1 + 1e-15));
+}
+
+TEST(Integrator, PredictiveControllerRejectsLessOnASteepeningField) {
+  // v = sin(1/(1.08 − t)): the step must shrink steadily. The elementary controller (SPEC §4h, written
+  // out here as the yardstick) grows the step after each success and is rejected often; the
+  // predictive one follows the trend. Measured: 14 against 6 rejections, 49 against 52 accepted.
+  const auto v = [](const Eigen::Vector3d&, double t) { return Eigen::Vector3d(std::sin(1.0 / (1.08 - t)), 0, 0); };
+  IntegratorSettings s;
+  s.atol = 1e-9;
+  PathStats predictive;
+  const Eigen::Vector3d x = integrate_dopri5(v, Eigen::Vector3d::Zero(), 0, 1, s, &predictive);
+  using namespace dopri5;
+  double t = 0, h = s.h_initial;
+  Eigen::Vector3d xe = Eigen::Vector3d::Zero();
+  int accepted = 0, rejected = 0;
+  while (t < 1) {
+    h = std::min(h, 1 - t);
+    const double ti[] = {t, t + c2 * h, t + c3 * h, t + c4 * h, t + c5 * h, t + h};
+    double k[6];
+    for (int i = 0; i < 6; ++i) k[i] = std::sin(1.0 / (1.08 - ti[i]));
+    const double step = h * (b1 * k[0] + b3 * k[2] + b4 * k[3] + b5 * k[4] + b6 * k[5]);
+    const double err = std::abs(h * (e1 * k[0] + e3 * k[2] + e4 * k[3] + e5 * k[4] + (e6 + e7) * k[5])) / s.atol;
+    const double elementary = std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0);
+    if (err <= 1) {
+      ++accepted, t += h, xe.x() += step;
+      h = std::min(h * elementary, s.h_max);
+    } else {
+      ++rejected, h *= std::min(elementary, 1.0);
+    }
+  }
+  EXPECT_LE(2 * predictive.rejected, rejected);
+  EXPECT_LT(predictive.accepted + predictive.rejected, accepted + rejected);
+  // Both meet the tolerance: the two results agree within 20 atol (measured 3.6e-11).
+  EXPECT_NEAR(x.x(), xe.x(), 2e-8);
 }
 
 }  // namespace

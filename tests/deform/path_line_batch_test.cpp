@@ -75,17 +75,17 @@ TEST(PathLineBatch, ResultDoesNotDependOnBatchComposition) {
 
 TEST(PathLineBatch, AccurateAgainstRk4Reference) {
   // Issue 8's accuracy target: final positions within 1e-5 × bbox diagonal of RK4 with many steps.
-  // The default 1e-7 gives 1.05e-5 on the worst path line (114·atol, on the compressed side of the
-  // bend); 5e-8 meets the target, and is what the speed figures use. Every kernel code meets it.
-  const auto P = test::cylinder_problem({.integration = R"({"method":"dopri5","tolerance":5e-8})"});
-  const int every_third = static_cast<int>(P->regions.count(Region::Support)) / 3;
+  // Every support vertex is compared (samples miss the worst path lines, reference_error.h). The
+  // Table 1 tolerance 3e-8 meets the target with every kernel code.
+  const auto P = test::cylinder_problem({.integration = R"({"method":"dopri5","tolerance":3e-8})"});
   for (KernelPath path : {KernelPath::Fastest, KernelPath::Double, KernelPath::Portable}) {
     VfsdDeformer d({.kernel = path});
     d.prepare(P);
     const DeformResult r = d.deform(1.0);
-    const ReferenceError e = vfsd_reference_error(*P, 1.0, r.positions, {.samples = every_third, .rk4_steps = 2000});
-    EXPECT_GE(e.samples, every_third);
+    const ReferenceError e = vfsd_reference_error(*P, 1.0, r.positions, {.rk4_steps = 2000});
+    EXPECT_EQ(e.samples, static_cast<int>(P->regions.count(Region::Support)));
     EXPECT_LT(e.max_relative, 1e-5) << d.backend_info().at(0).second;
+    std::printf("  %s: %.3g\n", d.backend_info().at(0).second.c_str(), e.max_relative);
   }
 }
 

@@ -68,6 +68,37 @@ TEST(Preflight, AcceptsSeparatedRingsAndRefusesTouchingOnes) {
   EXPECT_GT(bad.time_of_min_gap, 0.5);  // they meet late in the motion, not at rest
 }
 
+TEST(Preflight, PrunedSearchFindsTheBruteForceMinimum) {
+  // preflight_tubes skips segment pairs whose bounding-sphere bound cannot beat the gap so far; the gap,
+  // its time and place must be those of the full search over the same time samples.
+  const auto brute = [](const std::vector<Eigen::Vector3d>& ip, const std::vector<Eigen::Vector3d>& op,
+                        const RigidMotion& motion, int samples, double* when) {
+    double best = INFINITY;
+    for (int k = 0; k <= samples; ++k) {
+      const double t = static_cast<double>(k) / samples;
+      for (std::size_t j = 0; j < ip.size(); ++j)
+        for (std::size_t m = 0; m < op.size(); ++m) {
+          const double g = segment_segment_distance(motion.apply(ip[j], t), motion.apply(ip[(j + 1) % ip.size()], t),
+                                                    op[m], op[(m + 1) % op.size()]);
+          if (g < best - 1e-12) best = g, *when = t;
+        }
+    }
+    return best;
+  };
+  const std::vector<RigidMotion> motions = {
+      RigidMotion::rotation(Eigen::Vector3d::UnitX(), M_PI / 2, Eigen::Vector3d(0, 0, 2)),
+      RigidMotion::rotation(Eigen::Vector3d(1, 1, 0), -M_PI / 3, Eigen::Vector3d(0.3, 0, 1.5)),
+      RigidMotion::translation(Eigen::Vector3d(0.5, -0.2, -1.2), Eigen::Vector3d(0, 0, 3))};
+  for (const RigidMotion& motion : motions) {
+    const std::vector<Eigen::Vector3d> ip = ring(3.2, 13), op = ring(0.8, 9);
+    const PreflightReport rep = preflight_tubes(PolygonDistance(ip, 2), 0.1, PolygonDistance(op, 2), 0.1, motion);
+    double when = -1;
+    const double gap = brute(ip, op, motion, rep.time_samples - 1, &when);
+    EXPECT_NEAR(rep.min_gap, gap, 1e-12);
+    EXPECT_NEAR(rep.time_of_min_gap, when, 1e-12);
+  }
+}
+
 TEST(Preflight, DeformerRefusesTouchingTubesWithAMessage) {
   const auto P = test::cylinder_problem({.z_inner = 3.0, .z_outer = 1.0});
   VfsdDeformer d;

@@ -17,7 +17,7 @@ TEST(ReferenceError, IdentityMotionComparesWithTheRestMesh) {
   const auto P = test::cylinder_problem();
   const ReferenceError e = vfsd_reference_error(*P, 0.0, P->rest.V);
   EXPECT_EQ(e.max_relative, 0.0);
-  EXPECT_EQ(e.samples, std::min<int>(1000, static_cast<int>(P->regions.count(Region::Support))));
+  EXPECT_EQ(e.samples, static_cast<int>(P->regions.count(Region::Support)));  // default: every support vertex
 }
 
 TEST(ReferenceError, MeasuresAKnownOffset) {
@@ -40,7 +40,7 @@ TEST(ReferenceError, RejectsBadInput) {
   Positions few = P->rest.V.topRows(10);
   EXPECT_THROW(vfsd_reference_error(*P, 1.0, few), InvalidInput);
   EXPECT_THROW(vfsd_reference_error(*P, NAN, P->rest.V), InvalidInput);
-  EXPECT_THROW(vfsd_reference_error(*P, 1.0, P->rest.V, {.samples = 0}), InvalidInput);
+  EXPECT_THROW(vfsd_reference_error(*P, 1.0, P->rest.V, {.samples = -1}), InvalidInput);
   EXPECT_THROW(vfsd_reference_error(*P, 1.0, P->rest.V, {.rk4_steps = -1}), InvalidInput);
   Positions bad = P->rest.V;
   bad.setConstant(NAN);

@@ -232,19 +232,31 @@ VEC3 v_at(VEC3 x, REAL t) {
   return velocity(x, t, a, b);
 }
 
-// clamp(0.9·err^(−1/5), 0.2, 5) (err > 0). The clamp saturates outside [1e−4, 4000], so pow is only
-// needed in between; double refines the float estimate by Newton on y^−5 = err.
-REAL step_factor(REAL err) {
-  if (err < REAL(1) / REAL(10000)) return REAL(5);
-  if (err > REAL(4000)) return REAL(1) / REAL(5);
-  REAL y = REAL(pow(float(err), -0.2));
+// err^(−1/5) for err clamped to [1.8e−4, 1900], where the controller's clamps saturate; double
+// refines the float estimate by Newton on y^−5 = err.
+REAL inv_fifth_root(REAL err) {
+  const REAL e = clamp(err, REAL(18) / REAL(100000), REAL(1900));
+  REAL y = REAL(pow(float(e), -0.2));
 #if VFSD_DOUBLE
   for (int it = 0; it < 2; ++it) {
     const REAL y2 = y * y;
-    y = y * (REAL(6) - err * y2 * y2 * y) / REAL(5);
+    y = y * (REAL(6) - e * y2 * y2 * y) / REAL(5);
   }
 #endif
-  return clamp(REAL(9) / REAL(10) * y, REAL(1) / REAL(5), REAL(5));
+  return y;
+}
+
+REAL clamp_factor(REAL f) { return clamp(f, REAL(1) / REAL(5), REAL(5)); }
+
+// The step-size controller of dopri5_tableau.h (next_step_factor): after a rejection the elementary
+// factor 0.9·err^(−1/5), at most 1; after an acceptance the smallest of the elementary factor,
+// Gustafsson's predictive one 0.9·(h/h_acc)·(err_acc/err)^(1/5)·err^(−1/5) (from the previous
+// accepted step, y_acc = err_acc^(−1/5) with err_acc ≥ 1e−2) and the cap (1 right after a rejection).
+REAL next_step_factor(bool accepted, REAL y, REAL h, REAL h_acc, REAL y_acc, REAL cap) {
+  const REAL elementary = clamp_factor(REAL(9) / REAL(10) * y);
+  if (!accepted) return min(elementary, REAL(1));
+  const REAL predictive = h_acc > REAL(0) ? clamp_factor(REAL(9) / REAL(10) * (h / h_acc) * (y * y / y_acc)) : REAL(5);
+  return min(min(elementary, predictive), cap);
 }
 
 bool finite3(VEC3 v) { return !any(isnan(v)) && !any(isinf(v)); }
@@ -296,6 +308,7 @@ void main() {
     const int max_steps = counts.w;
 
     REAL h = min(integ.y, h_max);
+    REAL h_acc = REAL(0), y_acc = REAL(1), cap = REAL(5);  // controller history (StepHistory)
     VEC3 k1 = v_at(x, t);
     evaluations = 1;
     while (t < REAL(1)) {
@@ -318,16 +331,22 @@ void main() {
         status = STATUS_NONFINITE;
         break;
       }
-      const REAL factor = err == REAL(0) ? REAL(5) : step_factor(err);
-      if (err <= REAL(1)) {
+      const bool ok = err <= REAL(1);
+      const REAL y = inv_fifth_root(err);
+      const REAL factor = next_step_factor(ok, y, h, h_acc, y_acc, cap);
+      if (ok) {
         t = last ? REAL(1) : t + h;
         x = x_new;
         k1 = k7;  // FSAL
         ++accepted;
+        h_acc = h;
+        y_acc = min(y, REAL(2.5118864315095801));  // err_acc ≥ 1e−2
+        cap = REAL(5);
         h = min(h * factor, h_max);
       } else {
         ++rejected;
-        h *= min(factor, REAL(1));
+        cap = REAL(1);
+        h *= factor;
         if (h < h_min) {
           status = STATUS_HMIN;
           break;
