@@ -233,7 +233,7 @@ BENCHMARK(BM_Bend50k)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0
 // polygon; the 90° bend of the Table 1 stand-ins). On the 14-point finger stand-in it took 0.24 ms, a
 // fifth of the deformation, before the bounding-sphere pruning of preflight.cpp.
 void BM_Preflight(benchmark::State& state) {
-  const auto P = cylinder(16, 16, static_cast<int>(state.range(0)), 1e-7);
+  const auto P = cylinder(64, 80, static_cast<int>(state.range(0)), 1e-7);
   const Boundaries& b = P->boundaries;
   const TubeRadii radii = tube_radii(b.inner, b.params.t_inner, b.outer, b.params.t_outer);
   PreflightReport rep;

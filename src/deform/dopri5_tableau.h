@@ -22,7 +22,8 @@ constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -218
 constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
                  e6 = 22.0 / 525, e7 = -1.0 / 40;
 
-/// err^(−1/5) for err clamped to [1.8e-4, 1900] (where the controller's clamps saturate), without
+/// err^(−1/5) for err clamped to [1.8e-4, 1900] (where the elementary factor's clamps saturate; the
+/// predictive factor uses the same clamped value, which only makes it more cautious below 1.8e-4), without
 /// pow: a bit-level first guess and five Newton steps on y⁵·err = 1 (within 2.2 ulp of std::pow over
 /// 2 million samples of err in [1e-12, 1e8]). Branch-free, so lane loops vectorise (always_inline: a
 /// call inside a lane loop would stop that).

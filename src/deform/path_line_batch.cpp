@@ -105,6 +105,7 @@ void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s
     t[l] = 0.0, h_next[l] = h0;
     x.x[l] = x.y[l] = x.z[l] = 0.0;  // idle lanes evaluate a harmless point
     k1.x[l] = k1.y[l] = k1.z[l] = 0.0;
+    history.reset(l);  // idle lanes too: their factors are computed (and discarded)
     load(l);
   }
   // Idle lanes keep their last state and step h = 0; their results are never stored.

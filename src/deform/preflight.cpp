@@ -138,6 +138,9 @@ PreflightReport preflight_tubes(const PolygonDistance& inner, const PolygonDista
   std::vector<Eigen::Vector3d> moved(ni), outer_mid(no);
   std::vector<double> inner_half(ni), outer_half(no);
   for (int j = 0; j < ni; ++j) inner_half[j] = 0.5 * (ip[(j + 1) % ni] - ip[j]).norm();
+  double scale = 0.0;  // coordinate magnitude: the bound's rounding is absolute near a contact
+  for (const auto& p : ip) scale = std::max(scale, p.cwiseAbs().maxCoeff() + motion.offset.norm() + motion.centre.norm());
+  for (const auto& p : op) scale = std::max(scale, p.cwiseAbs().maxCoeff());
   for (int m = 0; m < no; ++m) {
     outer_mid[m] = 0.5 * (op[m] + op[(m + 1) % no]);
     outer_half[m] = 0.5 * (op[(m + 1) % no] - op[m]).norm();
@@ -152,7 +155,7 @@ PreflightReport preflight_tubes(const PolygonDistance& inner, const PolygonDista
       const Eigen::Vector3d mid = 0.5 * (moved[j] + moved[(j + 1) % ni]);
       for (int m = 0; m < no; ++m) {
         const double bound = (mid - outer_mid[m]).norm() - inner_half[j] - outer_half[m];
-        if (bound > rep.min_gap * (1.0 + 1e-9)) continue;
+        if (bound - rep.min_gap > 1e-9 * (rep.min_gap + scale)) continue;
         Eigen::Vector3d cp;
         const double g = segment_segment_distance(moved[j], moved[(j + 1) % ni], op[m], op[(m + 1) % no], &cp);
         if (g < rep.min_gap || (g == rep.min_gap && t < rep.time_of_min_gap)) {  // ties: the earliest t

@@ -14,6 +14,8 @@ struct ReferenceErrorSettings {
   /// end-cap planes of every segment, DOPRI5's error estimate misses the error of steps that cross
   /// them (320× for one step on leg 1), and the worst path lines are scattered. At tolerance 5e-8,
   /// 1000 samples reported 5.5e-6 on the dragon stand-in where all 49,118 support vertices give 1.35e-5.
+  /// Each compared vertex costs 4·rk4_steps scalar field evaluations (about 60× the evaluations DOPRI5
+  /// spends on it at the Table 1 tolerance), run in parallel.
   int samples = 0;
   /// Fixed RK4 steps of the reference path lines (1000 and 8000 steps agree to 1e-8 × diagonal on leg 1).
   int rk4_steps = 1000;

@@ -71,16 +71,21 @@ TEST(Preflight, AcceptsSeparatedRingsAndRefusesTouchingOnes) {
 TEST(Preflight, PrunedSearchFindsTheBruteForceMinimum) {
   // preflight_tubes skips segment pairs whose bounding-sphere bound cannot beat the gap so far; the gap,
   // its time and place must be those of the full search over the same time samples.
+  // The full search, over the same samples with the same moved points, earliest t on exact ties.
   const auto brute = [](const std::vector<Eigen::Vector3d>& ip, const std::vector<Eigen::Vector3d>& op,
-                        const RigidMotion& motion, int samples, double* when) {
+                        const RigidMotion& motion, int samples, double* when, Eigen::Vector3d* where) {
     double best = INFINITY;
+    const std::size_t ni = ip.size(), no = op.size();
     for (int k = 0; k <= samples; ++k) {
       const double t = static_cast<double>(k) / samples;
-      for (std::size_t j = 0; j < ip.size(); ++j)
-        for (std::size_t m = 0; m < op.size(); ++m) {
-          const double g = segment_segment_distance(motion.apply(ip[j], t), motion.apply(ip[(j + 1) % ip.size()], t),
-                                                    op[m], op[(m + 1) % op.size()]);
-          if (g < best - 1e-12) best = g, *when = t;
+      const Eigen::Matrix3d R = motion.rotation_at(t);
+      const Eigen::Vector3d shift = motion.apply(Eigen::Vector3d::Zero(), t);
+      for (std::size_t j = 0; j < ni; ++j)
+        for (std::size_t m = 0; m < no; ++m) {
+          Eigen::Vector3d cp;
+          const double g = segment_segment_distance(R * ip[j] + shift, R * ip[(j + 1) % ni] + shift, op[m],
+                                                    op[(m + 1) % no], &cp);
+          if (g < best) best = g, *when = t, *where = cp;
         }
     }
     return best;
@@ -93,9 +98,11 @@ TEST(Preflight, PrunedSearchFindsTheBruteForceMinimum) {
     const std::vector<Eigen::Vector3d> ip = ring(3.2, 13), op = ring(0.8, 9);
     const PreflightReport rep = preflight_tubes(PolygonDistance(ip, 2), 0.1, PolygonDistance(op, 2), 0.1, motion);
     double when = -1;
-    const double gap = brute(ip, op, motion, rep.time_samples - 1, &when);
-    EXPECT_NEAR(rep.min_gap, gap, 1e-12);
-    EXPECT_NEAR(rep.time_of_min_gap, when, 1e-12);
+    Eigen::Vector3d where;
+    const double gap = brute(ip, op, motion, rep.time_samples - 1, &when, &where);
+    EXPECT_EQ(rep.min_gap, gap);
+    EXPECT_EQ(rep.time_of_min_gap, when);
+    EXPECT_EQ(rep.where, where);
   }
 }
 

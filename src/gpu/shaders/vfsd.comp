@@ -309,6 +309,7 @@ void main() {
 
     REAL h = min(integ.y, h_max);
     REAL h_acc = REAL(0), y_acc = REAL(1), cap = REAL(5);  // controller history (StepHistory)
+    const REAL y_acc_max = inv_fifth_root(REAL(1) / REAL(100));  // err_acc ≥ 1e−2
     VEC3 k1 = v_at(x, t);
     evaluations = 1;
     while (t < REAL(1)) {
@@ -340,7 +341,7 @@ void main() {
         k1 = k7;  // FSAL
         ++accepted;
         h_acc = h;
-        y_acc = min(y, REAL(2.5118864315095801));  // err_acc ≥ 1e−2
+        y_acc = min(y, y_acc_max);
         cap = REAL(5);
         h = min(h * factor, h_max);
       } else {
