@@ -19,8 +19,10 @@ if [[ "$type" == "Debug" ]]; then
   exit 2
 fi
 mkdir -p "$(dirname "$out")"
+# The binary records the commit its build was configured at; the tree it was built from may be newer.
+head="$(git -C "$root" describe --always --dirty 2>/dev/null || echo unknown)"
 "$bin" --benchmark_out="$out" --benchmark_out_format=json --benchmark_repetitions="$reps" \
-  --benchmark_report_aggregates_only=true "$@" > "$out.console.txt"
+  --benchmark_report_aggregates_only=true --benchmark_context=git_head_at_run="$head" "$@" > "$out.console.txt"
 py=/usr/bin/python3
 [[ -x "$py" ]] || py=python3
 "$py" - "$out" <<'PY'
@@ -28,7 +30,8 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 ctx = d.get("context", {})
 print(f"# {ctx.get('host_name','?')}  {ctx.get('num_cpus','?')} CPUs @ {ctx.get('mhz_per_cpu','?')} MHz  "
-      f"build {ctx.get('vfsd_build_type', ctx.get('library_build_type','?'))}  git {ctx.get('vfsd_git_sha','?')}")
+      f"build {ctx.get('vfsd_build_type', ctx.get('library_build_type','?'))}  "
+      f"git {ctx.get('git_head_at_run','?')} (configured at {ctx.get('vfsd_git_sha','?')})")
 rows = {}
 for b in d["benchmarks"]:
     name, agg = b.get("run_name", b["name"]), b.get("aggregate_name", "")
