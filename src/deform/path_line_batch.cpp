@@ -86,13 +86,13 @@ void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s
 
   auto load = [&](int l) {
     Lane& L = lanes[l];
+    history.reset(l);  // idle lanes too: their factors are computed (and discarded)
     if (next < end) {
       L = Lane{};
       L.slot = next++;
       L.stats.evaluations = 1;  // k1, from start_velocity
       t[l] = 0.0;
       h_next[l] = h0;
-      history.reset(l);
       const int v = vertices[L.slot];
       x.x[l] = rest(v, 0), x.y[l] = rest(v, 1), x.z[l] = rest(v, 2);
       const double* k = &start_velocity[3 * static_cast<std::size_t>(L.slot - begin)];
@@ -105,7 +105,6 @@ void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s
     t[l] = 0.0, h_next[l] = h0;
     x.x[l] = x.y[l] = x.z[l] = 0.0;  // idle lanes evaluate a harmless point
     k1.x[l] = k1.y[l] = k1.z[l] = 0.0;
-    history.reset(l);  // idle lanes too: their factors are computed (and discarded)
     load(l);
   }
   // Idle lanes keep their last state and step h = 0; their results are never stored.

@@ -153,7 +153,7 @@ std::string summary_markdown(const ExperimentSpec& spec, const std::vector<json>
 }
 
 namespace {
-/// "3.1e-06 (1000 vertices)" when the record has the RK4 reference error (metric "reference_error"), else "–".
+/// "3.1e-06 (20084 vertices)" (the vertices compared; all support vertices by default) when the record has the RK4 reference error (metric "reference_error"), else "–".
 std::string reference_error_cell(const json& r) {
   const json* e = r.contains("report") && r["report"].contains("metrics") ? &r["report"]["metrics"] : nullptr;
   if (!e || !e->contains("reference_error") || !(*e)["reference_error"].is_object()) return "–";

@@ -232,7 +232,7 @@ VEC3 v_at(VEC3 x, REAL t) {
   return velocity(x, t, a, b);
 }
 
-// err^(−1/5) for err clamped to [1.8e−4, 1900], where the controller's clamps saturate; double
+// err^(−1/5) for err clamped to [1.8e−4, 1900], where the elementary factor's clamps saturate; double
 // refines the float estimate by Newton on y^−5 = err.
 REAL inv_fifth_root(REAL err) {
   const REAL e = clamp(err, REAL(18) / REAL(100000), REAL(1900));
