@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""caption.py COMPARE_CSV METHOD [AMOUNT]: the caption under a comparison image, from `vfsd compare`'s
-compare.csv: the volume change and the new self-intersection count of METHOD at AMOUNT (default 1)."""
+"""caption.py CELLS_CSV METHOD [AMOUNT]: the caption under a comparison image, from the cells.csv that
+`vfsd compare` (like `vfsd experiment`) writes: the volume change and the new self-intersection count
+of METHOD at AMOUNT (default 1)."""
 import csv
 import sys
 

@@ -19,11 +19,11 @@ fig4_scene() {  # NAME SUBSTITUTE LABEL VIEW UP [FIT]  (FIT: moving = zoom on th
       --view="$view" --up="$up" "${fitargs[@]}" --title "Fig. 4 $label: VFSD conformal distortion"
   fi
   local methods
-  methods=$(tail -n +2 "$cmp/compare.csv" 2>/dev/null | cut -d, -f2 | sort -u)
+  methods=$(tail -n +2 "$cmp/cells.csv" 2>/dev/null | cut -d, -f4 | sort -u)  # the method column
   for m in $methods; do
     [ -f "$cmp/${m}_1.off" ] || continue
     local caption
-    caption=$("$PY" "$ROOT/paper_figures/caption.py" "$cmp/compare.csv" "$m")
+    caption=$("$PY" "$ROOT/paper_figures/caption.py" "$cmp/cells.csv" "$m")
     RW=480 RH=400 render "fig4_${label}_row_${m}.png" --deformed "$cmp/${m}_1.off" --color labels \
       --view="$view" --up="$up" "${rowfit[@]}" --zoom 0.9 --title "$m" --caption "$caption"
   done

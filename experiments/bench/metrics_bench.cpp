@@ -9,7 +9,7 @@
 
 #include "mesh/builtin.h"
 #include "metrics/field_distortion.h"
-#include "metrics/report.h"
+#include "metrics/metric_registry.h"
 #include "metrics/self_intersections.h"
 #include "metrics/surface_distortion.h"
 #include "metrics/volume.h"
@@ -106,7 +106,12 @@ void BM_MetricsFieldSpaceMap(benchmark::State& st) {
 
 void BM_MetricsFullReport(benchmark::State& st) {
   const Case& c = get_case(static_cast<int>(st.range(0)));
-  for (auto _ : st) benchmark::DoNotOptimize(vfsd::evaluate_metrics(c.rest, c.deformed, nullptr, vfsd::MetricsSettings{}));
+  vfsd::MetricInput in;
+  in.rest = &c.rest;
+  in.deformed = &c.deformed;
+  auto names = vfsd::default_metric_names();
+  names.push_back("field_distortion");  // what evaluate_metrics computed by default
+  for (auto _ : st) benchmark::DoNotOptimize(vfsd::compute_metrics(names, in));
   counters(st, c);
 }
 

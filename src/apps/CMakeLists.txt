@@ -1,27 +1,11 @@
-# The `vfsd` tool: thin, parses arguments, calls the libraries, writes results.
-# Optional modules contribute a subcommand source and a VFSD_HAVE_<MODULE> definition.
-set(app_sources command.cpp methods.cpp report.cpp cmd_deform.cpp cmd_regions.cpp cmd_info.cpp extra_commands.cpp)
-set(app_deps vfsd_problem vfsd_deform vfsd_mesh_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The `vfsd` tool: thin, parses arguments, calls the libraries, writes results. Its commands need the
+# method and metric registries and the experiment runner (deformation reports, the failure policy);
+# the renderer is optional and contributes `vfsd render` with VFSD_HAVE_RENDER.
+set(app_sources command.cpp cmd_deform.cpp cmd_regions.cpp cmd_info.cpp cmd_metrics.cpp cmd_compare.cpp
+                cmd_experiment.cpp extra_commands.cpp)
+set(app_deps vfsd_problem vfsd_deform vfsd_mesh_io vfsd_metrics vfsd_methods vfsd_experiments
+             CLI11::CLI11 nlohmann_json::nlohmann_json)
 set(app_defs "")
-if(TARGET vfsd_metrics)
-  list(APPEND app_sources cmd_metrics.cpp)
-  list(APPEND app_deps vfsd_metrics)
-  list(APPEND app_defs VFSD_HAVE_METRICS)
-endif()
-if(TARGET vfsd_baselines)
-  list(APPEND app_sources cmd_compare.cpp)
-  list(APPEND app_deps vfsd_baselines)
-  list(APPEND app_defs VFSD_HAVE_BASELINES)
-endif()
-if(TARGET vfsd_gpu)
-  list(APPEND app_deps vfsd_gpu)
-  list(APPEND app_defs VFSD_HAVE_GPU)
-endif()
-if(TARGET vfsd_experiments)
-  list(APPEND app_sources cmd_experiment.cpp)
-  list(APPEND app_deps vfsd_experiments)
-  list(APPEND app_defs VFSD_HAVE_EXPERIMENTS)
-endif()
 if(TARGET vfsd_render)
   list(APPEND app_sources cmd_render.cpp)
   list(APPEND app_deps vfsd_render)

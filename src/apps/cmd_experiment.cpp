@@ -11,18 +11,12 @@
 #include <memory>
 
 #include "apps/command.h"
-#include "apps/methods.h"
-#include "apps/report.h"
 #include "core/errors.h"
-#include "deform/reference_error.h"
 #include "experiments/cells.h"
 #include "experiments/experiment_spec.h"
 #include "experiments/reports.h"
 #include "experiments/runner.h"
-#ifdef VFSD_HAVE_METRICS
-#include "metrics/report.h"
-#include "metrics/vfsd_space_map.h"
-#endif
+#include "methods/method_registry.h"
 
 namespace vfsd::app {
 
@@ -54,39 +48,6 @@ struct ExperimentOptions {
   bool allow_debug = false;
   bool quiet = false;
 };
-
-/// The metrics callback: the DESIGN.md report plus the metrics named in the experiment file.
-nlohmann::json experiment_report(const Problem& problem, const Deformer& deformer, double amount,
-                                 const DeformResult& result, const std::vector<std::string>& metrics) {
-  nlohmann::json report = make_report(problem, deformer, amount, result);
-  auto wants = [&](const char* m) { return std::find(metrics.begin(), metrics.end(), m) != metrics.end(); };
-#ifdef VFSD_HAVE_METRICS
-  MetricsSettings ms;
-  ms.volume = wants("volume");
-  ms.self_intersections = wants("self_intersections");
-  ms.surface_distortion = wants("distortion");
-  ms.field_distortion = wants("field_distortion");
-  ms.field.levelset_volumes = ms.field_distortion;
-  SpaceMap vfsd_map;
-  const SpaceMap* space_map = nullptr;
-  if (ms.field_distortion && deformer.method().rfind("vfsd", 0) == 0) {
-    vfsd_map = make_vfsd_space_map(problem, amount);
-    space_map = &vfsd_map;
-  }
-  const MetricsReport mr = evaluate_metrics(problem.rest, result.positions, &problem.regions, ms, space_map);
-  report["metrics"] = metrics_to_json(mr);
-#else
-  add_metrics(report, problem, result.positions);  // volume only without the metrics module
-#endif
-  // The accuracy a VFSD timing was measured at (issue 8): null for the other methods.
-  report["metrics"]["reference_error"] = nullptr;
-  if (wants("reference_error") && deformer.method().rfind("vfsd", 0) == 0) {
-    const ReferenceError e = vfsd_reference_error(problem, amount, result.positions);
-    report["metrics"]["reference_error"] = {
-        {"max_relative", e.max_relative}, {"samples", e.samples}, {"rk4_steps", e.rk4_steps}};
-  }
-  return report;
-}
 
 }  // namespace
 
@@ -150,7 +111,6 @@ Command add_experiment_command(CLI::App& root) {
             rs.resume = opt->resume;
             rs.shard = shard;
             rs.make_method = make_method;
-            rs.make_report = experiment_report;
             rs.cancelled = [] { return g_signal != 0; };
             rs.log = opt->quiet ? nullptr : &std::cerr;
             rs.tty_progress = ::isatty(STDERR_FILENO) && std::getenv("CI") == nullptr;

@@ -1,15 +1,15 @@
 // vfsd metrics REST DEFORMED [--scenario S] [--json OUT.json] [--vdb DIR] [--voxel-size H]
-//                            [--export-intersections F.ply]
+//                            [--export-intersections F.ply] [--metrics a,b] [--no-field]
 #include <iostream>
 #include <memory>
 
 #include "apps/command.h"
-#include "apps/report.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "experiments/deformation_report.h"
 #include "mesh/builtin.h"
 #include "mesh/io.h"
-#include "metrics/report.h"
+#include "metrics/metric_registry.h"
 #include "scenario/problem_builder.h"
 
 namespace vfsd::app {
@@ -20,6 +20,12 @@ struct MetricsOptions {
   double voxel_size = 0.0;
   bool quiet = false;
   bool no_field = false;
+  /// Every default metric and the field distortion (the point of measuring a pair of files).
+  std::vector<std::string> metrics = [] {
+    auto names = default_metric_names();
+    names.push_back("field_distortion");
+    return names;
+  }();
 };
 
 Mesh load_any(const std::string& spec) { return is_builtin_spec(spec) ? make_builtin_mesh(spec) : read_mesh(spec); }
@@ -39,6 +45,9 @@ Command add_metrics_command(CLI::App& root) {
       ->check(CLI::NonNegativeNumber);
   app->add_option("--export-intersections", opt->export_ply,
                   "write a PLY of the deformed mesh with intersecting faces coloured (new red, at rest orange)");
+  app->add_option("--metrics", opt->metrics, "comma-separated metrics (registry names)")
+      ->delimiter(',')
+      ->capture_default_str();
   app->add_flag("--no-field", opt->no_field, "skip the OpenVDB field distortion");
   app->add_flag("--quiet,-q", opt->quiet, "print nothing on success");
   return {app, [opt] {
@@ -56,16 +65,20 @@ Command add_metrics_command(CLI::App& root) {
               VFSD_CHECK(deformed.F.row(f) == rest.F.row(f), opt->deformed, ": face ", f, " is (", deformed.F(f, 0), ", ",
                          deformed.F(f, 1), ", ", deformed.F(f, 2), "), but in ", opt->rest, " it is (", rest.F(f, 0),
                          ", ", rest.F(f, 1), ", ", rest.F(f, 2), ") (vertex order or connectivity differs)");
+            require_known_metrics(opt->metrics, "--metrics");
+            std::vector<std::string> metrics;
+            for (const auto& m : opt->metrics)
+              if (!(opt->no_field && m == "field_distortion")) metrics.push_back(m);
             std::shared_ptr<Problem> problem;
             if (!opt->scenario.empty()) problem = build_problem(load_scenario(opt->scenario), rest);
-            MetricsSettings settings;
-            settings.field_distortion = !opt->no_field;
-            settings.field.voxel_size = opt->voxel_size;
-            settings.field.vdb_dir = opt->vdb;
-            settings.intersections.keep_pairs = !opt->export_ply.empty();
-            const MetricsReport report =
-                evaluate_metrics(rest, deformed.V, problem ? &problem->regions : nullptr, settings);
-            nlohmann::json j = metrics_to_json(report);
+            MetricOptions options;
+            options.field.voxel_size = opt->voxel_size;
+            options.field.vdb_dir = opt->vdb;
+            MetricInput in;
+            in.rest = &rest;
+            in.deformed = &deformed.V;
+            in.regions = problem ? &problem->regions : nullptr;
+            const nlohmann::json j = compute_metrics(metrics, in, options);
             nlohmann::json doc = {{"rest", opt->rest},
                                   {"deformed", opt->deformed},
                                   {"scenario", opt->scenario.empty() ? nlohmann::json(nullptr) : nlohmann::json(opt->scenario)},
@@ -73,16 +86,23 @@ Command add_metrics_command(CLI::App& root) {
                                   {"faces", rest.num_faces()},
                                   {"metrics", j}};
             require_finite_json(doc, opt->json.empty() ? opt->deformed + ": metrics" : opt->json);  // before any write
-            if (!opt->export_ply.empty() && report.self_intersections && report.self_intersections->available) {
-              const ColoredMesh cm = intersection_highlight_mesh(rest.F, deformed.V, *report.self_intersections);
-              write_colored_ply(opt->export_ply, cm.mesh, cm.vertex_colors);
+            bool exported = false;
+            if (!opt->export_ply.empty()) {
+              SelfIntersectionSettings keep = options.intersections;
+              keep.keep_pairs = true;
+              const SelfIntersectionMetrics si = evaluate_self_intersections(rest, deformed.V, keep);
+              if (si.available) {
+                const ColoredMesh cm = intersection_highlight_mesh(rest.F, deformed.V, si);
+                write_colored_ply(opt->export_ply, cm.mesh, cm.vertex_colors);
+                exported = true;
+              }
             }
             if (!opt->json.empty()) write_text_atomically(opt->json, doc.dump(2) + "\n");
             if (!opt->quiet) {
               std::cout << opt->rest << " -> " << opt->deformed << "  (" << rest.num_vertices() << " vertices, "
                         << rest.num_faces() << " faces)\n"
                         << summarize_metrics(j);
-              if (!opt->export_ply.empty() && !(report.self_intersections && report.self_intersections->available))
+              if (!opt->export_ply.empty() && !exported)
                 std::cout << "  (no intersection PLY written: self-intersections unavailable)\n";
             }
             return static_cast<int>(kOk);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/errors.h"
+#include "metrics/metric_registry.h"
 
 namespace vfsd::experiments {
 
@@ -165,8 +166,7 @@ std::vector<double> parse_amounts(const Reader& r, const json& j) {
 }  // namespace
 
 const std::vector<std::string>& known_metric_names() {
-  static const std::vector<std::string> names = {"volume", "self_intersections", "distortion", "field_distortion",
-                                                   "reference_error"};
+  static const std::vector<std::string> names = metric_names();
   return names;
 }
 

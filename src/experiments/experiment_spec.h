@@ -18,7 +18,9 @@
 ///   "methods": [ "vfsd", { "name": "vfsd-glsl", "optional": true } ],  (optional: unknown → skipped)
 ///   "amounts": [0.25, 0.5, 1] | { "from": 0, "to": 1, "steps": 4 },   (steps intervals: 5 values)
 ///   "repetitions": 3,                                                 (timed deform() repeats, ≥ 1)
-///   "metrics": ["volume", "self_intersections", "distortion", "field_distortion", "reference_error"],
+///   "metrics": ["volume", "self_intersections", "distortion", "field_distortion", "reference_error",
+///               "hausdorff"],                                         (metric registry names; "regions"
+///                                                                     is always computed)
 ///   "reports": ["summary", "table1", "scaling"],                      (post-processing, default summary)
 ///   "output": "../results/comparison"                                 (default -o, relative to this file)
 /// }
@@ -49,7 +51,7 @@ struct MethodEntry {
   bool optional = false;   ///< the method factory refusing it (not in this build) skips its cells
 };
 
-/// The metric names accepted in "metrics" (passed through to the metrics callback).
+/// The metric names accepted in "metrics": those of the metric registry (metrics/metric_registry.h).
 const std::vector<std::string>& known_metric_names();
 /// The post-processing report names accepted in "reports".
 const std::vector<std::string>& known_report_names();

@@ -8,9 +8,13 @@
 #include <sstream>
 #include <thread>
 
+#include "core/atomic_file.h"
 #include "core/huge_pages.h"
+#include "core/json_path.h"
+#include "core/statistics.h"
 #include "experiments/cells.h"
 #include "experiments/runner.h"
+#include "metrics/metric_registry.h"
 
 namespace vfsd::experiments {
 
@@ -19,13 +23,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-double num(const json& j, std::initializer_list<const char*> path) {
-  const json* cur = &j;
-  for (const char* k : path) {
-    if (!cur->is_object() || !cur->contains(k)) return std::nan("");
-    cur = &(*cur)[k];
-  }
-  return cur->is_number() ? cur->get<double>() : std::nan("");
+/// The number at a dotted key of a record (core/json_path.h), NaN when absent or not a number.
+double num(const json& j, const std::string& dotted_key) {
+  const json* v = json_at_path(j, dotted_key);
+  return v && v->is_number() ? v->get<double>() : std::nan("");
 }
 
 std::string fmt(double v, const char* f = "%.3g") {
@@ -48,13 +49,8 @@ std::string thousands(double v) {
   return out;
 }
 
-double median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+/// The median of the finite values (core/statistics.h), NaN (printed "–") when there are none.
+double median_or_nan(const std::vector<double>& v) { return median(v).value_or(std::nan("")); }
 
 std::string label_of(const json& r) { return r["cell"]["scenario"].get<std::string>(); }
 std::string method_of(const json& r) { return r["cell"]["method"].get<std::string>(); }
@@ -111,19 +107,23 @@ std::string summary_markdown(const ExperimentSpec& spec, const std::vector<json>
   os << "; " << spec.repetitions << " timed repetitions per cell.\n\n";
   if (static_cast<int>(records.size()) < total_cells)
     os << "**Partial:** " << records.size() << " of " << total_cells << " cells have finished records.\n\n";
-  os << "Per scenario × method, over its amounts: the largest |volume change|, the most new self-intersecting "
-        "face pairs, the largest conformal distortion (95th percentile), flipped faces; setup time and the median "
-        "of the cells' median deform times.\n\n";
-  os << "| scenario | method | cells ok / failed | max \\|ΔV/V\\| % | new self-int. (max) | flipped (max) | "
-        "conformal p95 (max) | setup ms | deform ms (median) |\n";
-  os << "|---|---|---|---|---|---|---|---|---|\n";
+  // The metric columns with a summary title (metric registry order): their worst value over the amounts.
+  std::vector<MetricColumn> cols;
+  for (const MetricColumn& c : metric_columns())
+    if (!c.summary_title.empty()) cols.push_back(c);
+  os << "Per scenario × method, over its amounts: the worst value of each metric column below, the setup time "
+        "and the median of the cells' median deform times.\n\n";
+  os << "| scenario | method | cells ok / failed |";
+  for (const auto& c : cols) os << " " << c.summary_title << " |";
+  os << " setup ms | deform ms (median) |\n|---|---|---|";
+  for (std::size_t i = 0; i < cols.size(); ++i) os << "---|";
+  os << "---|---|\n";
+  const auto worse = [](double a, double b) { return std::isfinite(b) ? (std::isfinite(a) ? std::max(a, b) : b) : a; };
   for (const auto& sc : spec.scenarios)
     for (const auto& m : spec.methods) {
       int n_ok = 0, n_fail = 0;
-      double dv = std::nan(""), si = std::nan(""), fl = std::nan(""), cp = std::nan("");
-      std::vector<double> setup, deform;
+      std::vector<double> worst(cols.size(), std::nan("")), setup, deform;
       std::string first_error;
-      auto maxf = [](double a, double b) { return std::isfinite(b) ? (std::isfinite(a) ? std::max(a, b) : b) : a; };
       for (const auto& r : records) {
         if (label_of(r) != sc.label || method_of(r) != m.name) continue;
         if (!ok(r)) {
@@ -132,22 +132,24 @@ std::string summary_markdown(const ExperimentSpec& spec, const std::vector<json>
           continue;
         }
         ++n_ok;
-        dv = maxf(dv, std::fabs(num(r, {"report", "metrics", "volume_change_pct"})));
-        si = maxf(si, num(r, {"report", "metrics", "self_intersections_new"}));
-        fl = maxf(fl, num(r, {"report", "metrics", "flipped_faces"}));
-        cp = maxf(cp, num(r, {"report", "metrics", "surface_distortion", "conformal_p95"}));
-        setup.push_back(num(r, {"timing", "setup_ms"}));
-        deform.push_back(num(r, {"timing", "deform_ms", "median"}));
+        for (std::size_t c = 0; c < cols.size(); ++c) {
+          const double v = num(r, "report.metrics." + cols[c].key);
+          worst[c] = worse(worst[c], cols[c].worst == MetricColumn::Worst::MaxAbs ? std::fabs(v) : v);
+        }
+        setup.push_back(num(r, "timing.setup_ms"));
+        deform.push_back(num(r, "timing.deform_ms.median"));
       }
       if (n_ok + n_fail == 0) continue;
-      os << "| " << sc.label << " | " << m.name << " | " << n_ok << " / " << n_fail << " | " << fmt(dv, "%.3g")
-         << " | " << fmt(si, "%.0f") << " | " << fmt(fl, "%.0f") << " | " << fmt(cp, "%.4g") << " | "
-         << fmt(median(setup), "%.1f") << " | " << fmt(median(deform), "%.1f") << " |\n";
+      os << "| " << sc.label << " | " << m.name << " | " << n_ok << " / " << n_fail << " |";
+      for (std::size_t c = 0; c < cols.size(); ++c) os << " " << fmt(worst[c], cols[c].format) << " |";
+      os << " " << fmt(median_or_nan(setup), "%.1f") << " | " << fmt(median_or_nan(deform), "%.1f") << " |\n";
       if (!first_error.empty()) {
         std::string e = first_error.substr(0, 200);
         std::replace(e.begin(), e.end(), '|', '/');
         std::replace(e.begin(), e.end(), '\n', ' ');
-        os << "| | ↳ first error: " << e << " | | | | | | | |\n";
+        os << "| | ↳ first error: " << e << " |";
+        for (std::size_t c = 0; c < cols.size() + 3; ++c) os << " |";
+        os << "\n";
       }
     }
   os << "\nPer-cell figures: `cells.csv` and `cells/*.json`.\n";
@@ -184,7 +186,7 @@ std::string table1_markdown(const ExperimentSpec& spec, const std::vector<json>&
       for (const auto& r : records) {
         if (label_of(r) != sc.label || method_of(r) != m.name) continue;
         any = true;
-        const double V = num(r, {"report", "vertices"});
+        const double V = num(r, "report.vertices");
         auto paper = [&](const char* k) {
           const auto it = sc.paper.find(k);
           return it == sc.paper.end() ? std::string("–") : thousands(it->second);
@@ -198,9 +200,9 @@ std::string table1_markdown(const ExperimentSpec& spec, const std::vector<json>&
           os << "failed: " << e << " | " << paper("integration_vps") << " | | " << paper("normals_vps") << " | |\n";
           continue;
         }
-        const double dmed = num(r, {"timing", "deform_ms", "median"});
-        const double dmin = num(r, {"timing", "deform_ms", "min"}), dmax = num(r, {"timing", "deform_ms", "max"});
-        const double nmed = num(r, {"timing", "normals_ms", "median"});
+        const double dmed = num(r, "timing.deform_ms.median");
+        const double dmin = num(r, "timing.deform_ms.min"), dmax = num(r, "timing.deform_ms.max");
+        const double nmed = num(r, "timing.normals_ms.median");
         const auto& all_d = r["timing"]["deform_ms"]["all"];
         const auto& all_n = r["timing"]["normals_ms"]["all"];
         double tmin = INFINITY, tmax = 0;
@@ -236,12 +238,12 @@ std::string scaling_markdown(const ExperimentSpec& spec, const std::vector<json>
       for (const auto& r : records) {
         if (label_of(r) != sc.label || method_of(r) != m.name) continue;
         if (!ok(r)) {
-          rows << "| " << sc.label << " | " << thousands(num(r, {"report", "vertices"})) << " | failed | | |\n";
+          rows << "| " << sc.label << " | " << thousands(num(r, "report.vertices")) << " | failed | | |\n";
           continue;
         }
-        const double v = num(r, {"report", "vertices"});
-        const double s = num(r, {"timing", "setup_ms"}), f = num(r, {"timing", "deform_ms", "median"});
-        const double fmin = num(r, {"timing", "deform_ms", "min"}), fmax = num(r, {"timing", "deform_ms", "max"});
+        const double v = num(r, "report.vertices");
+        const double s = num(r, "timing.setup_ms"), f = num(r, "timing.deform_ms.median");
+        const double fmin = num(r, "timing.deform_ms.min"), fmax = num(r, "timing.deform_ms.max");
         V.push_back(v), setup.push_back(s), frame.push_back(f);
         rows << "| " << sc.label << " | " << thousands(v) << " | " << fmt(s, "%.1f") << " | " << fmt(f, "%.1f")
              << " [" << fmt(fmin, "%.1f") << "–" << fmt(fmax, "%.1f") << "] | " << thousands(v * 1000 / f) << " |\n";
@@ -259,7 +261,7 @@ std::vector<fs::path> write_reports(const ExperimentSpec& spec, const fs::path& 
   const std::vector<json> records = load_records(spec, dir);
   std::vector<fs::path> written;
   auto put = [&](const char* name, const std::string& text) {
-    write_durably(dir / name, text);
+    write_text_atomically(dir / name, text);
     written.push_back(dir / name);
   };
   put("summary.md", summary_markdown(spec, records, total_cells));

@@ -13,8 +13,13 @@
 #include <map>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/json_path.h"
+#include "core/statistics.h"
 #include "core/timer.h"
+#include "experiments/deformation_report.h"
+#include "metrics/metric_registry.h"
 #include "scenario/problem_builder.h"
 #include "scenario/scenario.h"
 
@@ -67,16 +72,10 @@ void append_durably(const fs::path& path, const std::string& line) {
   ::close(fd);
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 json stats(const std::vector<double>& v) {
-  if (v.empty()) return nullptr;
-  return {{"median", median(v)},
+  const auto med = median(v);
+  if (!med) return nullptr;
+  return {{"median", *med},
           {"min", *std::min_element(v.begin(), v.end())},
           {"max", *std::max_element(v.begin(), v.end())},
           {"all", v}};
@@ -92,22 +91,7 @@ std::string format_duration(double s) {
   return buf;
 }
 
-/// Nested lookup: "metrics.surface_distortion.conformal_p95" → value or null.
-const json* at_path(const json& j, const std::string& dotted) {
-  const json* cur = &j;
-  std::size_t start = 0;
-  while (start <= dotted.size()) {
-    const auto dot = dotted.find('.', start);
-    const std::string key = dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (!cur->is_object()) return nullptr;
-    const auto it = cur->find(key);
-    if (it == cur->end()) return nullptr;
-    cur = &*it;
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
-  return cur;
-}
+const json* at_path(const json& j, const std::string& dotted) { return json_at_path(j, dotted); }
 
 std::string csv_escape(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
@@ -133,43 +117,34 @@ std::string csv_value(const json* v) {
   return csv_escape(v->dump());
 }
 
-/// CSV column → where its value lives in a record.
+/// CSV column → where its value lives in a record: the cell's identity, then every metric's columns
+/// from the metric registry (in its order), then the integration statistics and the timings.
 const std::vector<std::pair<std::string, std::string>>& column_sources() {
-  static const std::vector<std::pair<std::string, std::string>> cols = {
-      {"index", "cell.index"},
-      {"id", "cell.id"},
-      {"scenario", "cell.scenario"},
-      {"method", "cell.method"},
-      {"backend", "report.backend"},
-      {"amount", "cell.amount"},
-      {"status", "status"},
-      {"vertices", "report.vertices"},
-      {"faces", "report.faces"},
-      {"boundary_points", "cell.boundary_points"},
-      {"support", "report.regions.support"},
-      {"volume_change_pct", "report.metrics.volume_change_pct"},
-      {"self_intersections_new", "report.metrics.self_intersections_new"},
-      {"flipped_faces", "report.metrics.flipped_faces"},
-      {"area_log_max", "report.metrics.surface_distortion.area_log_max"},
-      {"conformal_p95", "report.metrics.surface_distortion.conformal_p95"},
-      {"field_det_min", "report.metrics.field_distortion.det_min"},
-      {"field_conformal_p95", "report.metrics.field_distortion.conformal_p95"},
-      {"handle_rigidity_error", "report.metrics.handle_rigidity_error"},
-      {"fixed_max_displacement", "report.metrics.fixed_max_displacement"},
-      {"reference_error", "report.metrics.reference_error.max_relative"},
-      {"steps_mean", "report.integration.steps_mean"},
-      {"band_violations", "report.integration.band_violations"},
-      {"repetitions", "timing.repetitions"},
-      {"setup_ms", "timing.setup_ms"},
-      {"deform_ms_median", "timing.deform_ms.median"},
-      {"deform_ms_min", "timing.deform_ms.min"},
-      {"deform_ms_max", "timing.deform_ms.max"},
-      {"normals_ms_median", "timing.normals_ms.median"},
-      {"metrics_ms", "timing.metrics_ms"},
-      {"vps_integration", "timing.vps_integration"},
-      {"vps_integration_normals", "timing.vps_integration_normals"},
-      {"error", "error"},
-  };
+  static const std::vector<std::pair<std::string, std::string>> cols = [] {
+    std::vector<std::pair<std::string, std::string>> c = {
+        {"index", "cell.index"},   {"id", "cell.id"},           {"scenario", "cell.scenario"},
+        {"method", "cell.method"}, {"backend", "report.backend"}, {"amount", "cell.amount"},
+        {"status", "status"},      {"vertices", "report.vertices"}, {"faces", "report.faces"},
+        {"boundary_points", "cell.boundary_points"}, {"support", "report.regions.support"},
+    };
+    for (const MetricColumn& m : metric_columns()) c.emplace_back(m.header, "report.metrics." + m.key);
+    const std::vector<std::pair<std::string, std::string>> tail = {
+        {"steps_mean", "report.integration.steps_mean"},
+        {"band_violations", "report.integration.band_violations"},
+        {"repetitions", "timing.repetitions"},
+        {"setup_ms", "timing.setup_ms"},
+        {"deform_ms_median", "timing.deform_ms.median"},
+        {"deform_ms_min", "timing.deform_ms.min"},
+        {"deform_ms_max", "timing.deform_ms.max"},
+        {"normals_ms_median", "timing.normals_ms.median"},
+        {"metrics_ms", "timing.metrics_ms"},
+        {"vps_integration", "timing.vps_integration"},
+        {"vps_integration_normals", "timing.vps_integration_normals"},
+        {"error", "error"},
+    };
+    c.insert(c.end(), tail.begin(), tail.end());
+    return c;
+  }();
   return cols;
 }
 
@@ -323,34 +298,12 @@ json read_complete_record(const fs::path& dir, const Cell& cell) {
   return j;
 }
 
-void write_durably(const fs::path& path, const std::string& text) {
-  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  const fs::path tmp = dir / (path.filename().string() + ".tmp." + std::to_string(::getpid()));
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) VFSD_THROW(IoError, path.string(), ": cannot open for writing: ", std::strerror(errno));
-  try {
-    write_all(fd, text, path);
-    if (::fsync(fd) != 0) VFSD_THROW(IoError, path.string(), ": fsync failed: ", std::strerror(errno));
-  } catch (...) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw;
-  }
-  ::close(fd);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    VFSD_THROW(IoError, path.string(), ": cannot write (rename failed: ", std::strerror(err), ")");
-  }
-  fsync_folder(dir);
-}
-
 namespace {
 /// cells.csv from the finished records, in cell order.
 void write_csv(const fs::path& csv, const std::map<int, json>& finished) {
   std::string text = csv_header();
   for (const auto& [i, r] : finished) text += csv_row(r) + "\n";
-  write_durably(csv, text);
+  write_text_atomically(csv, text);
 }
 }  // namespace
 
@@ -393,7 +346,7 @@ MergeResult merge_shards(const ExperimentSpec& spec, const fs::path& dir, const 
       json r = read_complete_record(src, c);
       if (r.is_null()) continue;
       if (have.is_null()) {
-        write_durably(record_path(dir, c), r.dump(1) + "\n");
+        write_text_atomically(record_path(dir, c), r.dump(1) + "\n");
         have = std::move(r);
         ++out.copied;
       } else {
@@ -409,7 +362,6 @@ MergeResult merge_shards(const ExperimentSpec& spec, const fs::path& dir, const 
 
 RunResult run_experiment(const ExperimentSpec& spec, const RunnerSettings& settings) {
   VFSD_CHECK(settings.make_method, "run_experiment: no method factory");
-  VFSD_CHECK(settings.make_report, "run_experiment: no report callback");
   for (const auto& e : spec.scenarios)
     if (!e.optional && !fs::exists(e.file))
       VFSD_THROW(InvalidInput, spec.source.string(), ": scenario '", e.label, "': file '", e.file.string(),
@@ -570,10 +522,12 @@ RunResult run_experiment(const ExperimentSpec& spec, const RunnerSettings& setti
             if (!discard) {
               require_finite_result(last, method.name);
               Stopwatch msw;
-              json report = settings.make_report(*loaded.problem, *deformer, cell.amount, last, spec.metrics);
+              json report = settings.make_report
+                                ? settings.make_report(*loaded.problem, *deformer, cell.amount, last, spec.metrics)
+                                : measured_report(*loaded.problem, *deformer, cell.amount, last, spec.metrics);
               const double metrics_ms = msw.elapsed_ms();
               const double V = static_cast<double>(loaded.problem->rest.num_vertices());
-              const double dmed = median(deform_ms), nmed = median(normals_ms);
+              const double dmed = median(deform_ms).value_or(0.0), nmed = median(normals_ms).value_or(0.0);
               record["report"] = std::move(report);
               record["timing"] = {{"repetitions", spec.repetitions},
                                   {"problem_ms", loaded.problem_ms},
@@ -585,6 +539,8 @@ RunResult run_experiment(const ExperimentSpec& spec, const RunnerSettings& setti
                                   {"vps_integration", dmed > 0 ? json(V * 1000.0 / dmed) : json(nullptr)},
                                   {"vps_integration_normals",
                                    dmed + nmed > 0 ? json(V * 1000.0 / (dmed + nmed)) : json(nullptr)}};
+              error = result_failure(last);  // the one policy (deformation_report.h), as in vfsd deform
+              if (error.empty() && settings.on_result) settings.on_result(cell, *loaded.problem, method.name, last);
             }
           } catch (const std::exception& e) {
             error = e.what();
@@ -598,7 +554,7 @@ RunResult run_experiment(const ExperimentSpec& spec, const RunnerSettings& setti
         record["error"] = error.empty() ? json(nullptr) : json(error);
         if (!error.empty() && !record.contains("timing")) record["timing"] = {{"setup_ms", setup_ms}};
         record["complete"] = true;
-        write_durably(record_path(dir, cell), record.dump(1) + "\n");
+        write_text_atomically(record_path(dir, cell), record.dump(1) + "\n");
         append_durably(csv, csv_row(record) + "\n");
         ++result.ran;
         if (!error.empty()) ++result.failed;

@@ -7,8 +7,10 @@
 /// `resume` skips cells whose record is complete and rebuilds cells.csv from the records, so a
 /// resumed sweep ends with exactly the rows of an uninterrupted one.
 ///
-/// The runner knows no method or metric: the caller passes a method factory and a report callback
-/// (the `vfsd` tool wires app::make_deformer, app::make_report and the metrics module).
+/// Methods come from the caller's factory (the `vfsd` tool passes the method registry's make_deformer,
+/// tests pass fakes); reports and their metrics from deformation_report.h and the metric registry, so
+/// the CSV columns are the registry's. A cell whose result fails the one policy (result_failure: a
+/// non-finite position, support vertices inside a tube) is recorded as failed, with its report.
 
 #include <filesystem>
 #include <functional>
@@ -28,8 +30,8 @@ namespace vfsd::experiments {
 /// marked optional skips its cells (with a warning); any other failure fails its cells.
 using MethodFactory = std::function<std::unique_ptr<Deformer>(const std::string& method)>;
 
-/// The report of one deformation (DESIGN.md keys) including its "metrics" block, computed for the
-/// metric names of the experiment ("volume", "self_intersections", "distortion", "field_distortion").
+/// Replaces measured_report() (deformation_report.h) for the report of one deformation, its "metrics"
+/// block included, for the metric names of the experiment (tests use it to skip the metrics).
 using ReportFn = std::function<nlohmann::json(const Problem& problem, const Deformer& deformer, double amount,
                                               const DeformResult& result, const std::vector<std::string>& metrics)>;
 
@@ -38,7 +40,12 @@ struct RunnerSettings {
   bool resume = false;                   ///< skip cells with a complete record; else DIR must hold none
   Shard shard;                           ///< default 0/1: all cells
   MethodFactory make_method;             ///< required
-  ReportFn make_report;                  ///< required
+  ReportFn make_report;                  ///< empty (default): measured_report()
+  /// Called with every result that passed the policy, before its record is written (e.g. `vfsd compare`
+  /// writes the deformed mesh); throwing fails the cell with the message. May be empty.
+  std::function<void(const Cell& cell, const Problem& problem, const std::string& method,
+                     const DeformResult& result)>
+      on_result;
   std::function<bool()> cancelled;       ///< polled between cells and repetitions (may be empty)
   std::ostream* log = nullptr;           ///< progress and warnings (nullptr: silent)
   bool tty_progress = false;             ///< one '\r'-updated line instead of a line per cell
@@ -90,10 +97,6 @@ std::string csv_row(const nlohmann::json& record);
 std::filesystem::path record_path(const std::filesystem::path& dir, const Cell& cell);
 /// The record of `cell` if it exists, parses and is complete ("complete": true); otherwise null.
 nlohmann::json read_complete_record(const std::filesystem::path& dir, const Cell& cell);
-
-/// Writes `text` to `path` durably and atomically: temporary file beside it, fsync, rename, fsync of
-/// the folder. \throw IoError.
-void write_durably(const std::filesystem::path& path, const std::string& text);
 
 /// The compiled-in CMAKE_BUILD_TYPE of this library ("" when none was set).
 const char* compiled_build_type();

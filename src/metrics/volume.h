@@ -28,7 +28,7 @@ struct VolumeMetrics {
 };
 
 /// \param rest the rest mesh; \param deformed #V×3 positions over rest.F.
-/// \pre deformed.rows() == rest.V.rows(), all finite (evaluate_metrics checks this).
+/// \pre deformed.rows() == rest.V.rows(), all finite (compute_metrics checks this).
 VolumeMetrics evaluate_volume(const Mesh& rest, const Positions& deformed);
 
 /// CGAL PMP::volume of (V, F) without any check (the raw signed sum over faces).

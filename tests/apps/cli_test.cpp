@@ -194,3 +194,58 @@ TEST(Cli, HugePageMallocIsRecordedAndChangesNoResult) {
   EXPECT_FALSE(sa.empty());
   EXPECT_EQ(sa, sb);
 }
+
+// `vfsd compare`: a one-scenario experiment on the runner; a table, the runner's records and CSV, and
+// one mesh per cell that passed.
+TEST(Cli, CompareRunsEveryMethodThroughTheRunner) {
+  const fs::path s = write("compare.json", cylinder(3.4, 0.6));
+  const fs::path dir = temp_dir() / "compare_out";
+  const CliRun r = vfsd("compare " + s.string() + " --methods vfsd,membrane --amounts 0.5,1 -j 1 -o " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("volume_change_pct"));
+  EXPECT_THAT(r.out, HasSubstr("handle_rigidity_error"));
+  EXPECT_THAT(r.out, ::testing::Not(HasSubstr("FAILED")));
+  for (const char* f : {"vfsd_0.5.off", "vfsd_1.off", "membrane_0.5.off", "membrane_1.off", "cells.csv", "summary.md"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  std::ifstream csv(dir / "cells.csv");
+  int lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  EXPECT_EQ(lines, 1 + 4);  // header and one row per (method, amount)
+  int records = 0;
+  for (const auto& e : fs::directory_iterator(dir / "cells")) records += e.path().extension() == ".json";
+  EXPECT_EQ(records, 4);
+  // Running again into the same folder is refused (the runner's rule) unless --resume, which finds
+  // every cell done.
+  const std::string again = "compare " + s.string() + " --methods vfsd,membrane --amounts 0.5,1 -o " + dir.string();
+  const CliRun refused = vfsd(again);
+  EXPECT_EQ(refused.code, 2) << refused.out;
+  EXPECT_THAT(refused.out, HasSubstr("--resume"));
+  EXPECT_EQ(vfsd(again + " --resume").code, 0);
+}
+
+TEST(Cli, CompareRefusesBadInputBeforeAnyWork) {
+  const fs::path s = write("compare_bad.json", cylinder(3.4, 0.6));
+  const fs::path dir = temp_dir() / "compare_bad_out";
+  CliRun r = vfsd("compare " + s.string() + " --methods vfsd,nosuch -o " + dir.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("nosuch"));
+  r = vfsd("compare " + s.string() + " --metrics volume,volumes -o " + dir.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("unknown metric 'volumes'"));
+  r = vfsd("compare " + (temp_dir() / "missing.json").string() + " -o " + dir.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("missing.json"));
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+// A failing cell (tubes that touch during the motion) is a row with its error and exit code 1.
+TEST(Cli, CompareReportsFailedCellsAndExitsOne) {
+  const fs::path s = write("compare_touch.json", cylinder(3.0, 1.0));
+  const fs::path dir = temp_dir() / "compare_touch_out";
+  const CliRun r = vfsd("compare " + s.string() + " --methods vfsd,membrane --amounts 1 -o " + dir.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("FAILED"));
+  EXPECT_THAT(r.out, HasSubstr("touch"));
+  EXPECT_FALSE(fs::exists(dir / "vfsd_1.off"));
+  EXPECT_TRUE(fs::exists(dir / "membrane_1.off"));
+}

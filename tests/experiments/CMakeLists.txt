@@ -1,6 +1,6 @@
 # Experiment files, cells and shards, the resumable runner, and a killed `vfsd experiment` run.
 vfsd_test(vfsd_experiments_test
-  SOURCES experiment_spec_test.cpp cells_test.cpp runner_test.cpp interrupt_test.cpp
+  SOURCES experiment_spec_test.cpp cells_test.cpp runner_test.cpp interrupt_test.cpp reports_test.cpp
   DEPS vfsd_experiments vfsd_problem)
 target_include_directories(vfsd_experiments_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 if(TARGET vfsd)

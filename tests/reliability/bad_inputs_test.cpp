@@ -73,7 +73,6 @@ INSTANTIATE_TEST_SUITE_P(Readers, BadInput, ::testing::Values(
     BadCase{"info {bad}inside_out.off", 0, {"negative: inside-out"}},
     BadCase{"info {bad}degenerate_faces.off", 0, {"degenerate faces      2"}}));
 
-#ifdef VFSD_HAVE_METRICS
 // `vfsd metrics REST DEFORMED`: mismatched pairs are refused; undefined volumes are null with the reason.
 INSTANTIATE_TEST_SUITE_P(Metrics, BadInput, ::testing::Values(
     BadCase{"metrics {bad}tet.off {bad}mismatched_vertex_count.off --no-field", 2,
@@ -86,7 +85,6 @@ INSTANTIATE_TEST_SUITE_P(Metrics, BadInput, ::testing::Values(
     BadCase{"metrics {bad}nonmanifold.off {bad}nonmanifold.off --no-field", 0, {"the mesh is not closed", "non-manifold"}},
     BadCase{"metrics {bad}inside_out.off {bad}inside_out.off --no-field", 0, {"inside-out"}},
     BadCase{"metrics {bad}degenerate_faces.off {bad}degenerate_faces.off --no-field", 0, {"inside-out or flat"}}));
-#endif
 
 // `vfsd deform SCENARIO`: scenarios and the meshes they name.
 INSTANTIATE_TEST_SUITE_P(Deform, BadInput, ::testing::Values(
@@ -117,9 +115,6 @@ TEST(BadInputDeform, BrokenTopologyIsDeformedAndTheVolumeIsNullWithTheReason) {
     const auto j = nlohmann::json::parse(read_file(report));
     EXPECT_TRUE(all_numbers_finite(j));
     EXPECT_EQ(j["integration"]["band_violations"], 0);
-#ifndef VFSD_HAVE_METRICS
-    continue;  // without the metrics module the report carries only the raw signed volume
-#endif
     if (reason.empty()) {
       EXPECT_LT(std::abs(j["metrics"]["volume_change_pct"].get<double>()), 1.0);
     } else {

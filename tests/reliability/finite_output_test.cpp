@@ -5,7 +5,7 @@
 
 #include <limits>
 
-#include "apps/report.h"
+#include "experiments/deformation_report.h"
 #include "core/errors.h"
 #include "mesh/io.h"
 #include "reliability_support.h"
@@ -19,7 +19,7 @@ using nlohmann::json;
 
 std::string message(const json& j) {
   try {
-    app::require_finite_json(j, "R.json");
+    require_finite_json(j, "R.json");
   } catch (const SolverFailure& e) {
     return e.what();
   }

@@ -1,0 +1,132 @@
+#include "experiments/deformation_report.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/errors.h"
+#include "methods/method_registry.h"
+#include "metrics/metric_registry.h"
+
+namespace vfsd {
+
+using nlohmann::json;
+
+json deformation_report(const Problem& problem, const Deformer& deformer, double amount, const DeformResult& result) {
+  json r;
+  r["scenario"] = problem.name;
+  r["method"] = deformer.method();
+  r["backend"] = deformer.backend();
+  r["amount"] = amount;
+  r["vertices"] = problem.rest.num_vertices();
+  r["faces"] = problem.rest.num_faces();
+  json regions;
+  for (Region reg : {Region::Handle, Region::InnerBand, Region::Support, Region::OuterBand, Region::Fixed})
+    regions[region_name(reg)] = problem.regions.count(reg);
+  r["regions"] = regions;
+  r["timing_ms"] = {{"setup", deformer.setup_ms()},
+                    {"deform", result.deform_ms},
+                    {"normals", result.normals_ms},
+                    {"total", deformer.setup_ms() + result.deform_ms + result.normals_ms}};
+  for (const auto& [key, ms] : deformer.timing_split_ms()) r["timing_ms"]["split_" + key] = ms;
+  const auto info = deformer.backend_info();
+  if (!info.empty()) {
+    r["backend_info"] = json::object();
+    for (const auto& [key, value] : info) r["backend_info"][key] = value;
+  }
+  r["integration"] = nullptr;
+  if (result.integration) {
+    const auto& s = *result.integration;
+    r["integration"] = {{"steps_mean", s.steps_mean},
+                        {"steps_max", s.steps_max},
+                        {"rejected", s.rejected},
+                        {"evaluations", s.evaluations},
+                        {"band_violations", s.band_violations}};
+  }
+  return r;
+}
+
+json measured_report(const Problem& problem, const Deformer& deformer, double amount, const DeformResult& result,
+                     const std::vector<std::string>& metrics, const MetricOptions& options) {
+  json r = deformation_report(problem, deformer, amount, result);
+  MetricInput in;
+  in.rest = &problem.rest;
+  in.deformed = &result.positions;
+  in.regions = &problem.regions;
+  in.problem = &problem;
+  in.amount = amount;
+  in.space_deformation = is_space_deformation(deformer.method());
+  r["metrics"] = compute_metrics(metrics, in, options);
+  return r;
+}
+
+std::string result_failure(const DeformResult& result) {
+  for (Eigen::Index v = 0; v < result.positions.rows(); ++v)
+    if (!result.positions.row(v).allFinite())
+      return detail::concat("vertex ", v, " has a non-finite position (", result.positions(v, 0), ", ",
+                            result.positions(v, 1), ", ", result.positions(v, 2), ")");
+  if (result.integration && result.integration->band_violations > 0)
+    return detail::concat(result.integration->band_violations,
+                          " support vertices ended inside a tube (the tubes nearly touch)");
+  return "";
+}
+
+namespace {
+
+/// Path of the first non-finite number below `j` ("" if none), as "a.b[2].c".
+bool find_non_finite(const json& j, std::string& path, double& value) {
+  if (j.is_number_float()) {
+    value = j.get<double>();
+    return !std::isfinite(value);
+  }
+  const auto descend = [&](const std::string& step, const json& child) {
+    std::string sub;
+    if (!find_non_finite(child, sub, value)) return false;
+    path = step;
+    if (!sub.empty() && sub[0] != '[') path += '.';
+    path += sub;
+    return true;
+  };
+  if (j.is_object())
+    for (const auto& [key, child] : j.items())
+      if (descend(key, child)) return true;
+  if (j.is_array())
+    for (std::size_t i = 0; i < j.size(); ++i)
+      if (descend("[" + std::to_string(i) + "]", j[i])) return true;
+  return false;
+}
+
+}  // namespace
+
+void require_finite_json(const json& j, const std::string& what) {
+  std::string path;
+  double value = 0.0;
+  if (find_non_finite(j, path, value))
+    VFSD_THROW(SolverFailure, what, ": non-finite number (", value, ") at key '", path.empty() ? "(root)" : path,
+               "'; nothing written");
+}
+
+std::string summarize_report(const json& r) {
+  std::ostringstream os;
+  os.precision(4);
+  os << r["scenario"].get<std::string>() << "  method " << r["method"].get<std::string>() << " ("
+     << r["backend"].get<std::string>() << "), amount " << r["amount"].get<double>() << "\n";
+  os << "  mesh      " << r["vertices"] << " vertices, " << r["faces"] << " faces\n";
+  const auto& g = r["regions"];
+  os << "  regions   handle " << g["handle"] << ", inner_band " << g["inner_band"] << ", support " << g["support"]
+     << ", outer_band " << g["outer_band"] << ", fixed " << g["fixed"] << "\n";
+  const auto& t = r["timing_ms"];
+  os << std::fixed;
+  os.precision(2);
+  os << "  time      setup " << t["setup"].get<double>() << " ms, deform " << t["deform"].get<double>()
+     << " ms, normals " << t["normals"].get<double>() << " ms\n";
+  if (!r["integration"].is_null()) {
+    const auto& s = r["integration"];
+    os << "  integr.   steps mean " << s["steps_mean"].get<double>() << ", max " << s["steps_max"] << ", rejected "
+       << s["rejected"] << ", evaluations " << s["evaluations"] << ", band violations " << s["band_violations"]
+       << "\n";
+  }
+  if (r.contains("metrics")) os << summarize_metrics(r["metrics"]);
+  return os.str();
+}
+
+}  // namespace vfsd
