@@ -11,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "core/atomic_file.h"
@@ -360,214 +361,256 @@ MergeResult merge_shards(const ExperimentSpec& spec, const fs::path& dir, const 
   return out;
 }
 
-RunResult run_experiment(const ExperimentSpec& spec, const RunnerSettings& settings) {
-  VFSD_CHECK(settings.make_method, "run_experiment: no method factory");
-  for (const auto& e : spec.scenarios)
-    if (!e.optional && !fs::exists(e.file))
-      VFSD_THROW(InvalidInput, spec.source.string(), ": scenario '", e.label, "': file '", e.file.string(),
-                 "' not found (mark the entry \"optional\": true to skip it when missing)");
-  const fs::path dir = settings.output_dir;
-  VFSD_CHECK(!dir.empty(), "run_experiment: no output folder (pass -o DIR or set \"output\" in ", spec.source.string(), ")");
-  std::error_code ec;
-  fs::create_directories(dir / "cells", ec);
-  if (ec) VFSD_THROW(IoError, (dir / "cells").string(), ": cannot create folder: ", ec.message());
+namespace {
 
-  // Temporary files of an earlier run that was killed hard (SIGKILL, power loss) are never results.
-  for (const fs::path& folder : {dir, dir / "cells"})
-    for (const auto& e : fs::directory_iterator(folder, ec))
-      if (e.is_regular_file() && e.path().filename().string().find(".tmp.") != std::string::npos)
-        fs::remove(e.path(), ec);
+/// One run of run_experiment(), in named steps: open the folder, then scenario by scenario (problem
+/// built once), method by method (prepare() once), cell by cell (timed repetitions, report, record).
+class Sweep {
+ public:
+  Sweep(const ExperimentSpec& spec, const RunnerSettings& settings) : spec_(spec), settings_(settings) {}
 
-  const std::vector<Cell> all = enumerate_cells(spec);
-  const std::vector<Cell> cells = shard_cells(all, settings.shard);
-  const fs::path csv = dir / "cells.csv";
-
-  // Which cells are finished: every cell of the full enumeration (shards may share DIR).
-  std::map<int, json> finished;
-  for (const auto& c : all) {
-    json r = read_complete_record(dir, c);
-    if (!r.is_null()) finished.emplace(c.index, std::move(r));
+  RunResult run() {
+    open_folder();
+    std::size_t i = 0;
+    while (i < cells_.size() && !result_.interrupted) {
+      std::size_t end = i;
+      std::vector<const Cell*> pending;
+      while (end < cells_.size() && cells_[end].scenario == cells_[i].scenario) {
+        if (!finished_.count(cells_[end].index)) pending.push_back(&cells_[end]);
+        ++end;
+      }
+      const ScenarioEntry& entry = spec_.scenarios[static_cast<std::size_t>(cells_[i].scenario)];
+      i = end;
+      if (pending.empty()) continue;
+      if (cancelled()) {
+        result_.interrupted = true;
+        break;
+      }
+      run_scenario(entry, pending);
+    }
+    if (!result_.interrupted && cancelled()) result_.interrupted = result_.ran + result_.resumed < result_.total;
+    progress_->end();
+    result_.elapsed_s = progress_->elapsed_s();
+    return result_;
   }
-  if (!settings.resume && !finished.empty())
-    VFSD_THROW(InvalidInput, dir.string(), ": already holds ", finished.size(),
-               " finished cell records of this experiment; pass --resume to continue the sweep or choose another folder");
-  // cells.csv is rebuilt from the records: rows of cells that finished, in cell order, so a row
-  // whose cell was interrupted between its record and its row is neither lost nor duplicated.
-  write_csv(csv, finished);
 
-  RunResult result;
-  result.total = static_cast<int>(cells.size());
-  for (const auto& c : cells) result.resumed += finished.count(c.index) ? 1 : 0;
-  Progress progress(settings.log, settings.tty_progress, result.total, result.resumed);
-  const auto cancelled = [&] { return settings.cancelled && settings.cancelled(); };
+ private:
+  bool cancelled() const { return settings_.cancelled && settings_.cancelled(); }
 
-  std::size_t i = 0;
-  while (i < cells.size() && !result.interrupted) {
-    // One scenario at a time: its problem is built once for all its methods and amounts.
-    std::size_t end = i;
-    std::vector<const Cell*> pending;
-    while (end < cells.size() && cells[end].scenario == cells[i].scenario) {
-      if (!finished.count(cells[end].index)) pending.push_back(&cells[end]);
-      ++end;
+  /// Checks, creates and cleans DIR, reads the finished records and rebuilds cells.csv from them.
+  void open_folder() {
+    VFSD_CHECK(settings_.make_method, "run_experiment: no method factory");
+    for (const auto& e : spec_.scenarios)
+      if (!e.optional && !fs::exists(e.file))
+        VFSD_THROW(InvalidInput, spec_.source.string(), ": scenario '", e.label, "': file '", e.file.string(),
+                   "' not found (mark the entry \"optional\": true to skip it when missing)");
+    dir_ = settings_.output_dir;
+    VFSD_CHECK(!dir_.empty(), "run_experiment: no output folder (pass -o DIR or set \"output\" in ",
+               spec_.source.string(), ")");
+    std::error_code ec;
+    fs::create_directories(dir_ / "cells", ec);
+    if (ec) VFSD_THROW(IoError, (dir_ / "cells").string(), ": cannot create folder: ", ec.message());
+    // Temporary files of an earlier run that was killed hard (SIGKILL, power loss) are never results.
+    for (const fs::path& folder : {dir_, dir_ / "cells"})
+      for (const auto& e : fs::directory_iterator(folder, ec))
+        if (e.is_regular_file() && e.path().filename().string().find(".tmp.") != std::string::npos)
+          fs::remove(e.path(), ec);
+    const std::vector<Cell> all = enumerate_cells(spec_);
+    cells_ = shard_cells(all, settings_.shard);
+    csv_ = dir_ / "cells.csv";
+    // Which cells are finished: every cell of the full enumeration (shards may share DIR).
+    for (const auto& c : all) {
+      json r = read_complete_record(dir_, c);
+      if (!r.is_null()) finished_.emplace(c.index, std::move(r));
     }
-    const ScenarioEntry& entry = spec.scenarios[static_cast<std::size_t>(cells[i].scenario)];
-    i = end;
-    if (pending.empty()) continue;
-    if (cancelled()) {
-      result.interrupted = true;
-      break;
-    }
-    if (settings.log && !settings.tty_progress) {
-      *settings.log << "scenario " << entry.label << " (" << entry.file.string() << ")\n";
-      settings.log->flush();
+    if (!settings_.resume && !finished_.empty())
+      VFSD_THROW(InvalidInput, dir_.string(), ": already holds ", finished_.size(),
+                 " finished cell records of this experiment; pass --resume to continue the sweep or choose another "
+                 "folder");
+    // cells.csv is rebuilt from the records: rows of cells that finished, in cell order, so a row
+    // whose cell was interrupted between its record and its row is neither lost nor duplicated.
+    write_csv(csv_, finished_);
+    result_.total = static_cast<int>(cells_.size());
+    for (const auto& c : cells_) result_.resumed += finished_.count(c.index) ? 1 : 0;
+    progress_ = std::make_unique<Progress>(settings_.log, settings_.tty_progress, result_.total, result_.resumed);
+  }
+
+  void skip(int n) {
+    result_.unavailable += n;
+    result_.total -= n;
+    progress_->skip(n);
+  }
+
+  /// The scenario's problem is built once for all its methods and amounts.
+  void run_scenario(const ScenarioEntry& entry, const std::vector<const Cell*>& pending) {
+    if (settings_.log && !settings_.tty_progress) {
+      *settings_.log << "scenario " << entry.label << " (" << entry.file.string() << ")\n";
+      settings_.log->flush();
     }
     const Loaded loaded = load(entry);
     if (loaded.unavailable) {
-      progress.warn(loaded.error);
-      result.unavailable += static_cast<int>(pending.size());
-      result.total -= static_cast<int>(pending.size());
-      progress.skip(static_cast<int>(pending.size()));
-      continue;
+      progress_->warn(loaded.error);
+      skip(static_cast<int>(pending.size()));
+      return;
     }
-
     std::size_t k = 0;
-    while (k < pending.size() && !result.interrupted) {
-      // One method at a time: prepare() once for all its amounts.
+    while (k < pending.size() && !result_.interrupted) {
       std::size_t kend = k;
       while (kend < pending.size() && pending[kend]->method == pending[k]->method) ++kend;
-      const MethodEntry& method = spec.methods[static_cast<std::size_t>(pending[k]->method)];
-      std::unique_ptr<Deformer> deformer;
-      std::string method_error = loaded.error;
-      double setup_ms = std::nan("");
-      bool skip_method = false;
-      if (method_error.empty()) {
-        try {
-          deformer = settings.make_method(method.name);
-        } catch (const InvalidInput& e) {
-          if (!method.optional) throw;
-          skip_method = true;
-          progress.warn(detail::concat("method '", method.name, "' unavailable (", e.what(), "); its cells are skipped"));
-        } catch (const BackendUnavailable& e) {
-          if (!method.optional) {
-            method_error = e.what();
-          } else {
-            skip_method = true;
-            progress.warn(detail::concat("method '", method.name, "' unavailable (", e.what(), "); its cells are skipped"));
-          }
-        } catch (const std::exception& e) {
-          method_error = e.what();
-        }
-      }
-      if (skip_method) {
-        result.unavailable += static_cast<int>(kend - k);
-        result.total -= static_cast<int>(kend - k);
-        progress.skip(static_cast<int>(kend - k));
-        k = kend;
-        continue;
-      }
-      if (method_error.empty()) {
-        try {
-          Stopwatch sw;
-          deformer->prepare(loaded.problem);
-          setup_ms = sw.elapsed_ms();
-        } catch (const std::exception& e) {
-          method_error = std::string("prepare: ") + e.what();
-        }
-      }
-
-      for (; k < kend; ++k) {
-        const Cell& cell = *pending[k];
-        if (cancelled()) {
-          result.interrupted = true;
-          break;
-        }
-        const std::string what = detail::concat(entry.label, " ", method.name, " λ=", cell.amount);
-        progress.start_cell(cell, what);
-        Stopwatch cell_clock;
-        json record;
-        record["format"] = kRecordFormat;
-        record["experiment"] = spec.name;
-        record["build_type"] = settings.build_type;
-        record["cell"] = {{"index", cell.index},
-                          {"id", cell.id},
-                          {"scenario", entry.label},
-                          {"scenario_file", entry.file.string()},
-                          {"method", method.name},
-                          {"amount_index", cell.amount_index},
-                          {"amount", cell.amount}};
-        if (loaded.problem) {
-          record["cell"]["boundary_points"] = loaded.scenario.inner.points.size();
-          record["cell"]["boundary_points_outer"] = loaded.scenario.outer.points.size();
-          record["cell"]["mesh"] = loaded.scenario.mesh;
-        }
-        if (!entry.paper.empty()) record["cell"]["paper"] = entry.paper;
-        std::string error = method_error;
-        bool discard = false;
-        if (error.empty()) {
-          try {
-            std::vector<double> deform_ms, normals_ms, wall_ms;
-            DeformResult last;
-            for (int rep = 0; rep < spec.repetitions; ++rep) {
-              if (rep > 0 && cancelled()) {
-                discard = true;
-                break;
-              }
-              Stopwatch sw;
-              last = deformer->deform(cell.amount);
-              wall_ms.push_back(sw.elapsed_ms());
-              deform_ms.push_back(last.deform_ms);
-              normals_ms.push_back(last.normals_ms);
-            }
-            if (!discard && cancelled()) discard = true;
-            if (!discard) {
-              require_finite_result(last, method.name);
-              Stopwatch msw;
-              json report = settings.make_report
-                                ? settings.make_report(*loaded.problem, *deformer, cell.amount, last, spec.metrics)
-                                : measured_report(*loaded.problem, *deformer, cell.amount, last, spec.metrics);
-              const double metrics_ms = msw.elapsed_ms();
-              const double V = static_cast<double>(loaded.problem->rest.num_vertices());
-              const double dmed = median(deform_ms).value_or(0.0), nmed = median(normals_ms).value_or(0.0);
-              record["report"] = std::move(report);
-              record["timing"] = {{"repetitions", spec.repetitions},
-                                  {"problem_ms", loaded.problem_ms},
-                                  {"setup_ms", setup_ms},
-                                  {"deform_ms", stats(deform_ms)},
-                                  {"normals_ms", stats(normals_ms)},
-                                  {"wall_ms", stats(wall_ms)},
-                                  {"metrics_ms", metrics_ms},
-                                  {"vps_integration", dmed > 0 ? json(V * 1000.0 / dmed) : json(nullptr)},
-                                  {"vps_integration_normals",
-                                   dmed + nmed > 0 ? json(V * 1000.0 / (dmed + nmed)) : json(nullptr)}};
-              error = result_failure(last);  // the one policy (deformation_report.h), as in vfsd deform
-              if (error.empty() && settings.on_result) settings.on_result(cell, *loaded.problem, method.name, last);
-            }
-          } catch (const std::exception& e) {
-            error = e.what();
-          }
-        }
-        if (discard) {  // interrupted mid-cell: nothing of it is written
-          result.interrupted = true;
-          break;
-        }
-        record["status"] = error.empty() ? "ok" : "failed";
-        record["error"] = error.empty() ? json(nullptr) : json(error);
-        if (!error.empty() && !record.contains("timing")) record["timing"] = {{"setup_ms", setup_ms}};
-        record["complete"] = true;
-        write_text_atomically(record_path(dir, cell), record.dump(1) + "\n");
-        append_durably(csv, csv_row(record) + "\n");
-        ++result.ran;
-        if (!error.empty()) ++result.failed;
-        progress.finish_cell(what, error.empty() ? "ok" : "FAILED: " + error, cell_clock.elapsed_ms() / 1000);
-      }
-      k = std::max(k, kend);
-      if (result.interrupted) break;
+      run_method(entry, loaded, std::vector<const Cell*>(pending.begin() + static_cast<std::ptrdiff_t>(k),
+                                                         pending.begin() + static_cast<std::ptrdiff_t>(kend)));
+      k = kend;
     }
   }
-  if (!result.interrupted && cancelled()) result.interrupted = result.ran + result.resumed < result.total;
-  progress.end();
-  result.elapsed_s = progress.elapsed_s();
-  return result;
+
+  /// The method's deformer, built and prepared once for all its amounts. An optional method the
+  /// factory refuses (InvalidInput, BackendUnavailable) skips its cells; any other failure fails them.
+  void run_method(const ScenarioEntry& entry, const Loaded& loaded, const std::vector<const Cell*>& cells) {
+    const MethodEntry& method = spec_.methods[static_cast<std::size_t>(cells.front()->method)];
+    std::unique_ptr<Deformer> deformer;
+    std::string error = loaded.error;
+    double setup_ms = std::nan("");
+    const auto unavailable = [&](const std::exception& e) {
+      progress_->warn(detail::concat("method '", method.name, "' unavailable (", e.what(), "); its cells are skipped"));
+      skip(static_cast<int>(cells.size()));
+    };
+    if (error.empty()) {
+      try {
+        deformer = settings_.make_method(method.name);
+      } catch (const InvalidInput& e) {
+        if (!method.optional) throw;
+        return unavailable(e);
+      } catch (const BackendUnavailable& e) {
+        if (method.optional) return unavailable(e);
+        error = e.what();
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+    }
+    if (error.empty()) {
+      try {
+        Stopwatch sw;
+        deformer->prepare(loaded.problem);
+        setup_ms = sw.elapsed_ms();
+      } catch (const std::exception& e) {
+        error = std::string("prepare: ") + e.what();
+      }
+    }
+    for (const Cell* cell : cells) {
+      if (cancelled() || result_.interrupted) {
+        result_.interrupted = true;
+        return;
+      }
+      run_cell(entry, loaded, method, deformer.get(), error, setup_ms, *cell);
+    }
+  }
+
+  /// The record's identity part.
+  json cell_record(const ScenarioEntry& entry, const Loaded& loaded, const MethodEntry& method, const Cell& cell) {
+    json record;
+    record["format"] = kRecordFormat;
+    record["experiment"] = spec_.name;
+    record["build_type"] = settings_.build_type;
+    record["cell"] = {{"index", cell.index},         {"id", cell.id},
+                      {"scenario", entry.label},      {"scenario_file", entry.file.string()},
+                      {"method", method.name},        {"amount_index", cell.amount_index},
+                      {"amount", cell.amount}};
+    if (loaded.problem) {
+      record["cell"]["boundary_points"] = loaded.scenario.inner.points.size();
+      record["cell"]["boundary_points_outer"] = loaded.scenario.outer.points.size();
+      record["cell"]["mesh"] = loaded.scenario.mesh;
+    }
+    if (!entry.paper.empty()) record["cell"]["paper"] = entry.paper;
+    return record;
+  }
+
+  /// The timed repetitions, the report and the policy of one cell into `record`; "" or the error.
+  /// Sets `discard` when interrupted between repetitions (nothing of the cell is then written).
+  std::string measure_cell(const Loaded& loaded, const MethodEntry& method, Deformer& deformer, double setup_ms,
+                           const Cell& cell, json& record, bool& discard) {
+    std::vector<double> deform_ms, normals_ms, wall_ms;
+    DeformResult last;
+    for (int rep = 0; rep < spec_.repetitions; ++rep) {
+      if (rep > 0 && cancelled()) {
+        discard = true;
+        return "";
+      }
+      Stopwatch sw;
+      last = deformer.deform(cell.amount);
+      wall_ms.push_back(sw.elapsed_ms());
+      deform_ms.push_back(last.deform_ms);
+      normals_ms.push_back(last.normals_ms);
+    }
+    if (cancelled()) {
+      discard = true;
+      return "";
+    }
+    require_finite_result(last, method.name);
+    Stopwatch msw;
+    const Problem& problem = *loaded.problem;
+    record["report"] = settings_.make_report
+                           ? settings_.make_report(problem, deformer, cell.amount, last, spec_.metrics)
+                           : measured_report(problem, deformer, cell.amount, last, spec_.metrics);
+    const double metrics_ms = msw.elapsed_ms();
+    const double V = static_cast<double>(problem.rest.num_vertices());
+    const double dmed = median(deform_ms).value_or(0.0), nmed = median(normals_ms).value_or(0.0);
+    record["timing"] = {{"repetitions", spec_.repetitions},
+                        {"problem_ms", loaded.problem_ms},
+                        {"setup_ms", setup_ms},
+                        {"deform_ms", stats(deform_ms)},
+                        {"normals_ms", stats(normals_ms)},
+                        {"wall_ms", stats(wall_ms)},
+                        {"metrics_ms", metrics_ms},
+                        {"vps_integration", dmed > 0 ? json(V * 1000.0 / dmed) : json(nullptr)},
+                        {"vps_integration_normals", dmed + nmed > 0 ? json(V * 1000.0 / (dmed + nmed)) : json(nullptr)}};
+    std::string error = result_failure(last);  // the one policy (deformation_report.h), as in vfsd deform
+    if (error.empty() && settings_.on_result) settings_.on_result(cell, problem, method.name, last);
+    return error;
+  }
+
+  void run_cell(const ScenarioEntry& entry, const Loaded& loaded, const MethodEntry& method, Deformer* deformer,
+                const std::string& method_error, double setup_ms, const Cell& cell) {
+    const std::string what = detail::concat(entry.label, " ", method.name, " λ=", cell.amount);
+    progress_->start_cell(cell, what);
+    Stopwatch cell_clock;
+    json record = cell_record(entry, loaded, method, cell);
+    std::string error = method_error;
+    bool discard = false;
+    if (error.empty()) {
+      try {
+        error = measure_cell(loaded, method, *deformer, setup_ms, cell, record, discard);
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+    }
+    if (discard) {  // interrupted mid-cell: nothing of it is written
+      result_.interrupted = true;
+      return;
+    }
+    record["status"] = error.empty() ? "ok" : "failed";
+    record["error"] = error.empty() ? json(nullptr) : json(error);
+    if (!error.empty() && !record.contains("timing")) record["timing"] = {{"setup_ms", setup_ms}};
+    record["complete"] = true;
+    write_text_atomically(record_path(dir_, cell), record.dump(1) + "\n");
+    append_durably(csv_, csv_row(record) + "\n");
+    ++result_.ran;
+    if (!error.empty()) ++result_.failed;
+    progress_->finish_cell(what, error.empty() ? "ok" : "FAILED: " + error, cell_clock.elapsed_ms() / 1000);
+  }
+
+  const ExperimentSpec& spec_;
+  const RunnerSettings& settings_;
+  fs::path dir_, csv_;
+  std::vector<Cell> cells_;
+  std::map<int, json> finished_;
+  RunResult result_;
+  std::unique_ptr<Progress> progress_;
+};
+
+}  // namespace
+
+RunResult run_experiment(const ExperimentSpec& spec, const RunnerSettings& settings) {
+  return Sweep(spec, settings).run();
 }
 
 }  // namespace vfsd::experiments

@@ -1,6 +1,7 @@
-# JSON scenario files (DESIGN.md, "Scenario file"); nlohmann-json stays private.
+# JSON scenario files (docs/design.md "Scenario file") and the shared paper-style cylinder scenario;
+# nlohmann-json stays private.
 vfsd_library(vfsd_scenario
-  SOURCES scenario.cpp
+  SOURCES scenario.cpp paper_cylinder.cpp
   PUBLIC_DEPS vfsd_core Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 

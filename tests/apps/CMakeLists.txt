@@ -1,4 +1,4 @@
 # End-to-end tests of the `vfsd` tool: exit codes, messages, outputs.
-vfsd_test(vfsd_cli_test SOURCES cli_test.cpp DEPS vfsd_core)
+vfsd_test(vfsd_cli_test SOURCES cli_test.cpp DEPS vfsd_core vfsd_scenario)
 target_compile_definitions(vfsd_cli_test PRIVATE VFSD_BINARY="$<TARGET_FILE:vfsd>")
 add_dependencies(vfsd_cli_test vfsd)

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "scenario/paper_cylinder.h"
+
 namespace {
 
 using ::testing::HasSubstr;
@@ -50,18 +52,13 @@ fs::path write(const std::string& name, const std::string& text) {
   return p;
 }
 
-std::string octagon(double z) {
-  std::ostringstream os;
-  os << "[";
-  for (int j = 0; j < 8; ++j)
-    os << (j ? "," : "") << "[" << std::cos(2 * M_PI * j / 8) << "," << std::sin(2 * M_PI * j / 8) << "," << z << "]";
-  return os.str() + "]";
-}
-
-std::string cylinder(double zi, double zo, const std::string& extra_motion = R"("axis":[1,0,0],"angle_deg":90)") {
-  return R"({"name":"c","mesh":"builtin:cylinder?segments=32&rings=40","boundaries":{"inner":{"points":)" + octagon(zi) +
-         R"(,"threshold":0.1},"outer":{"points":)" + octagon(zo) +
-         R"(,"threshold":0.1}},"handle":{"knob":[0,0,4],"joint":[0,0,2]},"motion":{"type":"rotate",)" + extra_motion + "}}";
+/// The shared paper-style cylinder (scenario/paper_cylinder.h) with rings at zi, zo and a rotation.
+std::string cylinder(double zi, double zo, const std::string& rotation = R"("axis":[1,0,0],"angle_deg":90)") {
+  vfsd::PaperCylinder c;
+  c.z_inner = zi;
+  c.z_outer = zo;
+  c.motion = R"({"type":"rotate",)" + rotation + "}";
+  return vfsd::paper_cylinder_json(c);
 }
 
 TEST(Cli, HelpExitsZero) {

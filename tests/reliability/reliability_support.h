@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "deform/vfsd_deformer.h"
+#include "scenario/paper_cylinder.h"
 #include "scenario/problem_builder.h"
 #include "scenario/scenario.h"
 
@@ -42,15 +43,6 @@ struct CylinderScenario {
   std::string integration = R"({"method":"dopri5","tolerance":1e-7})";
 };
 
-inline std::vector<Eigen::Vector3d> ring(double z, int n = 8, double radius = 1.0) {
-  std::vector<Eigen::Vector3d> p;
-  for (int j = 0; j < n; ++j) {
-    const double a = 2.0 * M_PI * j / n;
-    p.emplace_back(radius * std::cos(a), radius * std::sin(a), z);
-  }
-  return p;
-}
-
 inline std::string json_vec(const Eigen::Vector3d& v) {
   std::ostringstream os;
   os.precision(17);
@@ -58,32 +50,31 @@ inline std::string json_vec(const Eigen::Vector3d& v) {
   return os.str();
 }
 
+/// The library's paper cylinder (scenario/paper_cylinder.h) with the motion given by fields.
 inline std::string cylinder_json(const CylinderScenario& c) {
-  const double s = c.scale;
-  const auto points = [&](const std::vector<Eigen::Vector3d>& given, double z) {
-    const auto pts = given.empty() ? ring(z) : given;
-    std::string out = "[";
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      if (i) out += ',';
-      out += json_vec(s * pts[i]);
-    }
-    return out + "]";
-  };
-  std::ostringstream os;
-  os.precision(17);
-  os << R"({"name":"cylinder","mesh":"builtin:cylinder?radius=)" << s << "&height=" << 4 * s << "&segments=" << c.segments
-     << "&rings=" << c.rings << R"(","boundaries":{"k":2,"inner":{"points":)" << points(c.inner_points, c.z_inner)
-     << R"(,"threshold":)" << c.t_inner * s << R"(},"outer":{"points":)" << points(c.outer_points, c.z_outer)
-     << R"(,"threshold":)" << c.t_outer * s << R"(}},"handle":{"knob":)" << json_vec(s * c.knob) << R"(,"joint":)"
-     << json_vec(s * c.joint) << R"(},"motion":)";
+  PaperCylinder p;
+  p.scale = c.scale;
+  p.segments = c.segments;
+  p.rings = c.rings;
+  p.z_inner = c.z_inner;
+  p.z_outer = c.z_outer;
+  p.t_inner = c.t_inner;
+  p.t_outer = c.t_outer;
+  p.inner_points = c.inner_points;
+  p.outer_points = c.outer_points;
+  p.knob = c.knob;
+  p.joint = c.joint;
+  std::ostringstream motion;
+  motion.precision(17);
   if (c.motion == "rotate")
-    os << R"({"type":"rotate","axis":)" << json_vec(c.axis) << R"(,"angle_deg":)" << c.angle_deg << "}";
+    motion << R"({"type":"rotate","axis":)" << json_vec(c.axis) << R"(,"angle_deg":)" << c.angle_deg << "}";
   else if (c.motion == "translate")
-    os << R"({"type":"translate","offset":)" << json_vec(s * c.offset) << "}";
+    motion << R"({"type":"translate","offset":)" << json_vec(c.scale * c.offset) << "}";
   else
-    os << R"({"type":"twist","angle_deg":)" << c.angle_deg << "}";
-  os << R"(,"integration":)" << c.integration << "}";
-  return os.str();
+    motion << R"({"type":"twist","angle_deg":)" << c.angle_deg << "}";
+  p.motion = motion.str();
+  p.integration = c.integration;
+  return paper_cylinder_json(p);
 }
 
 inline std::shared_ptr<Problem> cylinder_problem(const CylinderScenario& c) {
