@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "deform/problem.h"
@@ -53,11 +54,15 @@ struct MetricOptions {
 /// scenario × method's amounts.
 struct MetricColumn {
   enum class Worst { Max, MaxAbs };
+  MetricColumn(std::string header_, std::string key_, std::string summary_title_ = "", Worst worst_ = Worst::Max,
+               const char* format_ = "%.4g")
+      : header(std::move(header_)), key(std::move(key_)), summary_title(std::move(summary_title_)), worst(worst_),
+        format(format_) {}
   std::string header;         ///< e.g. "conformal_p95"
   std::string key;            ///< e.g. "surface_distortion.conformal_p95"
   std::string summary_title;  ///< e.g. "conformal p95 (max)"; empty: not in summary.md
-  Worst worst = Worst::Max;   ///< what "worst" means for summary.md
-  const char* format = "%.4g";  ///< printf format of summary.md
+  Worst worst;                ///< what "worst" means for summary.md (default Max)
+  const char* format;         ///< printf format of summary.md (default "%.4g")
 };
 
 struct Metric {
