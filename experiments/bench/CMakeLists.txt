@@ -20,7 +20,7 @@ if(bench_sources)
     target_link_libraries(vfsd_bench PRIVATE vfsd_metrics)
   endif()
   if(TARGET vfsd_baselines)
-    target_link_libraries(vfsd_bench PRIVATE vfsd_baselines vfsd_problem)
+    target_link_libraries(vfsd_bench PRIVATE vfsd_baselines vfsd_methods vfsd_problem)
   endif()
   if(TARGET vfsd_gpu)
     # GLSL backend next to the CPU backend (issue 5).

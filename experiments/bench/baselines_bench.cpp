@@ -1,4 +1,4 @@
-// Setup and per-frame cost of every method (vfsd and the seven baselines) on the builtin cylinder
+// Setup and per-frame cost of vfsd (CPU) and every surface solve of the method registry on the builtin cylinder
 // bend at about 10k, 50k and 100k vertices (STYLE.md R11: phases timed separately).
 //   BM_Setup/<method>/<size>: Deformer::prepare (factorisation, CGAL preprocess; vfsd: region lists)
 //   BM_Frame/<method>/<size>: Deformer::deform(1) after one prepare (basis product, back-substitution,
@@ -11,8 +11,7 @@
 #include <memory>
 #include <sstream>
 
-#include "baselines/baseline_factory.h"
-#include "deform/vfsd_deformer.h"
+#include "methods/method_registry.h"
 #include "scenario/problem_builder.h"
 #include "scenario/scenario.h"
 
@@ -49,10 +48,8 @@ std::shared_ptr<const Problem> cylinder(int size) {
   return p;
 }
 
-std::unique_ptr<Deformer> make(const std::string& method) {
-  if (method == "vfsd") return std::make_unique<VfsdDeformer>();
-  return make_baseline_deformer(method, 0);
-}
+// Default options: vfsd on the CPU with all threads, as every earlier run of this suite measured it.
+std::unique_ptr<Deformer> make(const std::string& method) { return make_deformer(method, {}); }
 
 void counters(benchmark::State& state, const Problem& p) {
   state.counters["V"] = p.rest.num_vertices();
@@ -87,7 +84,8 @@ void BM_Frame(benchmark::State& state, std::string method, int size) {
 
 const int registered = [] {
   std::vector<std::string> methods = {"vfsd"};
-  for (const auto& m : baseline_method_names()) methods.push_back(m);
+  for (const MethodInfo& m : method_registry())
+    if (m.kind == MethodKind::SurfaceSolve && m.available) methods.push_back(m.name);
   const char* labels[3] = {"10k", "50k", "100k"};
   for (int size = 0; size < 3; ++size)
     for (const auto& m : methods) {

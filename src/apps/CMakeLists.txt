@@ -1,7 +1,7 @@
 # The `vfsd` tool: thin, parses arguments, calls the libraries, writes results.
 # Optional modules contribute a subcommand source and a VFSD_HAVE_<MODULE> definition.
-set(app_sources command.cpp methods.cpp report.cpp cmd_deform.cpp cmd_regions.cpp cmd_info.cpp extra_commands.cpp)
-set(app_deps vfsd_problem vfsd_deform vfsd_mesh_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+set(app_sources command.cpp report.cpp cmd_deform.cpp cmd_regions.cpp cmd_info.cpp extra_commands.cpp)
+set(app_deps vfsd_problem vfsd_deform vfsd_methods vfsd_mesh_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 set(app_defs "")
 if(TARGET vfsd_metrics)
   list(APPEND app_sources cmd_metrics.cpp)

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "apps/command.h"
-#include "apps/methods.h"
+#include "methods/method_registry.h"
 #include "apps/report.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"

@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "apps/command.h"
-#include "apps/methods.h"
+#include "methods/method_registry.h"
 #include "apps/report.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"

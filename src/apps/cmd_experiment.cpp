@@ -11,7 +11,7 @@
 #include <memory>
 
 #include "apps/command.h"
-#include "apps/methods.h"
+#include "methods/method_registry.h"
 #include "apps/report.h"
 #include "core/errors.h"
 #include "deform/reference_error.h"

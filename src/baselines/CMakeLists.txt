@@ -7,7 +7,7 @@ if(NOT TARGET CGAL::Eigen3_support)
 endif()
 
 vfsd_library(vfsd_baselines
-  SOURCES baseline_factory.cpp constraint_split.cpp laplacian_operators.cpp polyharmonic_deformer.cpp lse_deformer.cpp cgal_arap.cpp
+  SOURCES constraint_split.cpp laplacian_operators.cpp polyharmonic_deformer.cpp lse_deformer.cpp cgal_arap.cpp
           rigid_handle_deformer.cpp
   PUBLIC_DEPS vfsd_deform
   PRIVATE_DEPS CGAL::CGAL CGAL::Eigen3_support)

@@ -6,7 +6,10 @@ if(NOT TARGET vfsd_app_lib OR NOT TARGET vfsd)
 endif()
 set(reliability_sources extremes_test.cpp concurrency_test.cpp finite_output_test.cpp bad_inputs_test.cpp
                         fuzz_replay_test.cpp)
-set(reliability_deps vfsd_problem vfsd_app_lib)
+# vfsd_app_lib for app::require_finite_json (finite_output_test) and for the tool's VFSD_HAVE_METRICS
+# (bad_inputs_test expects the `vfsd metrics` subcommand exactly when the tool has it); methods come from
+# the library registry.
+set(reliability_deps vfsd_problem vfsd_methods vfsd_app_lib)
 if(TARGET vfsd_experiments)
   list(APPEND reliability_deps vfsd_experiments)
 endif()

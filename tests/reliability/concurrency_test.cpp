@@ -4,7 +4,7 @@
 
 #include <thread>
 
-#include "apps/methods.h"
+#include "methods/method_registry.h"
 #include "reliability_support.h"
 
 namespace vfsd::reliability {
@@ -19,9 +19,7 @@ struct Job {
 /// Builds the problem and deforms it, everything inside the calling thread.
 Positions run_job(const Job& job) {
   const auto problem = cylinder_problem(job.scenario);
-  app::MethodOptions options;
-  options.threads = 1;
-  auto deformer = app::make_deformer(job.method, options);
+  auto deformer = make_deformer(job.method, {.threads = 1});
   deformer->prepare(problem);
   return deformer->deform(job.amount).positions;
 }
@@ -43,7 +41,7 @@ std::vector<Job> jobs() {
   twist.scenario.angle_deg = 120;
   twist.scenario.z_inner = 3.0;
   out.push_back(twist);
-#ifdef VFSD_HAVE_BASELINES
+  if (find_method("membrane") == nullptr) return out;  // a build without the baselines
   Job membrane{"membrane", {}, 1.0};
   membrane.scenario.angle_deg = 45;
   membrane.scenario.z_outer = 1.0;
@@ -52,7 +50,6 @@ std::vector<Job> jobs() {
   arap.scenario.segments = 16;
   arap.scenario.rings = 20;
   out.push_back(arap);
-#endif
   return out;
 }
 

@@ -1,0 +1,12 @@
+# The method registry: names, aliases, kinds, options and factories of every method of this build.
+set(methods_test_deps vfsd_methods vfsd_problem)
+set(methods_test_defs "")
+if(TARGET vfsd_baselines)
+  list(APPEND methods_test_defs VFSD_HAVE_BASELINES)
+endif()
+if(TARGET vfsd_gpu)
+  list(APPEND methods_test_defs VFSD_HAVE_GPU)
+endif()
+vfsd_test(vfsd_methods_test SOURCES method_registry_test.cpp DEPS ${methods_test_deps})
+target_include_directories(vfsd_methods_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(vfsd_methods_test PRIVATE ${methods_test_defs})
