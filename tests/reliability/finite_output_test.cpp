@@ -5,8 +5,8 @@
 
 #include <limits>
 
-#include "experiments/deformation_report.h"
 #include "core/errors.h"
+#include "experiments/deformation_report.h"
 #include "mesh/io.h"
 #include "reliability_support.h"
 
