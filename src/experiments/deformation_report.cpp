@@ -54,7 +54,9 @@ json measured_report(const Problem& problem, const Deformer& deformer, double am
   in.regions = &problem.regions;
   in.problem = &problem;
   in.amount = amount;
-  in.space_deformation = is_space_deformation(deformer.method());
+  // A deformer outside the registry (a user's own) is measured as a surface method.
+  const MethodInfo* method = find_method(deformer.method());
+  in.space_deformation = method != nullptr && method->kind == MethodKind::SpaceDeformation;
   r["metrics"] = compute_metrics(metrics, in, options);
   return r;
 }

@@ -51,14 +51,6 @@ void write_all(int fd, const std::string& text, const fs::path& path) {
   }
 }
 
-void fsync_folder(const fs::path& dir) {
-  const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-}
-
 /// Appends one line to cells.csv, flushed to disk before returning.
 void append_durably(const fs::path& path, const std::string& line) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);

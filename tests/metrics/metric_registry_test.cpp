@@ -68,7 +68,9 @@ TEST(MetricRegistry, EveryMetricWritesExactlyItsDeclaredKeys) {
       EXPECT_TRUE(declared) << m.name << " wrote the undeclared key " << k;
     }
     for (const auto& c : m.columns) EXPECT_FALSE(metric_value(block, c.key).is_string()) << c.key;
-    if (m.summarize) EXPECT_EQ(m.summarize(block).back(), '\n') << m.name;
+    if (m.summarize) {
+      EXPECT_EQ(m.summarize(block).back(), '\n') << m.name;
+    }
   }
 }
 
