@@ -14,7 +14,7 @@ Command add_info_command(CLI::App& root) {
   CLI::App* app = root.add_subcommand("info", "Print size and quality of a mesh (file or builtin:NAME?...)");
   app->add_option("mesh", *path, "mesh file (.off .ply .obj .stl) or builtin:cylinder / builtin:box")->required();
   return {app, [path] {
-            const Mesh mesh = is_builtin_spec(*path) ? make_builtin_mesh(*path) : read_mesh(*path);
+            const Mesh mesh = load_mesh(*path);
             const MeshReport r = analyze_mesh(mesh);
             const Eigen::Vector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
             std::cout.precision(6);

@@ -21,8 +21,6 @@ struct MetricsOptions {
   bool quiet = false;
   bool no_field = false;
 };
-
-Mesh load_any(const std::string& spec) { return is_builtin_spec(spec) ? make_builtin_mesh(spec) : read_mesh(spec); }
 }  // namespace
 
 Command add_metrics_command(CLI::App& root) {
@@ -45,8 +43,8 @@ Command add_metrics_command(CLI::App& root) {
             if (!opt->export_ply.empty())
               VFSD_CHECK(std::filesystem::path(opt->export_ply).extension() == ".ply", "--export-intersections '",
                          opt->export_ply, "': must end in .ply");
-            const Mesh rest = load_any(opt->rest);
-            const Mesh deformed = load_any(opt->deformed);
+            const Mesh rest = load_mesh(opt->rest);
+            const Mesh deformed = load_mesh(opt->deformed);
             VFSD_CHECK(deformed.num_vertices() == rest.num_vertices(), opt->deformed, ": ", deformed.num_vertices(),
                        " vertices, but ", opt->rest, " has ", rest.num_vertices(),
                        " (the deformed mesh must keep the rest vertex order)");

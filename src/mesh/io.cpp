@@ -27,6 +27,7 @@
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "mesh/builtin.h"
 #include "mesh/validate.h"
 
 namespace vfsd {
@@ -616,6 +617,8 @@ Mesh read_mesh(const std::filesystem::path& path) {
   validate_mesh(mesh, what);
   return mesh;
 }
+
+Mesh load_mesh(const std::string& spec) { return is_builtin_spec(spec) ? make_builtin_mesh(spec) : read_mesh(spec); }
 
 void write_mesh(const std::filesystem::path& path, const Mesh& mesh) {
   const Format format = require_format(path);

@@ -4,7 +4,6 @@
 
 #include "core/errors.h"
 #include "deform/controls.h"
-#include "mesh/builtin.h"
 #include "mesh/io.h"
 
 namespace vfsd {
@@ -16,7 +15,7 @@ std::string label(const Scenario& s) {
 }  // namespace
 
 Mesh load_scenario_mesh(const Scenario& s) {
-  return is_builtin_spec(s.mesh) ? make_builtin_mesh(s.mesh) : read_mesh(s.mesh);
+  return load_mesh(s.mesh);
 }
 
 RigidMotion scenario_motion(const Scenario& s) {

@@ -10,7 +10,7 @@
 
 namespace vfsd {
 
-/// Loads the scenario's rest mesh (read_mesh or make_builtin_mesh).
+/// Loads the scenario's rest mesh (load_mesh: a builtin: spec or a file).
 Mesh load_scenario_mesh(const Scenario& scenario);
 
 /// The rigid motion of the scenario (SPEC §4g): rotate (axis/angle or knob_to about the joint),

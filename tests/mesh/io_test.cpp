@@ -307,5 +307,29 @@ TEST(IoBadInput, Directory) {
   expect_read_error<IoError>(dir.path() / "sub.off", "cannot open");
 }
 
+// load_mesh: the one loader of the tool and the scenario builder (builtin: specs and files).
+TEST(LoadMesh, BuiltinSpecAndFile) {
+  const std::string spec = "builtin:box?nx=2&ny=2&nz=2";
+  const Mesh builtin = load_mesh(spec);
+  EXPECT_EQ(builtin.num_vertices(), make_builtin_mesh(spec).num_vertices());
+  EXPECT_EQ(builtin.num_vertices(), 26);
+  TempDir dir;
+  const auto path = dir.path() / "box.off";
+  write_mesh(path, builtin);
+  expect_same_mesh(load_mesh(path.string()), builtin, 1e-15);
+}
+
+TEST(LoadMesh, BadSpecIsInvalidInputNamingIt) {
+  for (const std::string spec : {"builtin:nosuch", "builtin:box?nx=0", "mesh.vtk"}) {
+    try {
+      load_mesh(spec);
+      ADD_FAILURE() << spec << " loaded";
+    } catch (const InvalidInput& e) {
+      EXPECT_THAT(e.what(), HasSubstr(spec));
+    }
+  }
+  EXPECT_THROW(load_mesh("/nonexistent/mesh.off"), IoError);
+}
+
 }  // namespace
 }  // namespace vfsd
