@@ -6,6 +6,7 @@
 #include "apps/command.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "deform/region_palette.h"
 #include "mesh/io.h"
 #include "scenario/problem_builder.h"
 
@@ -17,9 +18,6 @@ struct RegionsOptions {
   std::string output;
 };
 
-// Handle red, inner band orange, support yellow-white, outer band blue, fixed grey.
-constexpr std::array<std::array<unsigned char, 3>, 5> kRegionColors = {{
-    {{200, 40, 40}}, {{240, 150, 30}}, {{240, 230, 170}}, {{40, 90, 220}}, {{150, 150, 150}}}};
 }  // namespace
 
 Command add_regions_command(CLI::App& root) {
@@ -41,7 +39,7 @@ Command add_regions_command(CLI::App& root) {
               });
             } else {
               std::vector<std::array<unsigned char, 3>> colors(labels.size());
-              for (size_t v = 0; v < labels.size(); ++v) colors[v] = kRegionColors[static_cast<int>(labels[v])];
+              for (size_t v = 0; v < labels.size(); ++v) colors[v] = region_rgb8(labels[v]);
               write_colored_ply(out, problem->rest, colors);
             }
             const auto& R = problem->regions;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/errors.h"
+#include "deform/region_palette.h"
 
 namespace vfsd::render {
 
@@ -77,14 +78,8 @@ std::vector<Rgb> apply_colormap(ColorMap map, const std::vector<double>& values,
 }
 
 Rgb region_color(Region region) {
-  switch (region) {
-    case Region::Handle: return {0.96f, 0.70f, 0.25f};
-    case Region::InnerBand: return {0.85f, 0.12f, 0.10f};
-    case Region::Support: return {0.45f, 0.78f, 0.45f};
-    case Region::OuterBand: return {0.10f, 0.25f, 0.85f};
-    case Region::Fixed: return {0.72f, 0.72f, 0.74f};
-  }
-  return kSurfaceColor;
+  const std::array<float, 3> c = region_rgb(region);
+  return {c[0], c[1], c[2]};
 }
 
 }  // namespace vfsd::render

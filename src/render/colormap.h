@@ -29,7 +29,7 @@ Rgb colormap(ColorMap map, double t);
 /// Maps values to colours with `t = (v − lo)/(hi − lo)`; hi ≤ lo maps everything to t = 0.5.
 std::vector<Rgb> apply_colormap(ColorMap map, const std::vector<double>& values, double lo, double hi);
 
-/// The fixed colour of each region (handle, inner band, support, outer band, fixed).
+/// The colour of each region: region_rgb of deform/region_palette.h (the PLY of `vfsd regions` uses it too).
 Rgb region_color(Region region);
 
 /// Colours of the overlays.
