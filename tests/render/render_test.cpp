@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/errors.h"
+#include "deform/region_palette.h"
 #include "mesh/builtin.h"
 #include "render/colormap.h"
 #include "render/engine.h"
@@ -140,6 +141,25 @@ TEST(Render, HeatMapColourBarMatchesValues) {
     const std::uint8_t* bottom = img.at(200, 150 + 45);
     EXPECT_GT(top[1], bottom[1]);  // viridis brightens towards the top (high values)
   }
+}
+
+// One palette: the renderer's region colours are region_rgb, and a pixel drawn in one stores the
+// bytes region_rgb8 gives the PLY of `vfsd regions`.
+TEST(Render, RegionColoursAreTheSharedPalette) {
+  for (Region r : {Region::Handle, Region::InnerBand, Region::Support, Region::OuterBand, Region::Fixed}) {
+    const Rgb c = region_color(r);
+    const auto want = region_rgb(r);
+    EXPECT_EQ(c.r, want[0]);
+    EXPECT_EQ(c.g, want[1]);
+    EXPECT_EQ(c.b, want[2]);
+    Image px(1, 1);
+    px.set(0, 0, c);
+    const auto bytes = region_rgb8(r);
+    EXPECT_EQ(std::vector<std::uint8_t>(px.rgb.begin(), px.rgb.end()),
+              std::vector<std::uint8_t>(bytes.begin(), bytes.end()))
+        << region_name(r);
+  }
+  EXPECT_EQ(region_rgb8(Region::Handle), (std::array<unsigned char, 3>{245, 179, 64}));  // orange
 }
 
 TEST(Render, ColorMapEnds) {
