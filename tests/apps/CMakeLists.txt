@@ -2,3 +2,10 @@
 vfsd_test(vfsd_cli_test SOURCES cli_test.cpp DEPS vfsd_core)
 target_compile_definitions(vfsd_cli_test PRIVATE VFSD_BINARY="$<TARGET_FILE:vfsd>")
 add_dependencies(vfsd_cli_test vfsd)
+
+# `vfsd render` through the binary (only where the renderer is built).
+if(TARGET vfsd_render)
+  vfsd_test(vfsd_render_cli_test SOURCES render_cli_test.cpp DEPS vfsd_core LABELS render)
+  target_compile_definitions(vfsd_render_cli_test PRIVATE VFSD_BINARY="$<TARGET_FILE:vfsd>")
+  add_dependencies(vfsd_render_cli_test vfsd)
+endif()

@@ -11,38 +11,18 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "cli_run.h"
+
 namespace {
 
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string out;  // stdout + stderr
-};
+using cli::CliRun;
+using cli::scenario_dir;
+using cli::vfsd;
 
-CliRun vfsd(const std::string& args) {
-  const std::string cmd = std::string(VFSD_BINARY) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-fs::path temp_dir() {
-  static const fs::path d = [] {
-    auto p = fs::temp_directory_path() / ("vfsd_cli_test_" + std::to_string(::getpid()));
-    fs::create_directories(p);
-    return p;
-  }();
-  return d;
-}
-
-std::string scenario_dir() { return std::string(VFSD_SOURCE_DIR) + "/experiments/scenarios/"; }
+fs::path temp_dir() { return cli::temp_dir("vfsd_cli_test"); }
 
 fs::path write(const std::string& name, const std::string& text) {
   const fs::path p = temp_dir() / name;
