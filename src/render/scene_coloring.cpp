@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/errors.h"
+#include "core/statistics.h"
 
 namespace vfsd::render {
 
@@ -13,13 +14,9 @@ namespace {
 constexpr std::array<ColorBy, 6> kColorBys = {ColorBy::Auto,         ColorBy::Labels, ColorBy::Distortion,
                                               ColorBy::Area,         ColorBy::Displacement, ColorBy::None};
 
-/// The p-quantile of `v` (nearest rank); 0 for an empty vector.
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(std::clamp(p, 0.0, 1.0) * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
+/// The q-quantile of `values` (core/statistics.h: type 7, non-finite dropped); 0 when none is finite,
+/// so the range falls back to its minimum width.
+double quantile_or_zero(const std::vector<double>& values, double q) { return percentile(values, q).value_or(0.0); }
 
 Quantity quantity_of(ColorBy by) {
   return by == ColorBy::Distortion ? Quantity::Distortion
@@ -64,17 +61,17 @@ ColorBy parse_color_by(const std::string& name) {
 HeatRange default_heat_range(Quantity q, const std::vector<double>& values) {
   if (q == Quantity::Distortion) {  // 1 = conformal; the 98th percentile, outliers saturate
     const double lo = 1.0;
-    return {lo, std::max(percentile(values, 0.98), lo + 0.01)};
+    return {lo, std::max(quantile_or_zero(values, 0.98), lo + 0.01)};
   }
   if (q == Quantity::Area) {  // symmetric about 1 = preserved
     std::vector<double> dev;
     dev.reserve(values.size());
     for (double v : values) dev.push_back(std::fabs(v - 1.0));
-    const double m = std::max(percentile(dev, 0.98), 0.01);
+    const double m = std::max(quantile_or_zero(dev, 0.98), 0.01);
     return {1.0 - m, 1.0 + m};
   }
   const double lo = 0.0;
-  return {lo, std::max(percentile(values, 0.99), lo + 1e-9)};
+  return {lo, std::max(quantile_or_zero(values, 0.99), lo + 1e-9)};
 }
 
 void color_scene(Scene& scene, const SceneInput& input, const ColoringSettings& settings) {

@@ -30,7 +30,8 @@ struct HeatRange {
 };
 
 /// The default range of a heat map of `values`: distortion [1, p98] (at least 0.01 wide), area
-/// 1 ± p98 of |A'/A − 1| (at least ± 0.01), displacement [0, p99] (at least 1e-9 wide).
+/// 1 ± p98 of |A'/A − 1| (at least ± 0.01), displacement [0, p99] (at least 1e-9 wide); pXX is
+/// vfsd::percentile (core/statistics.h: linear interpolation, non-finite values dropped).
 HeatRange default_heat_range(Quantity q, const std::vector<double>& values);
 
 struct ColoringSettings {
