@@ -1,4 +1,4 @@
-// vfsd render MESH_OR_SCENARIO [--deformed MESH] [--color labels|distortion|area|displacement|none]
+// vfsd render MESH_OR_SCENARIO [--deformed MESH] [--color auto|labels|distortion|area|displacement|none]
 //             [--width W --height H] [--view x,y,z] [--up x,y,z] [--zoom f] [--no-boundaries] -o IMG.png
 // Renders a mesh, or a scenario's mesh with its implicit boundaries as tubes, the knob as a stick and
 // the joint as a sphere, coloured by region or by a per-vertex heat map (with a colour bar), into a
@@ -96,13 +96,13 @@ void add_render_options(CLI::App* app, RenderOptions& opt) {
   app->add_flag("--quiet,-q", opt.quiet, "print nothing on success");
 }
 
-/// The scene settings the options ask for (all checked here, before anything is loaded), except
-/// --fit-mesh, which is loaded with the input.
+/// The scene settings the options ask for, each value checked here, before anything is loaded
+/// (build_scene checks what depends on the input, and --eye without --target); --fit-mesh is loaded
+/// with the input.
 render::SceneSettings scene_settings(const RenderOptions& o) {
   using namespace render;
   VFSD_CHECK(o.range.empty() || (o.range.size() == 2 && o.range[1] > o.range[0]),
              "--range: expected lo,hi with lo < hi");
-  VFSD_CHECK(o.eye.empty() == o.target.empty(), "--eye and --target go together");
   SceneSettings s;
   if (!o.color.empty()) s.coloring.by = parse_color_by(o.color);
   if (!o.colormap.empty()) s.coloring.colormap = parse_colormap(o.colormap);

@@ -73,6 +73,7 @@ TEST(RenderCli, BadInputExitsTwoWithOneLineNamingItAndWritesNothing) {
                         Case{s + " --range 3,1", "--range"}, Case{s + " --view 1,0", "--view"},
                         Case{s + " -d 'builtin:box'", "builtin:box"}, Case{"'builtin:box' -c labels", "labels"},
                         Case{s + " -c area", "--deformed"}, Case{s + " --engine vulkan", "vulkan"},
+                        Case{s + " --eye 1,2,3", "--target"},
                         Case{"/nonexistent/scene.json", "/nonexistent/scene.json"}}) {
     const fs::path png = out_dir() / "bad.png";
     fs::remove(png);
