@@ -18,7 +18,8 @@ struct CliRun {
   std::string out;  ///< stdout + stderr
 };
 
-/// Runs `vfsd ARGS` through the shell (ARGS is shell syntax: quote specs with '?' or '&').
+/// Runs `vfsd ARGS` through the shell (ARGS is shell syntax: quote specs with '?' or '&'). The code is
+/// the exit status, or 128 + the signal number when a signal ended the process (as the shell says).
 inline CliRun vfsd(const std::string& args) {
   const std::string cmd = std::string(VFSD_BINARY) + " " + args + " 2>&1";
   CliRun r;
@@ -27,7 +28,7 @@ inline CliRun vfsd(const std::string& args) {
   std::array<char, 4096> buf{};
   for (size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) r.out.append(buf.data(), n);
   const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   return r;
 }
 

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli_run.h"
 #include "deform/vfsd_deformer.h"
 #include "scenario/problem_builder.h"
 #include "scenario/scenario.h"
@@ -97,23 +98,10 @@ inline double volume_change(const Problem& p, const Positions& x) {
 
 // ---- the `vfsd` binary -----------------------------------------------------------------------------
 
-struct CliRun {
-  int code = -1;
-  std::string out;  ///< stdout + stderr
-};
+using CliRun = cli::CliRun;
 
-inline CliRun run_vfsd(const std::string& args) {
-  const std::string cmd = std::string(VFSD_BINARY) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-  return r;
-}
+/// Runs `vfsd ARGS` (tests/apps/cli_run.h; a signal death gives 128 + the signal number).
+inline CliRun run_vfsd(const std::string& args) { return cli::vfsd(args); }
 
 /// A fresh folder per test process (removed by the OS's temp cleaning, not by the tests: outputs stay
 /// for inspection after a failure).
