@@ -7,7 +7,6 @@
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "experiments/deformation_report.h"
-#include "mesh/builtin.h"
 #include "mesh/io.h"
 #include "metrics/metric_registry.h"
 #include "scenario/problem_builder.h"
@@ -27,8 +26,6 @@ struct MetricsOptions {
     return names;
   }();
 };
-
-Mesh load_any(const std::string& spec) { return is_builtin_spec(spec) ? make_builtin_mesh(spec) : read_mesh(spec); }
 }  // namespace
 
 Command add_metrics_command(CLI::App& root) {
@@ -54,8 +51,8 @@ Command add_metrics_command(CLI::App& root) {
             if (!opt->export_ply.empty())
               VFSD_CHECK(std::filesystem::path(opt->export_ply).extension() == ".ply", "--export-intersections '",
                          opt->export_ply, "': must end in .ply");
-            const Mesh rest = load_any(opt->rest);
-            const Mesh deformed = load_any(opt->deformed);
+            const Mesh rest = load_mesh(opt->rest);
+            const Mesh deformed = load_mesh(opt->deformed);
             VFSD_CHECK(deformed.num_vertices() == rest.num_vertices(), opt->deformed, ": ", deformed.num_vertices(),
                        " vertices, but ", opt->rest, " has ", rest.num_vertices(),
                        " (the deformed mesh must keep the rest vertex order)");
