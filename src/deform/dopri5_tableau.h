@@ -1,7 +1,7 @@
 #pragma once
 /// \file dopri5_tableau.h
 /// The Dormand–Prince 5(4) Butcher tableau (Dormand & Prince 1980), shared by the scalar integrator
-/// (integrator.h) and the lane-batched one (path_line_batch.cpp), so both use the same tableau and
+/// (integrator.h) and the lane-batched one (lane_driver.cpp), so both use the same tableau and
 /// controller.
 
 #include <bit>

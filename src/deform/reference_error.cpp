@@ -9,7 +9,7 @@
 
 #include "core/errors.h"
 #include "deform/integrator.h"
-#include "deform/vfsd_field.h"
+#include "deform/problem_field.h"
 
 namespace vfsd {
 

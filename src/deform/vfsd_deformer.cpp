@@ -8,8 +8,8 @@
 
 #include "core/errors.h"
 #include "core/timer.h"
-#include "deform/path_line_batch.h"
-#include "deform/vfsd_field.h"
+#include "deform/lane_driver.h"
+#include "deform/problem_field.h"
 #include "field/deformation_field.h"
 #include "field/field_kernel.h"
 

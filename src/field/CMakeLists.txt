@@ -1,7 +1,7 @@
 # Pure functions of the implicit-boundary field: no mesh, no threads; Eigen only.
 vfsd_library(vfsd_field
   SOURCES segment_distance.cpp polygon_distance.cpp blend.cpp rigid_motion.cpp motion_fields.cpp
-          vector_field.cpp deformation_field.cpp field_kernel.cpp segment_lanes_avx512.cpp
+          blended_velocity.cpp deformation_field.cpp field_kernel.cpp segment_lanes_avx512.cpp
   PUBLIC_DEPS vfsd_core Eigen3::Eigen)
 # The kernel's lane loops vectorise only when sqrt need not set errno and comparisons may be
 # if-converted (the project reads neither errno nor FP exception flags); `omp simd` marks the lane loops

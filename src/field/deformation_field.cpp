@@ -1,7 +1,7 @@
 #include "field/deformation_field.h"
 
 #include "core/errors.h"
-#include "field/vector_field.h"
+#include "field/blended_velocity.h"
 
 namespace vfsd {
 

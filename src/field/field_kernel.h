@@ -57,7 +57,7 @@ class FieldKernel {
   /// of E, so their range holds for any polygon size; positions round to about 6e-8·E, i.e. distances to
   /// about 1e-4 of the smallest allowed threshold. The velocity then differs from double by about 2e-7
   /// of the field's largest speed (field_kernel_test), and deformations stay within the 1e-5 × diagonal
-  /// target (the reference error in Table 1 and path_line_batch_test check it).
+  /// target (the reference error in Table 1 and lane_driver_test check it).
   /// \throw InvalidInput when the field is not supported (see supports()).
   explicit FieldKernel(const DeformationField& field, KernelPath path = KernelPath::Fastest);
 

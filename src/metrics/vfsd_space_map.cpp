@@ -5,7 +5,7 @@
 
 #include "core/errors.h"
 #include "deform/integrator.h"
-#include "deform/vfsd_field.h"
+#include "deform/problem_field.h"
 #include "field/deformation_field.h"
 
 namespace vfsd {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "core/errors.h"
-#include "field/vector_field.h"
+#include "field/blended_velocity.h"
 
 namespace vfsd {
 namespace {

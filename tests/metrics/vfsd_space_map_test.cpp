@@ -26,7 +26,7 @@ struct BentCylinder {
 BentCylinder bent_cylinder() {
   BentCylinder b{test::cylinder_problem(bend60()), {}};
   // Double-precision kernel: the map evaluates the scalar field, so the two agree to rounding (the default
-  // single-precision kernel agrees to the integration tolerance, see path_line_batch_test).
+  // single-precision kernel agrees to the integration tolerance, see lane_driver_test).
   VfsdDeformer deformer({.kernel = KernelPath::Double});
   deformer.prepare(b.problem);
   b.result = deformer.deform(1.0);

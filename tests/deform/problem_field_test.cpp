@@ -1,5 +1,5 @@
 // The VFSD field of a problem (one construction for the deformer, the space map and the reference error).
-#include "deform/vfsd_field.h"
+#include "deform/problem_field.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 namespace vfsd {
 namespace {
 
-TEST(VfsdField, ScalesTheMotionByTheAmount) {
+TEST(ProblemField, ScalesTheMotionByTheAmount) {
   const auto P = test::cylinder_problem();
   const DeformationField half = make_vfsd_field(*P, 0.5);
   EXPECT_NEAR(half.motion().angle, 0.5 * P->motion.angle, 1e-15);
@@ -19,7 +19,7 @@ TEST(VfsdField, ScalesTheMotionByTheAmount) {
   EXPECT_LT((half.velocity(x, 0.0) - rigid).norm(), 1e-12);
 }
 
-TEST(VfsdField, QuadraticTwistWhenTheProblemAsksForIt) {
+TEST(ProblemField, QuadraticTwistWhenTheProblemAsksForIt) {
   auto P = test::cylinder_problem({.motion = R"({"type":"rotate","axis":[0,0,1],"angle_deg":60})"});
   P->quadratic_twist = true;
   EXPECT_EQ(make_vfsd_field(*P, 1.0).field().kind, FieldKind::QuadraticTwist);

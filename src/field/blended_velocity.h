@@ -1,5 +1,5 @@
 #pragma once
-/// \file vector_field.h
+/// \file blended_velocity.h
 /// The divergence-free field v = ∇(b e) × ∇(b f) (Eq. 1, 4, 5) in its expanded form
 ///   v = b² (∇e×∇f) + b ∇b × (e∇f − f∇e)
 /// and its analytic Jacobian J_v = [∇p]× H_q − [∇q]× H_p (trace 0 exactly).

@@ -1,5 +1,5 @@
 #pragma once
-/// \file path_line_batch.h
+/// \file lane_driver.h
 /// DOPRI5 over many path lines at once: kLanes path lines advance in lock step through the vectorised
 /// FieldKernel, each with its own time, step size and accept/reject decision (the same tableau,
 /// error norm and controller as integrate_dopri5); a lane whose path line reaches t = 1 is refilled

@@ -1,4 +1,4 @@
-#include "field/vector_field.h"
+#include "field/blended_velocity.h"
 
 namespace vfsd {
 

@@ -1,5 +1,5 @@
 #pragma once
-/// \file vfsd_field.h
+/// \file problem_field.h
 /// The VFSD velocity field of a problem at an amount λ: the blended field of the scaled motion, or the
 /// quadratic twist field when the problem asks for it. One construction shared by the CPU deformer, the
 /// space map of the field distortion and the RK4 reference error, so all integrate the same field.

@@ -1,4 +1,4 @@
-#include "deform/vfsd_field.h"
+#include "deform/problem_field.h"
 
 namespace vfsd {
 

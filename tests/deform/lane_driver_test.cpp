@@ -1,6 +1,6 @@
 // The lane-batched DOPRI5 against the scalar integrator (issue 8: the optimised path changes no result
 // beyond its tolerance, and is independent of batch composition).
-#include "deform/path_line_batch.h"
+#include "deform/lane_driver.h"
 
 #include <gtest/gtest.h>
 
@@ -26,7 +26,7 @@ struct Batch {
   int n = static_cast<int>(support.size());
 };
 
-TEST(PathLineBatch, MatchesScalarDeformerWithinTolerance) {
+TEST(LaneDriver, MatchesScalarDeformerWithinTolerance) {
   for (const char* motion : {R"({"type":"rotate","axis":[1,0,0],"angle_deg":90})", R"({"type":"translate","offset":[0,0.8,0.4]})"}) {
     const auto P = test::cylinder_problem({.motion = motion});
     VfsdDeformer scalar({.vectorized = false});
@@ -62,7 +62,7 @@ TEST(PathLineBatch, MatchesScalarDeformerWithinTolerance) {
   }
 }
 
-TEST(PathLineBatch, ResultDoesNotDependOnBatchComposition) {
+TEST(LaneDriver, ResultDoesNotDependOnBatchComposition) {
   const Batch b;
   const std::shared_ptr<Problem>& P = b.P;
   const std::vector<int>& support = b.support;
@@ -83,7 +83,7 @@ TEST(PathLineBatch, ResultDoesNotDependOnBatchComposition) {
 }
 
 // The lane driver's failures name the vertex and the time, as integrate_dopri5's do.
-TEST(PathLineBatch, FailuresNameTheVertex) {
+TEST(LaneDriver, FailuresNameTheVertex) {
   const Batch b;
   const std::shared_ptr<Problem>& P = b.P;
   const std::vector<int>& support = b.support;
@@ -116,7 +116,7 @@ TEST(PathLineBatch, FailuresNameTheVertex) {
       << message(P->integration, broken);
 }
 
-TEST(PathLineBatch, AccurateAgainstRk4Reference) {
+TEST(LaneDriver, AccurateAgainstRk4Reference) {
   // Issue 8's accuracy target: final positions within 1e-5 × bbox diagonal of RK4 with many steps.
   // Every support vertex is compared (samples miss the worst path lines, reference_error.h). The
   // Table 1 tolerance 3e-8 meets the target with every kernel code.

@@ -1,4 +1,4 @@
-#include "deform/path_line_batch.h"
+#include "deform/lane_driver.h"
 
 #include <algorithm>
 #include <cmath>
