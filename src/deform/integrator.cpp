@@ -12,4 +12,19 @@ void IntegratorSettings::validate() const {
   VFSD_CHECK(max_steps >= 1, "integration: max_steps must be >= 1, got ", max_steps);
 }
 
+std::string path_line_failure(PathLineFailure kind, const PathLineFailurePoint& at, const IntegratorSettings& s) {
+  const std::string vertex = at.vertex >= 0 ? detail::concat(" for vertex ", at.vertex) : std::string();
+  switch (kind) {
+    case PathLineFailure::NonFinite:
+      return detail::concat("DOPRI5: non-finite state at t = ", at.t, vertex, " (field singular? tubes touching?)");
+    case PathLineFailure::StepBelowHmin:
+      return detail::concat("DOPRI5: step ", at.step, " below h_min ", s.h_min, " at t = ", at.t, vertex, " (atol ",
+                            s.atol, "): the field is too steep here (tubes nearly touching?)");
+    case PathLineFailure::TooManySteps:
+      return detail::concat("DOPRI5: more than ", s.max_steps, " steps before t = ", at.t_end, vertex,
+                            " (stuck at t = ", at.t, ", atol ", s.atol, ")");
+  }
+  return detail::concat("DOPRI5: unknown failure ", static_cast<int>(kind), " at t = ", at.t, vertex);
+}
+
 }  // namespace vfsd

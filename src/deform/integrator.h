@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "core/errors.h"
 #include "deform/dopri5_tableau.h"
@@ -69,12 +70,33 @@ class IntegrationFailure : public SolverFailure {
   using SolverFailure::SolverFailure;
 };
 
+/// The ways a DOPRI5 path line fails, the same for the scalar integrator, the lane driver and the GLSL shader.
+enum class PathLineFailure {
+  NonFinite,      ///< the state or its error estimate is NaN or infinite
+  StepBelowHmin,  ///< a rejected step shrank below h_min
+  TooManySteps,   ///< accepted + rejected steps exceeded max_steps
+};
+
+/// Where and how a path line failed.
+struct PathLineFailurePoint {
+  double t = 0.0;      ///< time of the failing step's start (the path line is stuck there)
+  int vertex = -1;     ///< the path line's vertex; −1 when unknown (omitted from the message)
+  double step = 0.0;   ///< StepBelowHmin: the shrunk step
+  double t_end = 1.0;  ///< the end of the integration interval
+};
+
+/// The one wording of a path-line failure (every integrator throws it, so the backends' messages agree
+/// word for word): names the vertex, the time and the settings that ran out (h_min, max_steps, atol).
+std::string path_line_failure(PathLineFailure kind, const PathLineFailurePoint& at, const IntegratorSettings& s);
+
 /// Dormand–Prince 5(4) with FSAL, max-norm error against `atol`, the predictive step-size controller of
 /// dopri5_tableau.h (next_step_factor), last step clipped to end exactly at t1 (t1 > t0). Any
 /// fixed-size state: every component is held to `atol` (scale components to the same units).
+/// \param vertex named in the failure message (path_line_failure); −1: none.
+/// \throw IntegrationFailure with path_line_failure's message.
 template <class Field, class State>
 State integrate_dopri5_state(const Field& v, State x, double t0, double t1, const IntegratorSettings& s,
-                             PathStats* stats = nullptr) {
+                             PathStats* stats = nullptr, int vertex = -1) {
   using namespace dopri5;
   PathStats local;
   double t = t0;
@@ -101,7 +123,7 @@ State integrate_dopri5_state(const Field& v, State x, double t0, double t1, cons
     const State err_vec = h * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7);
     const double err = err_vec.cwiseAbs().maxCoeff() / s.atol;
     if (!std::isfinite(err) || !x_new.allFinite())
-      VFSD_THROW(IntegrationFailure, "DOPRI5: non-finite state at t = ", t, " (field singular? tubes touching?)");
+      throw IntegrationFailure(path_line_failure(PathLineFailure::NonFinite, {t, vertex, 0.0, t1}, s));
     const bool accepted = err <= 1.0;
     const double y = inv_fifth_root(err);
     const double factor = next_step_factor(accepted, y, h, history.h_acc, history.y_acc, history.cap);
@@ -116,12 +138,10 @@ State integrate_dopri5_state(const Field& v, State x, double t0, double t1, cons
       ++local.rejected;
       h *= factor;
       if (h < s.h_min)
-        VFSD_THROW(IntegrationFailure, "DOPRI5: step ", h, " below h_min ", s.h_min, " at t = ", t,
-                   " (atol ", s.atol, "): the field is too steep here (tubes nearly touching?)");
+        throw IntegrationFailure(path_line_failure(PathLineFailure::StepBelowHmin, {t, vertex, h, t1}, s));
     }
     if (local.accepted + local.rejected > s.max_steps)
-      VFSD_THROW(IntegrationFailure, "DOPRI5: more than ", s.max_steps, " steps before t = ", t1,
-                 " (stuck at t = ", t, ", atol ", s.atol, ")");
+      throw IntegrationFailure(path_line_failure(PathLineFailure::TooManySteps, {t, vertex, 0.0, t1}, s));
   }
   if (stats) {
     stats->accepted += local.accepted;
@@ -134,8 +154,8 @@ State integrate_dopri5_state(const Field& v, State x, double t0, double t1, cons
 /// DOPRI5 for a path line dx/dt = v(x, t).
 template <class Field>
 Eigen::Vector3d integrate_dopri5(const Field& v, const Eigen::Vector3d& x, double t0, double t1,
-                                 const IntegratorSettings& s, PathStats* stats = nullptr) {
-  return integrate_dopri5_state<Field, Eigen::Vector3d>(v, x, t0, t1, s, stats);
+                                 const IntegratorSettings& s, PathStats* stats = nullptr, int vertex = -1) {
+  return integrate_dopri5_state<Field, Eigen::Vector3d>(v, x, t0, t1, s, stats, vertex);
 }
 
 }  // namespace vfsd

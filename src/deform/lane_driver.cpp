@@ -20,6 +20,10 @@ namespace vfsd {
 namespace {
 using namespace dopri5;
 
+// The lanes' steps are helpers of the cloned integrate_path_lines; always inlined, so they are compiled for
+// the clone's instruction set (one function, as before the split: results and vectorisation unchanged).
+#define VFSD_LANE_INLINE __attribute__((always_inline)) inline
+
 // Per-lane step history of the controller (StepHistory, as arrays the lane loops vectorise over).
 struct LaneHistory {
   alignas(64) double h_acc[kLanes], y_acc[kLanes], cap[kLanes];
@@ -31,8 +35,8 @@ struct LaneHistory {
 
 // x_s = x + h·Σ_j a_j k_j for the stage weights `a`.
 template <int N>
-inline void combine(const LanePoints& x, const LaneArray& h, const double (&a)[N], const LanePoints* const (&k)[N],
-                    LanePoints& xs) {
+VFSD_LANE_INLINE void combine(const LanePoints& x, const LaneArray& h, const double (&a)[N],
+                              const LanePoints* const (&k)[N], LanePoints& xs) {
   VFSD_LANES {
     double dx = 0, dy = 0, dz = 0;
     for (int j = 0; j < N; ++j) {
@@ -46,26 +50,11 @@ inline void combine(const LanePoints& x, const LaneArray& h, const double (&a)[N
   }
 }
 
-}  // namespace
-
-VFSD_DRIVER_CLONES
-void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s, const Positions& rest,
-                          const std::vector<int>& vertices, int begin, int end, Positions& out,
-                          std::vector<PathStats>& stats, std::vector<unsigned char>& violation) {
-  int slot[kLanes];  // index into `vertices` of each lane's path line, −1 when idle
-  LanePoints x, k1, k2, k3, k4, k5, k6, k7, xs, xn;
-  LaneArray t, h, h_next, ts, di, dd;  // per lane: time, step, next step; stage time; δ
-  // Plain arrays: GCC 12 vectorises over these. live: 1 for a lane with a path line, 0 when idle;
-  // last: 1 for a step that ends at t = 1; accepted/rejected: step counts of the lane's path line.
-  alignas(64) double err[kLanes], y[kLanes], factor[kLanes], finite[kLanes];
-  alignas(64) double live[kLanes], last[kLanes], accepted[kLanes], rejected[kLanes];
-  LaneHistory history;
-  int next = begin;
-  const double h0 = std::min(s.h_initial, s.h_max);
-
-  // k1 = v(x₀, 0) of every path line of the range, in full batches up front: a lane refilled during
-  // the run then needs no evaluation of its own (a call for the one or two lanes refilled per step
-  // wasted the rest of its lanes, and came at almost every step).
+// k1 = v(x₀, 0) of every path line of the range, in full batches up front: a lane refilled during the run
+// then needs no evaluation of its own (a call for the one or two lanes refilled per step wasted the rest of
+// its lanes, and came at almost every step). Three values per path line, indexed like vertices[begin..end).
+std::vector<double> start_velocities(const FieldKernel& kernel, const Positions& rest, const std::vector<int>& vertices,
+                                     int begin, int end) {
   std::vector<double> start_velocity(3 * static_cast<std::size_t>(std::max(0, end - begin)));
   for (int first = begin; first < end; first += kLanes) {
     LanePoints p, v;
@@ -81,43 +70,35 @@ void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s
       k[0] = v.x[l], k[1] = v.y[l], k[2] = v.z[l];
     }
   }
+  return start_velocity;
+}
 
-  auto load = [&](int l) {
-    history.reset(l);  // idle lanes too: their factors are computed (and discarded)
-    accepted[l] = rejected[l] = 0.0;
-    if (next < end) {
-      slot[l] = next++;
-      live[l] = 1.0;
-      t[l] = 0.0;
-      h_next[l] = h0;
-      const int v = vertices[slot[l]];
-      x.x[l] = rest(v, 0), x.y[l] = rest(v, 1), x.z[l] = rest(v, 2);
-      const double* k = &start_velocity[3 * static_cast<std::size_t>(slot[l] - begin)];
-      k1.x[l] = k[0], k1.y[l] = k[1], k1.z[l] = k[2];
-    } else {
-      slot[l] = -1;
-      live[l] = 0.0;
+// kLanes path lines in lock step: the state of each lane and the steps of one DOPRI5 step for all of them.
+// Idle lanes keep their last state and step h = 0; their results are never stored.
+class Lanes {
+ public:
+  Lanes(const FieldKernel& kernel, const IntegratorSettings& s, const Positions& rest,
+        const std::vector<int>& vertices, int begin, int end)
+      : kernel_(kernel), s_(s), rest_(rest), vertices_(vertices), next_(begin), begin_(begin), end_(end),
+        h0_(std::min(s.h_initial, s.h_max)), start_velocity_(start_velocities(kernel, rest, vertices, begin, end)) {
+    for (int l = 0; l < kLanes; ++l) {
+      t[l] = 0.0, h_next[l] = h0_;
+      x.x[l] = x.y[l] = x.z[l] = 0.0;  // idle lanes evaluate a harmless point
+      k1.x[l] = k1.y[l] = k1.z[l] = 0.0;
+      load(l);
     }
-  };
-  for (int l = 0; l < kLanes; ++l) {
-    t[l] = 0.0, h_next[l] = h0;
-    x.x[l] = x.y[l] = x.z[l] = 0.0;  // idle lanes evaluate a harmless point
-    k1.x[l] = k1.y[l] = k1.z[l] = 0.0;
-    load(l);
   }
-  // Idle lanes keep their last state and step h = 0; their results are never stored.
-  auto active = [&] {
+
+  bool active() const {
     for (int l = 0; l < kLanes; ++l)
       if (slot[l] >= 0) return true;
     return false;
-  };
-  auto stage = [&](double c, LanePoints& k) {
-    VFSD_LANES { ts[l] = t[l] + c * h[l]; }
-    kernel.velocity(xs, ts, k);
-  };
-  constexpr double kFiniteMax = std::numeric_limits<double>::max();
+  }
 
-  while (active()) {
+  // The step size of every lane (clipped to end at t = 1), the six stages, x_new and k7 = v(x_new, t + h)
+  // (FSAL). A last step ends at t = 1 exactly, so the same evaluation gives δ for the band check of the lanes
+  // that finish (no separate δ pass).
+  VFSD_LANE_INLINE void stages() {
     VFSD_LANES {
       const double hl = live[l] != 0.0 ? h_next[l] : 0.0;
       const bool ends = live[l] != 0.0 && t[l] + hl >= 1.0 - 1e-14;
@@ -134,28 +115,37 @@ void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s
     stage(c5, k5);
     combine(x, h, {a61, a62, a63, a64, a65}, {&k1, &k2, &k3, &k4, &k5}, xs);
     stage(1.0, k6);
-    // x_new and k7 = v(x_new, t + h) (FSAL). A last step ends at t = 1 exactly, so the same evaluation
-    // gives δ for the band check of the lanes that finish (no separate δ pass).
     combine(x, h, {b1, b3, b4, b5, b6}, {&k1, &k3, &k4, &k5, &k6}, xn);
     VFSD_LANES { ts[l] = last[l] != 0.0 ? 1.0 : t[l] + h[l]; }
-    kernel.velocity(xn, ts, k7, &di, &dd);
-    const double atol = s.atol;
+    kernel_.velocity(xn, ts, k7, &di, &dd);
+  }
+
+  // The max-norm error estimate relative to atol, and whether it and x_new are finite.
+  VFSD_LANE_INLINE void error_estimate() {
+    constexpr double kFiniteMax = std::numeric_limits<double>::max();
+    const double atol = s_.atol;
     VFSD_LANES {
-      const double ex = h[l] * (e1 * k1.x[l] + e3 * k3.x[l] + e4 * k4.x[l] + e5 * k5.x[l] + e6 * k6.x[l] + e7 * k7.x[l]);
-      const double ey = h[l] * (e1 * k1.y[l] + e3 * k3.y[l] + e4 * k4.y[l] + e5 * k5.y[l] + e6 * k6.y[l] + e7 * k7.y[l]);
-      const double ez = h[l] * (e1 * k1.z[l] + e3 * k3.z[l] + e4 * k4.z[l] + e5 * k5.z[l] + e6 * k6.z[l] + e7 * k7.z[l]);
+      const double ex = h[l] * (e1 * k1.x[l] + e3 * k3.x[l] + e4 * k4.x[l] + e5 * k5.x[l] + e6 * k6.x[l] +
+                                e7 * k7.x[l]);
+      const double ey = h[l] * (e1 * k1.y[l] + e3 * k3.y[l] + e4 * k4.y[l] + e5 * k5.y[l] + e6 * k6.y[l] +
+                                e7 * k7.y[l]);
+      const double ez = h[l] * (e1 * k1.z[l] + e3 * k3.z[l] + e4 * k4.z[l] + e5 * k5.z[l] + e6 * k6.z[l] +
+                                e7 * k7.z[l]);
       const double ax = std::abs(ex), ay = std::abs(ey), az = std::abs(ez);
       err[l] = (ax > ay ? (ax > az ? ax : az) : (ay > az ? ay : az)) / atol;
       // |·| ≤ max is false for NaN and ±inf
       const bool ok = std::abs(err[l]) <= kFiniteMax && std::abs(xn.x[l] + xn.y[l] + xn.z[l]) <= kFiniteMax;
       finite[l] = ok ? 1.0 : 0.0;
     }
-    // Accept or reject every lane at once (idle lanes step h = 0 and stay where they are).
+  }
+
+  // Accept or reject every lane at once (idle lanes step h = 0 and stay where they are).
+  VFSD_LANE_INLINE void accept_or_reject() {
     VFSD_LANES {
       y[l] = inv_fifth_root(finite[l] != 0.0 ? err[l] : 0.0);  // no NaN into its float-to-integer cast
       factor[l] = next_step_factor(err[l] <= 1.0, y[l], h[l], history.h_acc[l], history.y_acc[l], history.cap[l]);
     }
-    const double h_max = s.h_max;
+    const double h_max = s_.h_max;
     VFSD_LANES {
       // Every operand is loaded unconditionally, so GCC turns the selects into masked moves. A non-finite
       // lane counts as rejected, so its t stays the step's start for the message below.
@@ -171,28 +161,86 @@ void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s
       accepted[l] += ok ? lv : 0.0;
       rejected[l] += ok ? 0.0 : lv;
     }
+  }
+
+  // Throws for a failed lane (path_line_failure); stores a finished one with its band check at (x, t = 1)
+  // and refills the lane.
+  void check_and_retire(Positions& out, std::vector<PathStats>& stats, std::vector<unsigned char>& violation) {
     for (int l = 0; l < kLanes; ++l) {
       if (slot[l] < 0) continue;
-      if (finite[l] == 0.0)
-        VFSD_THROW(IntegrationFailure, "DOPRI5: non-finite state at t = ", t[l], " for vertex ", vertices[slot[l]],
-                   " (field singular? tubes touching?)");
-      if (!(err[l] <= 1.0) && h_next[l] < s.h_min)
-        VFSD_THROW(IntegrationFailure, "DOPRI5: step ", h_next[l], " below h_min ", s.h_min, " at t = ", t[l],
-                   " for vertex ", vertices[slot[l]], " (atol ", s.atol,
-                   "): the field is too steep here (tubes nearly touching?)");
+      const int v = vertices_[slot[l]];
       const int steps = static_cast<int>(accepted[l] + rejected[l]);
-      if (steps > s.max_steps)
-        VFSD_THROW(IntegrationFailure, "DOPRI5: more than ", s.max_steps, " steps for vertex ", vertices[slot[l]],
-                   " (stuck at t = ", t[l], ", atol ", s.atol, ")");
+      if (finite[l] == 0.0) fail(PathLineFailure::NonFinite, {t[l], v});
+      if (!(err[l] <= 1.0) && h_next[l] < s_.h_min) fail(PathLineFailure::StepBelowHmin, {t[l], v, h_next[l]});
+      if (steps > s_.max_steps) fail(PathLineFailure::TooManySteps, {t[l], v});
       if (t[l] >= 1.0) {
-        // Done: store with the band check at (x, t = 1), refill the lane.
-        const int v = vertices[slot[l]];
         out(v, 0) = x.x[l], out(v, 1) = x.y[l], out(v, 2) = x.z[l];
         stats[slot[l]] = PathStats{static_cast<int>(accepted[l]), static_cast<int>(rejected[l]), 1 + 6 * steps};
         violation[slot[l]] = di[l] <= 0.0 || dd[l] <= 0.0;
         load(l);
       }
     }
+  }
+
+ private:
+  // Gives lane l the next path line of the range (or leaves it idle) with a fresh step history.
+  void load(int l) {
+    history.reset(l);  // idle lanes too: their factors are computed (and discarded)
+    accepted[l] = rejected[l] = 0.0;
+    if (next_ < end_) {
+      slot[l] = next_++;
+      live[l] = 1.0;
+      t[l] = 0.0;
+      h_next[l] = h0_;
+      const int v = vertices_[slot[l]];
+      x.x[l] = rest_(v, 0), x.y[l] = rest_(v, 1), x.z[l] = rest_(v, 2);
+      const double* k = &start_velocity_[3 * static_cast<std::size_t>(slot[l] - begin_)];
+      k1.x[l] = k[0], k1.y[l] = k[1], k1.z[l] = k[2];
+    } else {
+      slot[l] = -1;
+      live[l] = 0.0;
+    }
+  }
+
+  VFSD_LANE_INLINE void stage(double c, LanePoints& k) {
+    VFSD_LANES { ts[l] = t[l] + c * h[l]; }
+    kernel_.velocity(xs, ts, k);
+  }
+
+  [[noreturn]] void fail(PathLineFailure kind, const PathLineFailurePoint& at) const {
+    throw IntegrationFailure(path_line_failure(kind, at, s_));
+  }
+
+  const FieldKernel& kernel_;
+  const IntegratorSettings& s_;
+  const Positions& rest_;
+  const std::vector<int>& vertices_;
+  int next_, begin_, end_;
+  double h0_;
+  std::vector<double> start_velocity_;
+
+  int slot[kLanes];  // index into `vertices` of each lane's path line, −1 when idle
+  LanePoints x, k1, k2, k3, k4, k5, k6, k7, xs, xn;
+  LaneArray t, h, h_next, ts, di, dd;  // per lane: time, step, next step; stage time; δ
+  // Plain arrays: GCC 12 vectorises over these. live: 1 for a lane with a path line, 0 when idle;
+  // last: 1 for a step that ends at t = 1; accepted/rejected: step counts of the lane's path line.
+  alignas(64) double err[kLanes], y[kLanes], factor[kLanes], finite[kLanes];
+  alignas(64) double live[kLanes], last[kLanes], accepted[kLanes], rejected[kLanes];
+  LaneHistory history;
+};
+
+}  // namespace
+
+VFSD_DRIVER_CLONES
+void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& s, const Positions& rest,
+                          const std::vector<int>& vertices, int begin, int end, Positions& out,
+                          std::vector<PathStats>& stats, std::vector<unsigned char>& violation) {
+  Lanes lanes(kernel, s, rest, vertices, begin, end);
+  while (lanes.active()) {
+    lanes.stages();
+    lanes.error_estimate();
+    lanes.accept_or_reject();
+    lanes.check_and_retire(out, stats, violation);
   }
 }
 

@@ -17,7 +17,8 @@ namespace vfsd {
 /// Integrates the rows `vertices[begin..end)` of `rest` from t = 0 to 1 and writes the end points into
 /// the same rows of `out`; per-vertex statistics go to stats[i] and the band check at t = 1
 /// (δ_i ≤ 0 or δ_o ≤ 0) to violation[i], indexed like `vertices`.
-/// \throw IntegrationFailure as integrate_dopri5 (step below h_min, too many steps, non-finite state).
+/// \throw IntegrationFailure as integrate_dopri5, with path_line_failure's message naming the vertex
+///        (step below h_min, too many steps, non-finite state).
 void integrate_path_lines(const FieldKernel& kernel, const IntegratorSettings& settings, const Positions& rest,
                           const std::vector<int>& vertices, int begin, int end, Positions& out,
                           std::vector<PathStats>& stats, std::vector<unsigned char>& violation);

@@ -2,14 +2,19 @@
 
 namespace vfsd {
 
+MotionField make_motion_field(const Problem& problem, const RigidMotion& motion) {
+  if (!problem.quadratic_twist) return MotionField::from_motion(motion);
+  const double s_h = motion.axis.dot(problem.boundaries.inner.barycenter() - motion.centre);
+  return MotionField::quadratic_twist(motion, s_h);
+}
+
+DeformationField make_vfsd_field(const Problem& problem, const RigidMotion& motion) {
+  const Boundaries& b = problem.boundaries;
+  return DeformationField(b.inner, b.outer, b.params, motion, make_motion_field(problem, motion));
+}
+
 DeformationField make_vfsd_field(const Problem& problem, double amount) {
-  const RigidMotion motion = problem.motion.scaled(amount);
-  MotionField mf = MotionField::from_motion(motion);
-  if (problem.quadratic_twist) {
-    const double s_h = motion.axis.dot(problem.boundaries.inner.barycenter() - motion.centre);
-    mf = MotionField::quadratic_twist(motion, s_h);
-  }
-  return DeformationField(problem.boundaries.inner, problem.boundaries.outer, problem.boundaries.params, motion, mf);
+  return make_vfsd_field(problem, problem.motion.scaled(amount));
 }
 
 }  // namespace vfsd

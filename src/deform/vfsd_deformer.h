@@ -2,11 +2,13 @@
 /// \file vfsd_deformer.h
 /// The CPU implementation of implicit-boundary VFSD (paper Sec. 3, SPEC §5): H ∪ I move by T_λ in
 /// closed form, every support vertex follows its path line through the blended divergence-free field,
-/// O ∪ Fx stay bit-identical. Parallel over support vertices with TBB; the result does not depend on
-/// the thread count (vertices are independent, statistics are reduced in vertex order).
+/// O ∪ Fx stay bit-identical (VfsdFront, shared with the GLSL backend). Parallel over support vertices
+/// with TBB; the result does not depend on the thread count (vertices are independent, statistics are
+/// reduced in vertex order).
 
 #include "deform/deformer.h"
 #include "deform/preflight.h"
+#include "deform/vfsd_front.h"
 #include "field/field_kernel.h"
 
 namespace vfsd {
@@ -32,19 +34,18 @@ class VfsdDeformer final : public Deformer {
   ///        when); SolverFailure when a path line cannot be integrated.
   DeformResult deform(double amount) override;
   /// The pre-flight report of the last deform().
-  const PreflightReport& last_preflight() const { return preflight_; }
+  const PreflightReport& last_preflight() const { return front_.last_preflight(); }
   /// {"kernel", "avx512-single" | "avx512-double" | "portable" | "scalar"}: the code the last deform() ran
   /// ("scalar": DeformationField per vertex, for RK4, the quadratic twist or vectorized = false); empty
   /// before the first deform() and after an identity motion (nothing is integrated).
   std::vector<std::pair<std::string, std::string>> backend_info() const override;
 
  private:
+  /// The backend step of VfsdFront: the support path lines, kLanes at a time (lane driver) or one by one.
+  void integrate_support(const SupportPathLines& lines);
+
   VfsdSettings settings_;
-  std::shared_ptr<const Problem> problem_;
-  std::vector<int> support_;
-  std::vector<int> rigid_;
-  PreflightReport preflight_;
-  TubeRadii radii_;  ///< of the problem's tubes, for the per-amount pre-flight check
+  VfsdFront front_;
   std::string kernel_code_;  ///< of the last deform(); empty before the first
 };
 

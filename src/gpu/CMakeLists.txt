@@ -22,7 +22,8 @@ string(APPEND vfsd_gpu_embedded "const std::vector<EmbeddedShader>& embedded_sha
 set(vfsd_gpu_embedded_cpp ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
 file(CONFIGURE OUTPUT ${vfsd_gpu_embedded_cpp} CONTENT "${vfsd_gpu_embedded}" @ONLY)
 
-set(gpu_sources gl_context.cpp gl_program.cpp glsl_deformer.cpp shader_sources_lookup.cpp ${vfsd_gpu_embedded_cpp})
+set(gpu_sources gl_context.cpp gl_program.cpp glsl_deformer.cpp path_line_status.cpp shader_sources_lookup.cpp
+    ${vfsd_gpu_embedded_cpp})
 set(gpu_private_deps "")
 set(gpu_defs "")
 if(OSMESA_FOUND)

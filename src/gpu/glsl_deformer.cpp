@@ -7,9 +7,11 @@
 
 #include "core/errors.h"
 #include "core/timer.h"
+#include "deform/problem_field.h"
 #include "field/motion_fields.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_program.h"
+#include "gpu/path_line_status.h"
 #include "gpu/shader_sources.h"
 
 namespace vfsd::gpu {
@@ -18,7 +20,6 @@ namespace {
 
 constexpr int kFieldTranslation = 0, kFieldRotation = 1, kFieldTwist = 2;
 constexpr int kMotionTranslation = 0, kMotionRotation = 1;
-constexpr unsigned kStatusNonFinite = 1, kStatusHmin = 2, kStatusMaxSteps = 3;
 
 // Writes the std140 Params block of vfsd.comp; T is the shader's REAL.
 template <class T>
@@ -104,7 +105,8 @@ void GlslSettings::validate() const {
   VFSD_CHECK(max_groups_x >= 0, "glsl: max_groups_x must be >= 0, got ", max_groups_x);
 }
 
-GlslDeformer::GlslDeformer(GlslSettings settings) : settings_(std::move(settings)) {
+GlslDeformer::GlslDeformer(GlslSettings settings)
+    : settings_(std::move(settings)), front_("vfsd (glsl)", settings_.preflight, settings_.compute_normals) {
   settings_.validate();
   use_double_ = settings_.precision == "double";
   context_ = make_gl_context(settings_.context);
@@ -153,7 +155,7 @@ std::vector<std::pair<std::string, double>> GlslDeformer::timing_split_ms() cons
 }
 
 void GlslDeformer::build_program(int field_kind, int motion_kind) {
-  const int integrator = problem_->integration.method == Integrator::Rk4 ? 1 : 0;
+  const int integrator = front_.problem().integration.method == Integrator::Rk4 ? 1 : 0;
   const int key = (field_kind * 2 + motion_kind) * 2 + integrator;
   if (program_ && program_key_ == key) return;
   std::string preamble = "#version 450 core\n";
@@ -173,16 +175,12 @@ void GlslDeformer::release_buffers() { buffers_.reset(); }
 
 void GlslDeformer::prepare(std::shared_ptr<const Problem> problem) {
   Stopwatch watch;
-  VFSD_CHECK(problem != nullptr, "vfsd (glsl): no problem given");
+  front_.prepare(std::move(problem));  // \throw InvalidInput "vfsd (glsl): no problem given"
   context_->make_current();
   const GlFunctions& gl = context_->gl();
   const GlInfo& info = context_->info();
-  problem_ = std::move(problem);
-  const Problem& P = *problem_;
-  support_ = P.regions.vertices(Region::Support);
-  rigid_.clear();
-  for (int v = 0; v < P.rest.num_vertices(); ++v)
-    if (P.regions.is_rigid(v)) rigid_.push_back(v);
+  const Problem& P = front_.problem();
+  const std::vector<int>& support = front_.support();
   timing_ = {};
   max_seg_ = static_cast<int>(
       std::max(P.boundaries.inner.segments().size(), P.boundaries.outer.segments().size()));
@@ -219,12 +217,12 @@ void GlslDeformer::prepare(std::shared_ptr<const Problem> problem) {
   B.params_bytes = params_bytes;
   gl.BindBuffer(GL_UNIFORM_BUFFER, B.params);
   gl.BufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(params_bytes), nullptr, GL_DYNAMIC_DRAW);
-  const size_t ns = support_.size();
-  const size_t vec4 = use_double_ ? 4 * sizeof(double) : 4 * sizeof(float);
+  const size_t ns = support.size();
+  const size_t vec4 = vec4_bytes();
   if (ns > 0) {
     std::vector<unsigned char> rest(ns * vec4, 0);
     for (size_t i = 0; i < ns; ++i) {
-      const auto x = P.rest.V.row(support_[i]);
+      const auto x = P.rest.V.row(support[i]);
       if (use_double_) {
         const double v[4] = {x(0), x(1), x(2), 0.0};
         std::memcpy(rest.data() + i * vec4, v, sizeof v);
@@ -248,173 +246,157 @@ void GlslDeformer::prepare(std::shared_ptr<const Problem> problem) {
 }
 
 DeformResult GlslDeformer::deform(double amount) {
-  require_deformable(problem_ != nullptr, amount);
-  const Problem& P = *problem_;
-  DeformResult result;
-  Stopwatch watch;
+  require_deformable(front_.prepared(), amount);
   const double compile = timing_.compile, rest_upload = timing_.rest_upload;
   timing_ = {};
   timing_.compile = compile;
   timing_.rest_upload = rest_upload;
   chunks_ = 0;
   dispatches_ = 0;
-  result.positions = P.rest.V;  // O ∪ Fx (and everything, for the identity) stay bit-identical
-  const RigidMotion motion = P.motion.scaled(amount);
-  IntegrationStats stats;
-  if (!motion.is_identity()) {
-    if (settings_.preflight) {
-      preflight_ = preflight_tubes(P.boundaries.inner, P.boundaries.params.t_inner, P.boundaries.outer,
-                                   P.boundaries.params.t_outer, motion);
-      if (!preflight_.ok) VFSD_THROW(InvalidInput, "pre-flight (amount ", amount, "): ", preflight_.message);
-    }
-    for (int v : rigid_) result.positions.row(v) = motion.apply(P.rest.V.row(v).transpose()).transpose();
-
-    MotionField mf = MotionField::from_motion(motion);
-    if (P.quadratic_twist) {
-      const double s_h = motion.axis.dot(P.boundaries.inner.barycenter() - motion.centre);
-      mf = MotionField::quadratic_twist(motion, s_h);
-    }
-    const size_t ns = support_.size();
-    if (ns > 0) {
-      context_->make_current();
-      const GlFunctions& gl = context_->gl();
-      const GlInfo& info = context_->info();
-      const int motion_kind = motion.kind == RigidMotion::Kind::Translation ? kMotionTranslation : kMotionRotation;
-      const int field_kind = mf.kind == FieldKind::Translation ? kFieldTranslation
-                             : mf.kind == FieldKind::Rotation  ? kFieldRotation
-                                                               : kFieldTwist;
-      build_program(field_kind, motion_kind);
-      Buffers& B = *buffers_;
-
-      // Upload the parameter block.
-      Stopwatch phase;
-      const std::vector<unsigned char> params = use_double_ ? build_params<double>(P, motion, mf, max_seg_)
-                                                            : build_params<float>(P, motion, mf, max_seg_);
-      gl.BindBuffer(GL_UNIFORM_BUFFER, B.params);
-      gl.BufferSubData(GL_UNIFORM_BUFFER, 0, static_cast<GLsizeiptr>(params.size()), params.data());
-      gl.BindBufferBase(GL_UNIFORM_BUFFER, 0, B.params);
-      gl.UseProgram(program_->id());
-      check_gl(gl, "vfsd (glsl): parameter upload");
-      gl.Finish();
-      timing_.upload = phase.elapsed_ms();
-
-      // Chunks: every bound SSBO range stays within the binding limit; offsets respect the alignment.
-      phase.restart();
-      const size_t vec4 = use_double_ ? 4 * sizeof(double) : 4 * sizeof(float);
-      const long long limit = settings_.max_chunk_bytes > 0
-                                  ? std::min<long long>(settings_.max_chunk_bytes,
-                                                        info.max_ssbo_block_bytes > 0 ? info.max_ssbo_block_bytes
-                                                                                      : settings_.max_chunk_bytes)
-                                  : (info.max_ssbo_block_bytes > 0 ? info.max_ssbo_block_bytes : (128LL << 20));
-      const size_t granule = std::max<size_t>(64, static_cast<size_t>(std::max(1, info.ssbo_offset_alignment)));
-      size_t chunk = static_cast<size_t>(limit) / vec4 / granule * granule;
-      if (chunk == 0)
-        VFSD_THROW(InvalidInput, "vfsd (glsl): SSBO chunk limit of ", limit, " bytes holds fewer than ", granule,
-                   " vertices");
-      const long long max_x = std::max(1, settings_.max_groups_x > 0
-                                              ? std::min(settings_.max_groups_x, std::max(1, info.max_groups[0]))
-                                              : std::max(1, info.max_groups[0]));
-      const long long max_y = std::max(1, info.max_groups[1]);
-      const GLint loc_count = gl.GetUniformLocation(program_->id(), "u_count");
-      const GLint loc_base = gl.GetUniformLocation(program_->id(), "u_base");
-      const long long wg = settings_.work_group_size;
-      gl.BeginQuery(GL_TIME_ELAPSED, B.query);
-      for (size_t start = 0; start < ns; start += chunk) {
-        const size_t count = std::min(chunk, ns - start);
-        gl.BindBufferRange(GL_SHADER_STORAGE_BUFFER, 0, B.in_pos, static_cast<GLintptr>(start * vec4),
-                           static_cast<GLsizeiptr>(count * vec4));
-        gl.BindBufferRange(GL_SHADER_STORAGE_BUFFER, 1, B.out_pos, static_cast<GLintptr>(start * vec4),
-                           static_cast<GLsizeiptr>(count * vec4));
-        gl.BindBufferRange(GL_SHADER_STORAGE_BUFFER, 2, B.out_stats, static_cast<GLintptr>(start * 16),
-                           static_cast<GLsizeiptr>(count * 16));
-        gl.Uniform1ui(loc_count, static_cast<GLuint>(count));
-        check_gl(gl, "vfsd (glsl): binding chunk");
-        ++chunks_;
-        const long long groups = (static_cast<long long>(count) + wg - 1) / wg;
-        for (long long g0 = 0; g0 < groups;) {
-          const long long g = std::min(groups - g0, max_x * max_y);
-          const long long gx = std::min(g, max_x);
-          const long long gy = (g + gx - 1) / gx;
-          gl.Uniform1ui(loc_base, static_cast<GLuint>(g0 * wg));
-          gl.DispatchCompute(static_cast<GLuint>(gx), static_cast<GLuint>(gy), 1);
-          const GLenum e = gl.GetError();
-          if (e != GL_NO_ERROR)
-            VFSD_THROW(BackendUnavailable, "vfsd (glsl): glDispatchCompute(", gx, ", ", gy, ", 1) failed with ",
-                       gl_error_name(e), " (chunk ", chunks_, ", ", count, " vertices, work group ", wg, ")");
-          ++dispatches_;
-          g0 += gx * gy;
-        }
-      }
-      gl.EndQuery(GL_TIME_ELAPSED);
-      gl.MemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
-      gl.Finish();
-      timing_.dispatch = phase.elapsed_ms();
-      GLuint64 ns_elapsed = 0;
-      gl.GetQueryObjectui64v(B.query, GL_QUERY_RESULT, &ns_elapsed);
-      timing_.dispatch_gpu = static_cast<double>(ns_elapsed) * 1e-6;
-      // llvmpipe's GL_TIME_ELAPSED does not time compute work (it returns nonsense): keep the GPU time
-      // only when it is consistent with the wall clock, else report 0 (unavailable).
-      if (!(timing_.dispatch_gpu > 0.0 && timing_.dispatch_gpu <= 1.05 * timing_.dispatch + 0.5))
-        timing_.dispatch_gpu = 0.0;
-
-      // Read back.
-      phase.restart();
-      std::vector<unsigned char> pos(ns * vec4);
-      std::vector<unsigned> st(ns * 4);
-      gl.BindBuffer(GL_COPY_READ_BUFFER, B.out_pos);
-      gl.GetBufferSubData(GL_COPY_READ_BUFFER, 0, static_cast<GLsizeiptr>(pos.size()), pos.data());
-      gl.BindBuffer(GL_COPY_READ_BUFFER, B.out_stats);
-      gl.GetBufferSubData(GL_COPY_READ_BUFFER, 0, static_cast<GLsizeiptr>(st.size() * sizeof(unsigned)), st.data());
-      gl.BindBuffer(GL_COPY_READ_BUFFER, 0);
-      check_gl(gl, "vfsd (glsl): readback");
-      timing_.readback = phase.elapsed_ms();
-
-      long long accepted = 0;
-      for (size_t i = 0; i < ns; ++i) {
-        double x[4];
-        if (use_double_) {
-          std::memcpy(x, pos.data() + i * vec4, sizeof x);
-        } else {
-          float f[4];
-          std::memcpy(f, pos.data() + i * vec4, sizeof f);
-          for (int c = 0; c < 4; ++c) x[c] = f[c];
-        }
-        const unsigned status = st[4 * i + 3] & 0xffu;
-        if (status != 0) {
-          const int v = support_[i];
-          const IntegratorSettings& is = P.integration;
-          if (status == kStatusNonFinite)
-            VFSD_THROW(SolverFailure, "vfsd: DOPRI5: non-finite state at t = ", x[3], " (vertex ", v,
-                       "; field singular? tubes touching?)");
-          if (status == kStatusHmin)
-            VFSD_THROW(SolverFailure, "vfsd: DOPRI5: step below h_min ", is.h_min, " at t = ", x[3], " (vertex ", v,
-                       ", atol ", is.atol, "): the field is too steep here (tubes nearly touching?)");
-          if (status == kStatusMaxSteps)
-            VFSD_THROW(SolverFailure, "vfsd: DOPRI5: more than ", is.max_steps, " steps before t = 1 (stuck at t = ",
-                       x[3], ", vertex ", v, ", atol ", is.atol, ")");
-          VFSD_THROW(SolverFailure, "vfsd (glsl): unknown path-line status ", status, " at vertex ", v);
-        }
-        result.positions.row(support_[i]) << x[0], x[1], x[2];
-        const int acc = static_cast<int>(st[4 * i]);
-        accepted += acc;
-        stats.steps_max = std::max(stats.steps_max, acc);
-        stats.rejected += st[4 * i + 1];
-        stats.evaluations += st[4 * i + 2];
-        stats.band_violations += (st[4 * i + 3] >> 8) & 1u;
-      }
-      stats.steps_mean = static_cast<double>(accepted) / static_cast<double>(ns);
-    }
-  }
-  result.integration = stats;
-  result.deform_ms = watch.elapsed_ms();
-  if (settings_.compute_normals) {
-    watch.restart();
-    result.normals = vertex_normals(result.positions, P.rest.F);
-    result.normals_ms = watch.elapsed_ms();
-    timing_.normals = result.normals_ms;
-  }
-  require_finite_result(result, "vfsd (glsl)");
+  DeformResult result = front_.deform(amount, [this](const SupportPathLines& lines) { integrate_support(lines); });
+  timing_.normals = result.normals_ms;
   return result;
+}
+
+void GlslDeformer::integrate_support(const SupportPathLines& lines) {
+  const size_t ns = lines.support.size();
+  if (ns == 0) return;
+  context_->make_current();
+  upload_params(lines.motion, make_motion_field(lines.problem, lines.motion));
+  dispatch(ns);
+  read_back(lines);
+}
+
+void GlslDeformer::upload_params(const RigidMotion& motion, const MotionField& mf) {
+  const GlFunctions& gl = context_->gl();
+  const Problem& P = front_.problem();
+  const int motion_kind = motion.kind == RigidMotion::Kind::Translation ? kMotionTranslation : kMotionRotation;
+  const int field_kind = mf.kind == FieldKind::Translation ? kFieldTranslation
+                         : mf.kind == FieldKind::Rotation  ? kFieldRotation
+                                                           : kFieldTwist;
+  build_program(field_kind, motion_kind);
+  const Buffers& B = *buffers_;
+  Stopwatch phase;
+  const std::vector<unsigned char> params = use_double_ ? build_params<double>(P, motion, mf, max_seg_)
+                                                        : build_params<float>(P, motion, mf, max_seg_);
+  gl.BindBuffer(GL_UNIFORM_BUFFER, B.params);
+  gl.BufferSubData(GL_UNIFORM_BUFFER, 0, static_cast<GLsizeiptr>(params.size()), params.data());
+  gl.BindBufferBase(GL_UNIFORM_BUFFER, 0, B.params);
+  gl.UseProgram(program_->id());
+  check_gl(gl, "vfsd (glsl): parameter upload");
+  gl.Finish();
+  timing_.upload = phase.elapsed_ms();
+}
+
+size_t GlslDeformer::chunk_vertices() const {
+  // Every bound SSBO range stays within the binding limit; offsets respect the alignment.
+  const GlInfo& info = context_->info();
+  const long long limit = settings_.max_chunk_bytes > 0
+                              ? std::min<long long>(settings_.max_chunk_bytes, info.max_ssbo_block_bytes > 0
+                                                                                   ? info.max_ssbo_block_bytes
+                                                                                   : settings_.max_chunk_bytes)
+                              : (info.max_ssbo_block_bytes > 0 ? info.max_ssbo_block_bytes : (128LL << 20));
+  const size_t granule = std::max<size_t>(64, static_cast<size_t>(std::max(1, info.ssbo_offset_alignment)));
+  const size_t chunk = static_cast<size_t>(limit) / vec4_bytes() / granule * granule;
+  if (chunk == 0)
+    VFSD_THROW(InvalidInput, "vfsd (glsl): SSBO chunk limit of ", limit, " bytes holds fewer than ", granule,
+               " vertices");
+  return chunk;
+}
+
+void GlslDeformer::dispatch(size_t ns) {
+  const GlFunctions& gl = context_->gl();
+  const Buffers& B = *buffers_;
+  Stopwatch phase;
+  const size_t vec4 = vec4_bytes();
+  const size_t chunk = chunk_vertices();
+  const GLint loc_count = gl.GetUniformLocation(program_->id(), "u_count");
+  gl.BeginQuery(GL_TIME_ELAPSED, B.query);
+  for (size_t start = 0; start < ns; start += chunk) {
+    const size_t count = std::min(chunk, ns - start);
+    gl.BindBufferRange(GL_SHADER_STORAGE_BUFFER, 0, B.in_pos, static_cast<GLintptr>(start * vec4),
+                       static_cast<GLsizeiptr>(count * vec4));
+    gl.BindBufferRange(GL_SHADER_STORAGE_BUFFER, 1, B.out_pos, static_cast<GLintptr>(start * vec4),
+                       static_cast<GLsizeiptr>(count * vec4));
+    gl.BindBufferRange(GL_SHADER_STORAGE_BUFFER, 2, B.out_stats, static_cast<GLintptr>(start * 16),
+                       static_cast<GLsizeiptr>(count * 16));
+    gl.Uniform1ui(loc_count, static_cast<GLuint>(count));
+    check_gl(gl, "vfsd (glsl): binding chunk");
+    ++chunks_;
+    dispatch_chunk(count);
+  }
+  gl.EndQuery(GL_TIME_ELAPSED);
+  gl.MemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
+  gl.Finish();
+  timing_.dispatch = phase.elapsed_ms();
+  GLuint64 ns_elapsed = 0;
+  gl.GetQueryObjectui64v(B.query, GL_QUERY_RESULT, &ns_elapsed);
+  timing_.dispatch_gpu = static_cast<double>(ns_elapsed) * 1e-6;
+  // llvmpipe's GL_TIME_ELAPSED does not time compute work (it returns nonsense): keep the GPU time
+  // only when it is consistent with the wall clock, else report 0 (unavailable).
+  if (!(timing_.dispatch_gpu > 0.0 && timing_.dispatch_gpu <= 1.05 * timing_.dispatch + 0.5))
+    timing_.dispatch_gpu = 0.0;
+}
+
+void GlslDeformer::dispatch_chunk(size_t count) {
+  // A 2-D grid of at most max_x × max_y groups per dispatch, as many dispatches as the chunk needs.
+  const GlFunctions& gl = context_->gl();
+  const GlInfo& info = context_->info();
+  const long long max_x = std::max(1, settings_.max_groups_x > 0
+                                          ? std::min(settings_.max_groups_x, std::max(1, info.max_groups[0]))
+                                          : std::max(1, info.max_groups[0]));
+  const long long max_y = std::max(1, info.max_groups[1]);
+  const GLint loc_base = gl.GetUniformLocation(program_->id(), "u_base");
+  const long long wg = settings_.work_group_size;
+  const long long groups = (static_cast<long long>(count) + wg - 1) / wg;
+  for (long long g0 = 0; g0 < groups;) {
+    const long long g = std::min(groups - g0, max_x * max_y);
+    const long long gx = std::min(g, max_x);
+    const long long gy = (g + gx - 1) / gx;
+    gl.Uniform1ui(loc_base, static_cast<GLuint>(g0 * wg));
+    gl.DispatchCompute(static_cast<GLuint>(gx), static_cast<GLuint>(gy), 1);
+    const GLenum e = gl.GetError();
+    if (e != GL_NO_ERROR)
+      VFSD_THROW(BackendUnavailable, "vfsd (glsl): glDispatchCompute(", gx, ", ", gy, ", 1) failed with ",
+                 gl_error_name(e), " (chunk ", chunks_, ", ", count, " vertices, work group ", wg, ")");
+    ++dispatches_;
+    g0 += gx * gy;
+  }
+}
+
+void GlslDeformer::read_back(const SupportPathLines& lines) {
+  const GlFunctions& gl = context_->gl();
+  const Buffers& B = *buffers_;
+  const size_t ns = lines.support.size(), vec4 = vec4_bytes();
+  Stopwatch phase;
+  std::vector<unsigned char> pos(ns * vec4);
+  std::vector<unsigned> st(ns * 4);
+  gl.BindBuffer(GL_COPY_READ_BUFFER, B.out_pos);
+  gl.GetBufferSubData(GL_COPY_READ_BUFFER, 0, static_cast<GLsizeiptr>(pos.size()), pos.data());
+  gl.BindBuffer(GL_COPY_READ_BUFFER, B.out_stats);
+  gl.GetBufferSubData(GL_COPY_READ_BUFFER, 0, static_cast<GLsizeiptr>(st.size() * sizeof(unsigned)), st.data());
+  gl.BindBuffer(GL_COPY_READ_BUFFER, 0);
+  check_gl(gl, "vfsd (glsl): readback");
+  timing_.readback = phase.elapsed_ms();
+
+  for (size_t i = 0; i < ns; ++i) {
+    double x[4];
+    if (use_double_) {
+      std::memcpy(x, pos.data() + i * vec4, sizeof x);
+    } else {
+      float f[4];
+      std::memcpy(f, pos.data() + i * vec4, sizeof f);
+      for (int c = 0; c < 4; ++c) x[c] = f[c];
+    }
+    const int v = lines.support[i];
+    const unsigned status = st[4 * i + 3];
+    const std::string failure = path_line_status_message(status, {x[3], v, x[0]}, lines.problem.integration);
+    if (!failure.empty()) throw IntegrationFailure(failure);
+    lines.positions.row(v) << x[0], x[1], x[2];
+    lines.stats[i] = PathStats{static_cast<int>(st[4 * i]), static_cast<int>(st[4 * i + 1]),
+                               static_cast<int>(st[4 * i + 2])};
+    lines.violation[i] = path_line_band_violation(status) ? 1 : 0;
+  }
 }
 
 std::unique_ptr<Deformer> make_glsl_deformer(bool preflight, const std::string& precision) {

@@ -3,8 +3,10 @@
 /// Implicit-boundary VFSD with the support path lines integrated by a GLSL compute shader
 /// (shaders/vfsd.comp): the same field, moving inner boundary and DOPRI5 (tableau, FSAL, max-norm
 /// error, controller, h0/h_max/h_min, step budget, last-step clipping) as VfsdDeformer, one support
-/// vertex per invocation. H ∪ I (closed-form T_λ), O ∪ Fx (bit-identical), the pre-flight check and
-/// the normals are done on the CPU exactly as VfsdDeformer does them.
+/// vertex per invocation. H ∪ I (closed-form T_λ), O ∪ Fx (bit-identical), the pre-flight check, the
+/// statistics and the normals are VfsdFront's, shared with VfsdDeformer; this file holds the GL work
+/// (context, program, buffers, parameter block, dispatch, readback). Failures are decoded by
+/// path_line_status.h into the wording of every integrator (path_line_failure).
 ///
 /// Dispatch respects the driver limits: a 2-D grid of at most GL_MAX_COMPUTE_WORK_GROUP_COUNT groups
 /// in x (65535 on llvmpipe, where more is a silent no-op), several dispatches if even that is not
@@ -18,6 +20,8 @@
 
 #include "deform/deformer.h"
 #include "deform/preflight.h"
+#include "deform/vfsd_front.h"
+#include "field/motion_fields.h"
 
 namespace vfsd::gpu {
 
@@ -80,7 +84,7 @@ class GlslDeformer final : public Deformer {
   /// SSBO chunks and dispatches of the last deform().
   int last_chunks() const { return chunks_; }
   int last_dispatches() const { return dispatches_; }
-  const PreflightReport& last_preflight() const { return preflight_; }
+  const PreflightReport& last_preflight() const { return front_.last_preflight(); }
   /// The GL context (tests use it to build programs directly).
   GlContext& context() { return *context_; }
 
@@ -88,18 +92,30 @@ class GlslDeformer final : public Deformer {
   struct Buffers;
   void release_buffers();
   void build_program(int field_kind, int motion_kind);
+  /// Bytes of one vec4 of the shader's REAL.
+  size_t vec4_bytes() const { return use_double_ ? 4 * sizeof(double) : 4 * sizeof(float); }
+
+  /// The backend step of VfsdFront: the support path lines on the GPU, in four GL steps.
+  void integrate_support(const SupportPathLines& lines);
+  /// The program for the field and motion kind and the std140 parameter block (timing_.upload).
+  void upload_params(const RigidMotion& motion, const MotionField& field);
+  /// Support vertices per bound SSBO range (binding limit, offset alignment).
+  size_t chunk_vertices() const;
+  /// Every chunk bound and dispatched, until glFinish (timing_.dispatch, dispatch_gpu).
+  void dispatch(size_t support_count);
+  /// The dispatches of one bound chunk of `count` vertices.
+  void dispatch_chunk(size_t count);
+  /// End points and statistics back into `lines`. \throw IntegrationFailure for a failed path line.
+  void read_back(const SupportPathLines& lines);
 
   GlslSettings settings_;
+  VfsdFront front_;
   bool use_double_ = false;
   std::unique_ptr<GlContext> context_;
   std::unique_ptr<GlProgram> program_;
   int program_key_ = -1;
   std::unique_ptr<Buffers> buffers_;
-  std::shared_ptr<const Problem> problem_;
-  std::vector<int> support_;
-  std::vector<int> rigid_;
   int max_seg_ = 0;
-  PreflightReport preflight_;
   GlslTiming timing_;
   int chunks_ = 0;
   int dispatches_ = 0;

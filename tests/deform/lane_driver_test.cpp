@@ -9,9 +9,11 @@
 #include <limits>
 #include <string>
 
+#include "deform/problem_field.h"
 #include "deform/reference_error.h"
 #include "deform/vfsd_deformer.h"
 #include "field/deformation_field.h"
+#include "support/path_line_failures.h"
 #include "support/scenarios.h"
 
 namespace vfsd {
@@ -20,8 +22,8 @@ namespace {
 // The test cylinder's support path lines and its field kernel, for calling integrate_path_lines directly.
 struct Batch {
   std::shared_ptr<Problem> P = test::cylinder_problem();
-  FieldKernel kernel{DeformationField(P->boundaries.inner, P->boundaries.outer, P->boundaries.params, P->motion,
-                                      MotionField::from_motion(P->motion))};
+  DeformationField field = make_vfsd_field(*P, 1.0);
+  FieldKernel kernel{field};
   std::vector<int> support = P->regions.vertices(Region::Support);
   int n = static_cast<int>(support.size());
 };
@@ -102,7 +104,7 @@ TEST(LaneDriver, FailuresNameTheVertex) {
   };
   IntegratorSettings few = P->integration;
   few.max_steps = 2;
-  EXPECT_NE(message(few, P->rest.V).find("more than 2 steps for vertex "), std::string::npos)
+  EXPECT_NE(message(few, P->rest.V).find("more than 2 steps before t = 1 for vertex "), std::string::npos)
       << message(few, P->rest.V);
   IntegratorSettings steep = P->integration;
   steep.atol = 1e-14, steep.h_min = 0.05;  // the first step (0.1) is rejected and shrinks below h_min
@@ -114,6 +116,21 @@ TEST(LaneDriver, FailuresNameTheVertex) {
   EXPECT_NE(message(P->integration, broken).find("non-finite state at t = 0 for vertex " + std::to_string(bad) + " "),
             std::string::npos)
       << message(P->integration, broken);
+}
+
+// One wording for every integrator (path_line_failure): the lane driver's message is the scalar
+// integrator's, word for word, for each failure (the GLSL decoding joins them in path_line_status_test).
+TEST(LaneDriver, FailuresWordedAsTheScalarIntegrator) {
+  const Batch b;
+  const int vertex = b.support[b.n / 3];
+  for (const auto f : {test::ProvokedFailure::NonFinite, test::ProvokedFailure::StepBelowHmin,
+                       test::ProvokedFailure::TooManySteps}) {
+    const IntegratorSettings s = test::provoking_settings(b.P->integration, f);
+    const Positions rest = test::provoking_rest(b.P->rest.V, f, vertex);
+    const std::string scalar = test::scalar_failure(b.field, s, rest, vertex);
+    EXPECT_NE(scalar.find(" for vertex " + std::to_string(vertex) + " "), std::string::npos) << scalar;
+    EXPECT_EQ(test::lane_failure(b.kernel, s, rest, vertex), scalar);
+  }
 }
 
 TEST(LaneDriver, AccurateAgainstRk4Reference) {

@@ -45,6 +45,7 @@ layout(std430, binding = 2) writeonly buffer OutStats { uvec4 out_stats[]; };
 uniform uint u_count;  // vertices in the bound chunk
 uniform uint u_base;   // first vertex of this dispatch within the chunk
 
+// Outcomes in out_stats.w (bits 0–7; bit 8: band violation), decoded by path_line_status.h.
 const uint STATUS_OK = 0u;
 const uint STATUS_NONFINITE = 1u;
 const uint STATUS_HMIN = 2u;
@@ -270,6 +271,7 @@ void main() {
   VEC3 x = in_pos[idx].xyz;
   uint status = STATUS_OK;
   REAL t = REAL(0);
+  REAL h_failed = REAL(0);  // STATUS_HMIN: the shrunk step, for the message (path_line_status.h)
   int accepted = 0, rejected = 0, evaluations = 0;
 
 #if INTEGRATOR == 1
@@ -350,6 +352,7 @@ void main() {
         h *= factor;
         if (h < h_min) {
           status = STATUS_HMIN;
+          h_failed = h;
           break;
         }
       }
@@ -367,6 +370,7 @@ void main() {
     velocity(x, REAL(1), di, dd);
     violation = (di <= REAL(0) || dd <= REAL(0)) ? 1u : 0u;
   }
-  out_pos[idx] = VEC4(x, status == STATUS_OK ? REAL(0) : t);
+  // A failed path line reports (the shrunk step, 0, 0, the time it is stuck at) instead of its position.
+  out_pos[idx] = status == STATUS_OK ? VEC4(x, REAL(0)) : VEC4(h_failed, REAL(0), REAL(0), t);
   out_stats[idx] = uvec4(uint(accepted), uint(rejected), uint(evaluations), status | (violation << 8));
 }
