@@ -41,10 +41,11 @@ TEST(VfsdFront, CallsTheBackendStepOnceWithTheScaledMotion) {
   EXPECT_EQ(r.normals.rows(), P->rest.num_vertices());
   const RigidMotion m = P->motion.scaled(0.5);
   for (int v = 0; v < P->rest.num_vertices(); ++v) {
-    if (P->regions.is_rigid(v))
+    if (P->regions.is_rigid(v)) {
       EXPECT_EQ(r.positions.row(v), m.apply(P->rest.V.row(v).transpose()).transpose());
-    else if (P->regions.labels[v] != Region::Support)
+    } else if (P->regions.labels[v] != Region::Support) {
       EXPECT_EQ(r.positions.row(v), P->rest.V.row(v));
+    }
   }
   EXPECT_TRUE(front.last_preflight().ok);
 }
