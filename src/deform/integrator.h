@@ -64,7 +64,7 @@ Eigen::Vector3d integrate_rk4(const Field& v, const Eigen::Vector3d& x, double t
   return integrate_rk4_state<Field, Eigen::Vector3d>(v, x, t0, t1, steps, stats);
 }
 
-/// Thrown by integrate_dopri5 when the step falls below h_min or the step budget runs out.
+/// Thrown by every DOPRI5 driver (scalar, lane driver, GLSL decoding) with path_line_failure's message.
 class IntegrationFailure : public SolverFailure {
  public:
   using SolverFailure::SolverFailure;

@@ -1,6 +1,6 @@
 #pragma once
 /// \file lane_driver.h
-/// DOPRI5 over many path lines at once: kLanes path lines advance in lock step through the vectorised
+/// The lane driver: DOPRI5 over many path lines at once; kLanes path lines advance in lock step through the
 /// FieldKernel, each with its own time, step size and accept/reject decision (the same tableau,
 /// error norm and controller as integrate_dopri5); a lane whose path line reaches t = 1 is refilled
 /// with the next one. A path line's result depends only on its own start point, so it is the same for
