@@ -89,18 +89,8 @@ TEST(LaneDriver, FailuresNameTheVertex) {
   const Batch b;
   const std::shared_ptr<Problem>& P = b.P;
   const std::vector<int>& support = b.support;
-  const FieldKernel& kernel = b.kernel;
-  const int n = b.n;
   auto message = [&](const IntegratorSettings& s, const Positions& rest) {
-    Positions out = rest;
-    std::vector<PathStats> stats(n);
-    std::vector<unsigned char> violation(n);
-    try {
-      integrate_path_lines(kernel, s, rest, support, 0, n, out, stats, violation);
-    } catch (const IntegrationFailure& e) {
-      return std::string(e.what());
-    }
-    return std::string("no failure");
+    return test::lane_failure(b.kernel, s, rest, support);  // the whole support: the failing vertex is named
   };
   IntegratorSettings few = P->integration;
   few.max_steps = 2;
@@ -111,7 +101,7 @@ TEST(LaneDriver, FailuresNameTheVertex) {
   EXPECT_NE(message(steep, P->rest.V).find("below h_min 0.05 at t = 0 for vertex "), std::string::npos)
       << message(steep, P->rest.V);
   Positions broken = P->rest.V;
-  const int bad = support[n / 2];
+  const int bad = support[b.n / 2];
   broken(bad, 0) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_NE(message(P->integration, broken).find("non-finite state at t = 0 for vertex " + std::to_string(bad) + " "),
             std::string::npos)

@@ -39,19 +39,25 @@ inline std::string scalar_failure(const DeformationField& field, const Integrato
   return "no failure";
 }
 
-// What the lane driver throws for `vertex`'s path line ("no failure" if nothing).
+// What the lane driver throws for the path lines of `vertices` ("no failure" if nothing).
 inline std::string lane_failure(const FieldKernel& kernel, const IntegratorSettings& s, const Positions& rest,
-                                int vertex) {
-  const std::vector<int> one{vertex};
+                                const std::vector<int>& vertices) {
+  const int n = static_cast<int>(vertices.size());
   Positions out = rest;
-  std::vector<PathStats> stats(1);
-  std::vector<unsigned char> violation(1);
+  std::vector<PathStats> stats(n);
+  std::vector<unsigned char> violation(n);
   try {
-    integrate_path_lines(kernel, s, rest, one, 0, 1, out, stats, violation);
+    integrate_path_lines(kernel, s, rest, vertices, 0, n, out, stats, violation);
   } catch (const IntegrationFailure& e) {
     return e.what();
   }
   return "no failure";
+}
+
+// Same for `vertex`'s path line alone.
+inline std::string lane_failure(const FieldKernel& kernel, const IntegratorSettings& s, const Positions& rest,
+                                int vertex) {
+  return lane_failure(kernel, s, rest, std::vector<int>{vertex});
 }
 
 }  // namespace vfsd::test
