@@ -1,6 +1,6 @@
 // The lane-batched DOPRI5 against the scalar integrator (issue 8: the optimised path changes no result
 // beyond its tolerance, and is independent of batch composition).
-#include "deform/path_line_batch.h"
+#include "deform/lane_driver.h"
 
 #include <gtest/gtest.h>
 
@@ -9,9 +9,11 @@
 #include <limits>
 #include <string>
 
+#include "deform/problem_field.h"
 #include "deform/reference_error.h"
 #include "deform/vfsd_deformer.h"
 #include "field/deformation_field.h"
+#include "support/path_line_failures.h"
 #include "support/scenarios.h"
 
 namespace vfsd {
@@ -20,13 +22,13 @@ namespace {
 // The test cylinder's support path lines and its field kernel, for calling integrate_path_lines directly.
 struct Batch {
   std::shared_ptr<Problem> P = test::cylinder_problem();
-  FieldKernel kernel{DeformationField(P->boundaries.inner, P->boundaries.outer, P->boundaries.params, P->motion,
-                                      MotionField::from_motion(P->motion))};
+  DeformationField field = make_vfsd_field(*P, 1.0);
+  FieldKernel kernel{field};
   std::vector<int> support = P->regions.vertices(Region::Support);
   int n = static_cast<int>(support.size());
 };
 
-TEST(PathLineBatch, MatchesScalarDeformerWithinTolerance) {
+TEST(LaneDriver, MatchesScalarDeformerWithinTolerance) {
   for (const char* motion : {R"({"type":"rotate","axis":[1,0,0],"angle_deg":90})", R"({"type":"translate","offset":[0,0.8,0.4]})"}) {
     const auto P = test::cylinder_problem({.motion = motion});
     VfsdDeformer scalar({.vectorized = false});
@@ -62,7 +64,7 @@ TEST(PathLineBatch, MatchesScalarDeformerWithinTolerance) {
   }
 }
 
-TEST(PathLineBatch, ResultDoesNotDependOnBatchComposition) {
+TEST(LaneDriver, ResultDoesNotDependOnBatchComposition) {
   const Batch b;
   const std::shared_ptr<Problem>& P = b.P;
   const std::vector<int>& support = b.support;
@@ -83,40 +85,45 @@ TEST(PathLineBatch, ResultDoesNotDependOnBatchComposition) {
 }
 
 // The lane driver's failures name the vertex and the time, as integrate_dopri5's do.
-TEST(PathLineBatch, FailuresNameTheVertex) {
+TEST(LaneDriver, FailuresNameTheVertex) {
   const Batch b;
   const std::shared_ptr<Problem>& P = b.P;
   const std::vector<int>& support = b.support;
-  const FieldKernel& kernel = b.kernel;
-  const int n = b.n;
   auto message = [&](const IntegratorSettings& s, const Positions& rest) {
-    Positions out = rest;
-    std::vector<PathStats> stats(n);
-    std::vector<unsigned char> violation(n);
-    try {
-      integrate_path_lines(kernel, s, rest, support, 0, n, out, stats, violation);
-    } catch (const IntegrationFailure& e) {
-      return std::string(e.what());
-    }
-    return std::string("no failure");
+    return test::lane_failure(b.kernel, s, rest, support);  // the whole support: the failing vertex is named
   };
   IntegratorSettings few = P->integration;
   few.max_steps = 2;
-  EXPECT_NE(message(few, P->rest.V).find("more than 2 steps for vertex "), std::string::npos)
+  EXPECT_NE(message(few, P->rest.V).find("more than 2 steps before t = 1 for vertex "), std::string::npos)
       << message(few, P->rest.V);
   IntegratorSettings steep = P->integration;
   steep.atol = 1e-14, steep.h_min = 0.05;  // the first step (0.1) is rejected and shrinks below h_min
   EXPECT_NE(message(steep, P->rest.V).find("below h_min 0.05 at t = 0 for vertex "), std::string::npos)
       << message(steep, P->rest.V);
   Positions broken = P->rest.V;
-  const int bad = support[n / 2];
+  const int bad = support[b.n / 2];
   broken(bad, 0) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_NE(message(P->integration, broken).find("non-finite state at t = 0 for vertex " + std::to_string(bad) + " "),
             std::string::npos)
       << message(P->integration, broken);
 }
 
-TEST(PathLineBatch, AccurateAgainstRk4Reference) {
+// One wording for every integrator (path_line_failure): the lane driver's message is the scalar
+// integrator's, word for word, for each failure (the GLSL decoding joins them in path_line_status_test).
+TEST(LaneDriver, FailuresWordedAsTheScalarIntegrator) {
+  const Batch b;
+  const int vertex = b.support[b.n / 3];
+  for (const auto f : {test::ProvokedFailure::NonFinite, test::ProvokedFailure::StepBelowHmin,
+                       test::ProvokedFailure::TooManySteps}) {
+    const IntegratorSettings s = test::provoking_settings(b.P->integration, f);
+    const Positions rest = test::provoking_rest(b.P->rest.V, f, vertex);
+    const std::string scalar = test::scalar_failure(b.field, s, rest, vertex);
+    EXPECT_NE(scalar.find(" for vertex " + std::to_string(vertex) + " "), std::string::npos) << scalar;
+    EXPECT_EQ(test::lane_failure(b.kernel, s, rest, vertex), scalar);
+  }
+}
+
+TEST(LaneDriver, AccurateAgainstRk4Reference) {
   // Issue 8's accuracy target: final positions within 1e-5 × bbox diagonal of RK4 with many steps.
   // Every support vertex is compared (samples miss the worst path lines, reference_error.h). The
   // Table 1 tolerance 3e-8 meets the target with every kernel code.
