@@ -10,6 +10,7 @@ fig4_scene() {  # NAME SUBSTITUTE LABEL VIEW UP [FIT]  (FIT: moving = zoom on th
   if [ -n "$fit" ]; then fitargs=(--fit "$fit" --zoom 0.6); rowfit=(--fit "$fit"); fi
   scene "$name" "$sub"
   local cmp="$WORK/compare_$label"
+  rm -rf "$cmp"  # compare refuses a folder that holds its records (the runner's rule)
   "$VFSD" compare "$SCEN" --amounts 1 -o "$cmp" > "$cmp.log" 2>&1 || echo "  compare $label: some methods failed (see $cmp.log)"
   render "fig4_${label}_rest.png" --color labels --view="$view" --up="$up" "${fitargs[@]}" --title "Fig. 4 $label: rest$SUBST"
   if [ -f "$cmp/vfsd_1.off" ]; then

@@ -30,11 +30,11 @@ def save(fig, name):
 
 
 sweep = os.path.join(work, "compare_sweep")
-if os.path.exists(os.path.join(sweep, "compare.csv")):
+if os.path.exists(os.path.join(sweep, "cells.csv")):
     meta = json.load(open(os.path.join(sweep, "scenario.json")))
     angle = meta.get("motion", {}).get("angle_deg", 90.0)
     series = {}
-    for row in csv.DictReader(open(os.path.join(sweep, "compare.csv"))):
+    for row in csv.DictReader(open(os.path.join(sweep, "cells.csv"))):
         if row["status"] != "ok" or not row["volume_change_pct"]:
             continue
         series.setdefault(row["method"], []).append((float(row["amount"]) * angle, abs(float(row["volume_change_pct"]))))
@@ -53,8 +53,11 @@ if os.path.exists(os.path.join(sweep, "compare.csv")):
 
 series = {}
 for d in sorted(glob.glob(os.path.join(work, "scaling_*"))):
-    for rep in glob.glob(os.path.join(d, "*_1.json")):
-        r = json.load(open(rep))
+    for path in glob.glob(os.path.join(d, "cells", "*.json")):  # vfsd compare's cell records
+        record = json.load(open(path))
+        if record.get("status") != "ok" or record.get("cell", {}).get("amount") != 1:
+            continue
+        r = record["report"]
         ms = r.get("timing_ms", {}).get("deform")
         if not ms:
             continue

@@ -77,6 +77,7 @@ if want table1 || want 4; then
   if [ "$have_compare" = 1 ]; then
     # Volume change vs bend angle: a sweep of amounts on the finger (Fig. 4 / Table 1 finger).
     scene fig4_finger_capsule_bend substitute_finger_cylinder.json
+    rm -rf "$WORK/compare_sweep"  # compare refuses a folder that holds its records (the runner's rule)
     mkdir -p "$WORK/compare_sweep"
     cp "$SCEN" "$WORK/compare_sweep/scenario.json"
     "$VFSD" compare "$SCEN" --amounts 0.25,0.5,0.75,1 -o "$WORK/compare_sweep" > "$WORK/compare_sweep.log" 2>&1 || true
@@ -91,6 +92,7 @@ t = 0.05 * 16 / n
 d["boundaries"]["inner"]["threshold"] = d["boundaries"]["outer"]["threshold"] = min(0.2, t)
 json.dump(d, open(sys.argv[2], "w"), indent=1)
 PYEOF
+      rm -rf "$WORK/scaling_$nz"
       "$VFSD" compare "$WORK/scaling_box_$nz.json" --amounts 1 -o "$WORK/scaling_$nz" > "$WORK/scaling_$nz.log" 2>&1 || true
     done
     "$PY" "$ROOT/paper_figures/plots.py" "$WORK" "$OUT" || failed+=("plots")
