@@ -352,33 +352,73 @@ bool looks_binary_off(const std::string& data) {
 
 // ---- PLY guard ---------------------------------------------------------------------------------------
 
-/// Walks the PLY body once (tokens for ASCII, bytes for binary) to check that every element and every
-/// list fits in the file. CGAL's reader resizes lists to the count found in the file, so a corrupt
-/// count would otherwise allocate (and loop over) billions of entries. Returns "" when the layout fits.
-std::string check_ply_layout(const std::string& data) {
-  struct Property {
-    bool list = false;
-    int count_size = 0;  // list only
-    int value_size = 0;
-    bool count_signed = false;
-  };
-  struct Element {
+/// One property of a PLY element: a scalar (value_size bytes) or a list (count, then values).
+struct PlyProperty {
+  bool list = false;
+  int count_size = 0;  // list only
+  int value_size = 0;
+  bool count_signed = false;
+};
+
+struct PlyElement {
+  std::string name;
+  unsigned long long count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+struct PlyHeader {
+  std::string format;
+  std::vector<PlyElement> elements;
+  std::size_t body = 0;  // offset of the first byte after end_header
+};
+
+/// Bytes of a PLY scalar type, 0 for an unknown name.
+int ply_type_size(const std::string& t) {
+  if (t == "char" || t == "int8" || t == "uchar" || t == "uint8") return 1;
+  if (t == "short" || t == "int16" || t == "ushort" || t == "uint16") return 2;
+  if (t == "int" || t == "int32" || t == "uint" || t == "uint32" || t == "float" || t == "float32") return 4;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+
+/// Parses the rest of a `property` header line into the last element; returns why it is refused or "".
+std::string parse_ply_property(const std::string& line, std::istringstream& ls, std::vector<PlyElement>& elements) {
+  if (elements.empty()) return "property before any element";
+  PlyProperty p;
+  std::string type;
+  ls >> type;
+  if (type == "list") {
+    std::string count_type, value_type;
+    ls >> count_type >> value_type;
+    p.list = true;
+    p.count_size = ply_type_size(count_type);
+    p.value_size = ply_type_size(value_type);
+    p.count_signed = count_type == "char" || count_type == "int8" || count_type == "short" ||
+                     count_type == "int16" || count_type == "int" || count_type == "int32";
+    if (p.count_size == 0 || p.value_size == 0 || count_type == "float" || count_type == "float32" ||
+        count_type == "double" || count_type == "float64")
+      return "unsupported list types in '" + line + "'";
+  } else {
+    p.value_size = ply_type_size(type);
+    if (p.value_size == 0) return "unknown property type in '" + line + "'";
+    // CGAL reads vertex coordinates only as float or double (an integer x is a null dereference in
+    // PLY_element::assign; found by fuzzing, issue 9).
     std::string name;
-    unsigned long long count = 0;
-    std::vector<Property> properties;
-  };
-  const auto type_size = [](const std::string& t) -> int {
-    if (t == "char" || t == "int8" || t == "uchar" || t == "uint8") return 1;
-    if (t == "short" || t == "int16" || t == "ushort" || t == "uint16") return 2;
-    if (t == "int" || t == "int32" || t == "uint" || t == "uint32" || t == "float" || t == "float32") return 4;
-    if (t == "double" || t == "float64") return 8;
-    return 0;
-  };
+    ls >> name;
+    if (elements.back().name == "vertex" && (name == "x" || name == "y" || name == "z") && type != "float" &&
+        type != "float32" && type != "double" && type != "float64")
+      return "vertex property '" + name + "' must be float or double, got '" + type + "'";
+  }
+  elements.back().properties.push_back(p);
+  return "";
+}
+
+/// Parses the header up to end_header (format, elements, properties) and its format; returns why it is
+/// refused or "".
+std::string parse_ply_header(const std::string& data, PlyHeader& header) {
   std::istringstream is(data);
   std::string line;
   if (!std::getline(is, line) || line.rfind("ply", 0) != 0) return "missing 'ply' magic line";
-  std::string format;
-  std::vector<Element> elements;
   bool ended = false;
   while (std::getline(is, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -390,87 +430,59 @@ std::string check_ply_layout(const std::string& data) {
       break;
     }
     if (word == "format") {
-      ls >> format;
+      ls >> header.format;
     } else if (word == "element") {
-      Element e;
+      PlyElement e;
       std::string count;
       if (!(ls >> e.name >> count)) return "malformed element line '" + line + "'";
       char* end = nullptr;
       errno = 0;
       e.count = std::strtoull(count.c_str(), &end, 10);
       if (*end != '\0' || errno != 0 || count[0] == '-') return "malformed element count '" + count + "'";
-      elements.push_back(e);
+      header.elements.push_back(e);
     } else if (word == "property") {
-      if (elements.empty()) return "property before any element";
-      Property p;
-      std::string type;
-      ls >> type;
-      if (type == "list") {
-        std::string count_type, value_type;
-        ls >> count_type >> value_type;
-        p.list = true;
-        p.count_size = type_size(count_type);
-        p.value_size = type_size(value_type);
-        p.count_signed = count_type == "char" || count_type == "int8" || count_type == "short" ||
-                         count_type == "int16" || count_type == "int" || count_type == "int32";
-        if (p.count_size == 0 || p.value_size == 0 || count_type == "float" || count_type == "float32" ||
-            count_type == "double" || count_type == "float64")
-          return "unsupported list types in '" + line + "'";
-      } else {
-        p.value_size = type_size(type);
-        if (p.value_size == 0) return "unknown property type in '" + line + "'";
-        // CGAL reads vertex coordinates only as float or double (an integer x is a null dereference in
-        // PLY_element::assign; found by fuzzing, issue 9).
-        std::string name;
-        ls >> name;
-        if (elements.back().name == "vertex" && (name == "x" || name == "y" || name == "z") && type != "float" &&
-            type != "float32" && type != "double" && type != "float64")
-          return "vertex property '" + name + "' must be float or double, got '" + type + "'";
-      }
-      elements.back().properties.push_back(p);
+      const std::string why = parse_ply_property(line, ls, header.elements);
+      if (!why.empty()) return why;
     } else {
       return "unknown header line '" + line + "'";
     }
   }
   if (!ended) return "header has no 'end_header'";
-  const bool ascii = format == "ascii";
-  const bool little = format == "binary_little_endian";
-  if (!ascii && !little && format != "binary_big_endian") return "unknown format '" + format + "'";
+  if (header.format != "ascii" && header.format != "binary_little_endian" && header.format != "binary_big_endian")
+    return "unknown format '" + header.format + "'";
+  header.body = static_cast<std::size_t>(is.tellg() < 0 ? data.size() : std::size_t(is.tellg()));
+  return "";
+}
 
-  const std::size_t body = static_cast<std::size_t>(is.tellg() < 0 ? data.size() : std::size_t(is.tellg()));
-  const double remaining_bytes = static_cast<double>(data.size() - std::min(body, data.size()));
-  // Every item needs at least one token (ASCII: ≥ 2 bytes) or its scalar bytes (binary): bound counts
-  // before walking, so the walk itself is bounded by the file size.
-  for (const Element& e : elements) {
-    double item_bytes = ascii ? 2.0 * std::max<std::size_t>(e.properties.size(), 1) : 0.0;
-    if (!ascii)
-      for (const Property& p : e.properties) item_bytes += p.list ? p.count_size : p.value_size;
-    if (static_cast<double>(e.count) * std::max(item_bytes, 1.0) > remaining_bytes + 1.0)
-      return detail::concat("header announces ", e.count, " '", e.name, "' elements, more than the file can hold");
-  }
-  if (ascii) {
-    std::istringstream body_stream(data.substr(std::min(body, data.size())));
-    std::string tok;
-    for (const Element& e : elements)
-      for (unsigned long long i = 0; i < e.count; ++i)
-        for (const Property& p : e.properties) {
+/// Walks the ASCII body token by token; returns why it does not fit or "".
+std::string walk_ply_ascii_body(const std::string& data, const PlyHeader& header, double remaining_bytes) {
+  std::istringstream body_stream(data.substr(std::min(header.body, data.size())));
+  std::string tok;
+  for (const PlyElement& e : header.elements)
+    for (unsigned long long i = 0; i < e.count; ++i)
+      for (const PlyProperty& p : e.properties) {
+        if (!(body_stream >> tok)) return detail::concat("truncated in element '", e.name, "' ", i);
+        if (!p.list) continue;
+        char* end = nullptr;
+        const double n = std::strtod(tok.c_str(), &end);
+        if (*end != '\0' || !(n >= 0) || n != std::floor(n) || n > remaining_bytes)
+          return detail::concat("element '", e.name, "' ", i, ": bad list size '", tok, "'");
+        for (double k = 0; k < n; ++k)
           if (!(body_stream >> tok)) return detail::concat("truncated in element '", e.name, "' ", i);
-          if (!p.list) continue;
-          char* end = nullptr;
-          const double n = std::strtod(tok.c_str(), &end);
-          if (*end != '\0' || !(n >= 0) || n != std::floor(n) || n > remaining_bytes)
-            return detail::concat("element '", e.name, "' ", i, ": bad list size '", tok, "'");
-          for (double k = 0; k < n; ++k)
-            if (!(body_stream >> tok)) return detail::concat("truncated in element '", e.name, "' ", i);
-        }
-    return "";
-  }
-  std::size_t pos = body;
-  const auto read_count = [&](const Property& p, double& n) {
+      }
+  return "";
+}
+
+/// Walks the binary body byte by byte (list counts read in the file's byte order); returns why it does
+/// not fit or "".
+std::string walk_ply_binary_body(const std::string& data, const PlyHeader& header, bool little) {
+  std::size_t pos = header.body;
+  const auto read_count = [&](const PlyProperty& p, double& n) {
     if (pos + static_cast<std::size_t>(p.count_size) > data.size()) return false;
     unsigned long long v = 0;
     for (int b = 0; b < p.count_size; ++b) {
-      const auto byte = static_cast<unsigned char>(data[pos + static_cast<std::size_t>(little ? b : p.count_size - 1 - b)]);
+      const auto at = pos + static_cast<std::size_t>(little ? b : p.count_size - 1 - b);
+      const auto byte = static_cast<unsigned char>(data[at]);
       v |= static_cast<unsigned long long>(byte) << (8 * b);
     }
     pos += static_cast<std::size_t>(p.count_size);
@@ -478,9 +490,9 @@ std::string check_ply_layout(const std::string& data) {
     n = negative ? -1.0 : static_cast<double>(v);
     return true;
   };
-  for (const Element& e : elements)
+  for (const PlyElement& e : header.elements)
     for (unsigned long long i = 0; i < e.count; ++i)
-      for (const Property& p : e.properties) {
+      for (const PlyProperty& p : e.properties) {
         double n = 1.0;
         if (p.list && !read_count(p, n)) return detail::concat("truncated in element '", e.name, "' ", i);
         if (n < 0) return detail::concat("element '", e.name, "' ", i, ": negative list size");
@@ -490,6 +502,28 @@ std::string check_ply_layout(const std::string& data) {
         pos += static_cast<std::size_t>(bytes);
       }
   return "";
+}
+
+/// Walks the PLY body once (tokens for ASCII, bytes for binary) to check that every element and every
+/// list fits in the file. CGAL's reader resizes lists to the count found in the file, so a corrupt
+/// count would otherwise allocate (and loop over) billions of entries. Returns "" when the layout fits.
+std::string check_ply_layout(const std::string& data) {
+  PlyHeader header;
+  const std::string why = parse_ply_header(data, header);
+  if (!why.empty()) return why;
+  const bool ascii = header.format == "ascii";
+  const double remaining_bytes = static_cast<double>(data.size() - std::min(header.body, data.size()));
+  // Every item needs at least one token (ASCII: ≥ 2 bytes) or its scalar bytes (binary): bound counts
+  // before walking, so the walk itself is bounded by the file size.
+  for (const PlyElement& e : header.elements) {
+    double item_bytes = ascii ? 2.0 * std::max<std::size_t>(e.properties.size(), 1) : 0.0;
+    if (!ascii)
+      for (const PlyProperty& p : e.properties) item_bytes += p.list ? p.count_size : p.value_size;
+    if (static_cast<double>(e.count) * std::max(item_bytes, 1.0) > remaining_bytes + 1.0)
+      return detail::concat("header announces ", e.count, " '", e.name, "' elements, more than the file can hold");
+  }
+  if (ascii) return walk_ply_ascii_body(data, header, remaining_bytes);
+  return walk_ply_binary_body(data, header, header.format == "binary_little_endian");
 }
 
 // ---- reading --------------------------------------------------------------------------------------
