@@ -36,6 +36,10 @@ Eigen::Vector2d triangle_singular_values(const Eigen::Vector3d& a, const Eigen::
   return {s1, s2};
 }
 
+Eigen::Vector3d singular_values(const Eigen::Matrix3d& F) {
+  return Eigen::JacobiSVD<Eigen::Matrix3d>(F).singularValues();
+}
+
 namespace {
 
 struct FaceValue {
@@ -121,12 +125,8 @@ SurfaceDistortion evaluate_surface_distortion(const Mesh& rest, const Positions&
     fv.weight = area0;
     const double ratio = s(0) * s(1);
     fv.area_log = ratio > 0.0 ? std::abs(std::log(ratio)) : std::log(kConformalCap);
-    if (s(1) <= 1e-12 * s(0) || s(1) == 0.0) {
-      ++out.collapsed_faces;
-      fv.conformal = kConformalCap;
-    } else {
-      fv.conformal = std::min(kConformalCap, s(0) / s(1));
-    }
+    out.collapsed_faces += is_collapsed(s(0), s(1));
+    fv.conformal = conformal_ratio(s(0), s(1));
     all.push_back(fv);
     if (support_face && (*support_face)[f]) sup.push_back(fv);
   }

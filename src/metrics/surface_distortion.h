@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mesh/mesh.h"
+#include "metrics/singular_values.h"
 
 namespace vfsd {
 
@@ -25,14 +26,11 @@ struct DistortionStats {
   double conformal_max = 1.0;    ///< max σ₁/σ₂, capped at kConformalCap for collapsed triangles
 };
 
-/// σ₁/σ₂ of a collapsed triangle (σ₂ ≈ 0) is reported as this value instead of infinity.
-inline constexpr double kConformalCap = 1e12;
-
 struct SurfaceDistortion {
   DistortionStats all;           ///< every non-degenerate face
   DistortionStats support;       ///< faces with at least one support vertex (empty without regions)
   int degenerate_rest_faces = 0; ///< rest area ≤ 1e-14·diag², skipped
-  int collapsed_faces = 0;       ///< deformed σ₂ ≤ 1e-12·σ₁ (conformal ratio capped)
+  int collapsed_faces = 0;       ///< deformed σ₂ ≤ σ₁/kConformalCap (is_collapsed; conformal ratio capped)
   int flipped_faces = 0;         ///< normal turned > 90° against the locally rigidly aligned rest normal
   int flipped_faces_vs_rest = 0; ///< normal turned > 90° against the unaligned rest normal
 };
