@@ -9,15 +9,21 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include <Eigen/Geometry>
-#include <Eigen/SVD>
+#include <Eigen/QR>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <mutex>
+#include <tuple>
+#include <unordered_map>
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/statistics.h"
+#include "metrics/singular_values.h"
 
 namespace vfsd {
 
@@ -26,13 +32,15 @@ void FieldDistortionSettings::validate() const {
              "FieldDistortionSettings: voxel_size must be >= 0 (0 = automatic), got ", voxel_size);
   VFSD_CHECK(std::isfinite(voxels_per_diagonal) && voxels_per_diagonal >= 4.0,
              "FieldDistortionSettings: voxels_per_diagonal must be >= 4, got ", voxels_per_diagonal);
-  VFSD_CHECK(exterior_band >= 0 && exterior_band <= 2, "FieldDistortionSettings: exterior_band must be 0, 1 or 2, got ",
-             exterior_band);
+  VFSD_CHECK(exterior_band >= 0 && exterior_band <= 2,
+             "FieldDistortionSettings: exterior_band must be 0, 1 or 2, got ", exterior_band);
   VFSD_CHECK(max_voxels >= 1.0, "FieldDistortionSettings: max_voxels must be >= 1, got ", max_voxels);
   VFSD_CHECK(poisson_tolerance > 0.0 && poisson_tolerance < 1.0,
              "FieldDistortionSettings: poisson_tolerance must be in (0, 1), got ", poisson_tolerance);
   VFSD_CHECK(poisson_max_iterations >= 1, "FieldDistortionSettings: poisson_max_iterations must be >= 1, got ",
              poisson_max_iterations);
+  VFSD_CHECK(min_boundary_fraction >= 1e-6 && min_boundary_fraction <= 0.5,
+             "FieldDistortionSettings: min_boundary_fraction must be in [1e-6, 0.5], got ", min_boundary_fraction);
 }
 
 bool field_distortion_supported() { return true; }
@@ -83,17 +91,6 @@ Eigen::Vector3d closest_barycentric(const Eigen::Vector3d& p, const Eigen::Vecto
   return {1 - v - w, v, w};
 }
 
-/// Orthonormal frame (edge, in-plane normal, normal) of a triangle; identity for a degenerate one.
-Eigen::Matrix3d triangle_frame(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  const Eigen::Vector3d e = b - a, n = e.cross(c - a);
-  if (e.norm() == 0.0 || n.norm() == 0.0) return Eigen::Matrix3d::Identity();
-  Eigen::Matrix3d M;
-  M.col(0) = e.normalized();
-  M.col(2) = n.normalized();
-  M.col(1) = M.col(2).cross(M.col(0));
-  return M;
-}
-
 std::vector<openvdb::Vec3s> world_points(const Positions& V, double scale) {
   std::vector<openvdb::Vec3s> p(static_cast<std::size_t>(V.rows()));
   for (Eigen::Index i = 0; i < V.rows(); ++i)
@@ -105,28 +102,6 @@ std::vector<openvdb::Vec3I> triangles(const Faces& F) {
   std::vector<openvdb::Vec3I> t(static_cast<std::size_t>(F.rows()));
   for (Eigen::Index f = 0; f < F.rows(); ++f) t[f] = openvdb::Vec3I(F(f, 0), F(f, 1), F(f, 2));
   return t;
-}
-
-/// Dirichlet boundary for the harmonic extension: exterior neighbours of the unknowns carry known u_k.
-struct DirichletFromSlots {
-  const openvdb::Int32Tree* slots;
-  const std::vector<double>* values;       // u_k per domain slot
-  const std::vector<unsigned char>* known; // 1 for Dirichlet slots
-  void operator()(const Coord&, const Coord& nb, double& source, double& diagonal) const {
-    const int j = slots->getValue(nb);
-    if (j >= 0 && (*known)[j]) {
-      source -= (*values)[j];
-      diagonal -= 1.0;
-    }
-    // Otherwise the neighbour is outside the sampled region: zero-flux (Neumann), nothing to add.
-  }
-};
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(std::floor(q * (v.size() - 1) + 0.5)));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
 }
 
 void write_grid(const std::filesystem::path& path, openvdb::GridBase::Ptr grid) {
@@ -142,6 +117,481 @@ void write_grid(const std::filesystem::path& path, openvdb::GridBase::Ptr grid) 
     VFSD_THROW(IoError, path.string(), ": cannot write VDB: ", e.what());
   }
   commit_temporary(tmp, path);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Step 1: voxelise the rest shape.
+
+/// A boundary point of the harmonic extension: where the grid line from a voxel centre to an axis
+/// neighbour outside the rest surface crosses it, at `fraction`·h from the centre, with the exact
+/// displacement there (barycentric interpolation of the vertex displacements on the crossed triangle).
+struct Crossing {
+  double fraction = 1.0;
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();  ///< u at the (clamped) boundary point
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();  ///< u minus the affine fit there: the Poisson data
+};
+
+/// The least-squares affine fit u ≈ A·X + c of the vertex displacements. The harmonic extension is
+/// linear in its data and reproduces affine maps, so it is solved for the remainder w = u − (A·X + c):
+/// for an affine map w ≡ 0, whatever the solver tolerance and the boundary-point clamping.
+struct AffineFit {
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  Eigen::Vector3d operator()(const Eigen::Vector3d& X) const { return A * X + c; }
+};
+
+/// The sampled voxels and what the later steps compute on them.
+struct Samples {
+  double h = 0.0;
+  openvdb::math::Transform::Ptr xf;
+  openvdb::FloatGrid::Ptr sdf;     ///< interior-filled signed distance of the rest mesh
+  openvdb::Int32Grid::Ptr index;   ///< closest rest triangle per band voxel
+  std::vector<Coord> coord;        ///< sampled voxels
+  std::vector<float> dist;         ///< their signed distance
+  openvdb::Int32Tree::Ptr slots;   ///< ijk → position in `coord`, -1 elsewhere
+  std::vector<Eigen::Vector3d> u;  ///< step 2: displacement φ(X) − X
+  std::vector<unsigned char> failed;
+  /// Harmonic only: 6 entries per sample (direction 2·axis + (step > 0)) into `crossings`, -1 for none.
+  std::vector<int> crossing_of;
+  std::vector<Crossing> crossings;
+  AffineFit affine;  ///< harmonic only
+
+  std::size_t size() const { return coord.size(); }
+  Eigen::Vector3d centre(std::size_t i) const { return h * Eigen::Vector3d(coord[i].x(), coord[i].y(), coord[i].z()); }
+};
+
+/// Interior-filled SDF with the closest-triangle index (exterior band band+2 voxels: the sampled
+/// region reaches band+1, the stencil needs no more) and the voxels with SDF < reach.
+Samples voxelise(const Mesh& rest, double h, int band, float reach) {
+  Samples s;
+  s.h = h;
+  s.xf = openvdb::math::Transform::createLinearTransform(h);
+  const auto pts = world_points(rest.V, 1.0 / h);  // index space for the adapter
+  const auto tris = triangles(rest.F);
+  openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(pts, tris);
+  s.index = openvdb::Int32Grid::create(std::numeric_limits<openvdb::Int32>::max());
+  s.index->setTransform(s.xf->copy());
+  s.sdf = openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *s.xf, float(band + 2),
+                                                            std::numeric_limits<float>::max(), 0, s.index.get());
+  s.sdf->tree().voxelizeActiveTiles();
+  for (auto it = s.sdf->tree().cbeginValueOn(); it; ++it) {
+    if (*it < reach) {
+      s.coord.push_back(it.getCoord());
+      s.dist.push_back(*it);
+    }
+  }
+  s.slots = std::make_shared<openvdb::Int32Tree>(-1);
+  openvdb::tree::ValueAccessor<openvdb::Int32Tree> acc(*s.slots);
+  for (std::size_t i = 0; i < s.size(); ++i) acc.setValue(s.coord[i], static_cast<openvdb::Int32>(i));
+  s.u.assign(s.size(), Eigen::Vector3d::Zero());
+  s.failed.assign(s.size(), 0);
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Step 2a: the space map at every sampled voxel centre.
+
+/// Per-voxel det F, ‖FᵀF − I‖_F and σmax/σmin; det NaN where F could not be evaluated.
+struct VoxelFields {
+  explicit VoxelFields(std::size_t n) : det(n, std::numeric_limits<double>::quiet_NaN()), iso(n, 0.0), conf(n, 0.0) {}
+  void record(std::size_t i, const Eigen::Matrix3d& F) {
+    det[i] = F.determinant();
+    iso[i] = (F.transpose() * F - Eigen::Matrix3d::Identity()).norm();
+    const Eigen::Vector3d s = singular_values(F);
+    conf[i] = conformal_ratio(s(0), s(2));
+  }
+  bool evaluated(std::size_t i) const { return !std::isnan(det[i]); }
+  std::vector<double> det, iso, conf;
+};
+
+/// Runs `map_one(i)` over the samples in parallel; a voxel whose map throws or is not finite is failed.
+template <class MapOne>
+void for_each_mapped(Samples& s, std::size_t grain, const MapOne& map_one) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.size(), grain), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      try {
+        if (!map_one(i)) s.failed[i] = 1;
+      } catch (const std::exception&) {
+        s.failed[i] = 1;
+      }
+    }
+  });
+}
+
+/// φ at every sample (displacements); with the map's Jacobian also F on the evaluated voxels
+/// (SDF ≤ eval_reach; no stencil, so no extra sampled shell is needed there).
+void sample_space_map(const SpaceMap& map, float eval_reach, Samples& s, VoxelFields& fields) {
+  if (map.with_jacobian) {
+    for_each_mapped(s, 16, [&](std::size_t i) {
+      if (s.dist[i] > eval_reach) return true;
+      const Eigen::Vector3d X = s.centre(i);
+      Eigen::Matrix3d F;
+      const Eigen::Vector3d Y = map.with_jacobian(X, F);
+      if (!Y.allFinite() || !F.allFinite()) return false;
+      s.u[i] = Y - X;
+      fields.record(i, F);
+      return true;
+    });
+    return;
+  }
+  for_each_mapped(s, 64, [&](std::size_t i) {
+    const Eigen::Vector3d X = s.centre(i);
+    const Eigen::Vector3d Y = map(X);
+    if (!Y.allFinite()) return false;
+    s.u[i] = Y - X;
+    return true;
+  });
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Step 2b: the harmonic extension (boundary points on the surface, Poisson solve inside).
+
+AffineFit fit_affine(const Positions& rest, const Positions& deformed) {
+  const Eigen::RowVector3d centre = rest.colwise().mean();
+  Eigen::MatrixXd M(rest.rows(), 4);
+  M.leftCols(3) = rest.rowwise() - centre;  // centred: a well-conditioned least-squares problem
+  M.col(3).setOnes();
+  const Eigen::MatrixXd B = M.colPivHouseholderQr().solve(Eigen::MatrixXd(deformed - rest));  // 4×3
+  AffineFit fit;
+  fit.A = B.topRows(3).transpose();
+  fit.c = B.row(3).transpose() - fit.A * centre.transpose();
+  return fit;
+}
+
+/// Rest triangles binned by the voxel cells their bounding boxes touch: the grid line between two
+/// neighbouring voxel centres lies in those two cells, so their bins hold every triangle it can cross.
+class TriangleBins {
+ public:
+  TriangleBins(const Mesh& rest, double h) {
+    const double eps = 1e-9;  // a triangle on a cell face belongs to both cells
+    for (Eigen::Index f = 0; f < rest.F.rows(); ++f) {
+      Eigen::Vector3d lo = rest.V.row(rest.F(f, 0)), hi = lo;
+      for (int k = 1; k < 3; ++k) {
+        lo = lo.cwiseMin(rest.V.row(rest.F(f, k)).transpose());
+        hi = hi.cwiseMax(rest.V.row(rest.F(f, k)).transpose());
+      }
+      const auto cell = [&](double x, double shift) { return static_cast<int>(std::floor(x / h + 0.5 + shift)); };
+      for (int i = cell(lo.x(), -eps); i <= cell(hi.x(), eps); ++i)
+        for (int j = cell(lo.y(), -eps); j <= cell(hi.y(), eps); ++j)
+          for (int k = cell(lo.z(), -eps); k <= cell(hi.z(), eps); ++k) bins_[key(Coord(i, j, k))].push_back(int(f));
+    }
+  }
+  const std::vector<int>* find(const Coord& c) const {
+    const auto it = bins_.find(key(c));
+    return it == bins_.end() ? nullptr : &it->second;
+  }
+
+ private:
+  static std::uint64_t key(const Coord& c) {
+    const auto part = [](int v) { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(v) & 0x1FFFFFu); };
+    return part(c.x()) | part(c.y()) << 21 | part(c.z()) << 42;
+  }
+  std::unordered_map<std::uint64_t, std::vector<int>> bins_;
+};
+
+/// Where the segment X + t·d (t ∈ [−slack, 1 + slack]) crosses triangle (a, b, c) (Möller–Trumbore):
+/// t and the barycentric weights, or nothing.
+bool segment_hit(const Eigen::Vector3d& X, const Eigen::Vector3d& d, const Eigen::Vector3d& a,
+                 const Eigen::Vector3d& b, const Eigen::Vector3d& c, double slack, double& t, Eigen::Vector3d& w) {
+  const Eigen::Vector3d e1 = b - a, e2 = c - a, p = d.cross(e2);
+  const double det = e1.dot(p);
+  if (std::abs(det) <= 1e-14 * e1.norm() * e2.norm() * d.norm()) return false;  // parallel to the line
+  const Eigen::Vector3d s = X - a, q = s.cross(e1);
+  const double v = s.dot(p) / det, w2 = d.dot(q) / det;
+  const double tol = 1e-10;  // hits on shared edges count for both triangles (same t)
+  if (v < -tol || w2 < -tol || v + w2 > 1.0 + tol) return false;
+  t = e2.dot(q) / det;
+  if (t < -slack || t > 1.0 + slack) return false;
+  w = {1.0 - v - w2, v, w2};
+  return true;
+}
+
+/// The boundary point on the grid line from sample i towards its outside neighbour `nb`.
+/// Exact: the first crossing of the segment with a rest triangle, its displacement interpolated on
+/// that triangle. Fallback when none is found (the SDF sign and the triangles disagree within float
+/// rounding): the SDF's linear zero on the segment, displacement of the closest point on the candidate
+/// triangles. nullopt when no triangle is near (cannot happen for a closed mesh).
+std::optional<Crossing> find_crossing(const Mesh& rest, const Positions& deformed, const TriangleBins& bins,
+                                      const Samples& s, std::size_t i, const Coord& nb, float nb_dist,
+                                      double min_fraction, bool& approximate) {
+  const Eigen::Vector3d X = s.centre(i);
+  const Eigen::Vector3d d = s.h * Eigen::Vector3d(nb.x() - s.coord[i].x(), nb.y() - s.coord[i].y(),
+                                                  nb.z() - s.coord[i].z());
+  std::vector<int> candidates;
+  for (const Coord& c : {s.coord[i], nb})
+    if (const auto* b = bins.find(c)) candidates.insert(candidates.end(), b->begin(), b->end());
+  if (candidates.empty()) return std::nullopt;
+  const auto corner = [&](const Positions& P, int f, int k) -> Eigen::Vector3d { return P.row(rest.F(f, k)); };
+  const auto displacement = [&](int f, const Eigen::Vector3d& w) {
+    Eigen::Vector3d u = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) u += w(k) * (corner(deformed, f, k) - corner(rest.V, f, k));
+    return u;
+  };
+  double best_t = std::numeric_limits<double>::infinity();
+  Crossing out;
+  for (int f : candidates) {
+    double t;
+    Eigen::Vector3d w;
+    if (segment_hit(X, d, corner(rest.V, f, 0), corner(rest.V, f, 1), corner(rest.V, f, 2), 1e-3, t, w) &&
+        t < best_t) {
+      best_t = t;
+      out.u = displacement(f, w);
+    }
+  }
+  approximate = !std::isfinite(best_t);
+  if (approximate) {
+    const double di = s.dist[i];
+    best_t = di / (di - double(nb_dist));
+    const Eigen::Vector3d C = X + best_t * d;
+    double best_d2 = std::numeric_limits<double>::infinity();
+    for (int f : candidates) {
+      const Eigen::Vector3d a = corner(rest.V, f, 0), b = corner(rest.V, f, 1), c = corner(rest.V, f, 2);
+      const Eigen::Vector3d w = closest_barycentric(C, a, b, c);
+      const double d2 = (w(0) * a + w(1) * b + w(2) * c - C).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        out.u = displacement(f, w);
+      }
+    }
+  }
+  // A crossing at (or, within rounding, behind) the centre would make the stencil weight 1/fraction
+  // unbounded: clamp, moving the value with the affine fit (exact for affine maps; otherwise an
+  // O(min_fraction·h·|∇w|) shift).
+  out.fraction = std::clamp(best_t, min_fraction, 1.0);
+  out.u += s.affine.A * ((out.fraction - best_t) * d);
+  out.w = out.u - s.affine(X + out.fraction * d);
+  return out;
+}
+
+/// Boundary points for every sample next to the surface (an axis neighbour with SDF ≥ 0). Returns
+/// how many were approximate (see find_crossing); a sample with an unresolvable neighbour is failed.
+long long find_boundary_points(const Mesh& rest, const Positions& deformed, double min_fraction, Samples& s) {
+  s.affine = fit_affine(rest.V, deformed);
+  std::vector<std::pair<std::size_t, int>> pairs;  // (sample, direction)
+  {
+    openvdb::tree::ValueAccessor<const openvdb::Int32Tree> acc(*s.slots);
+    for (std::size_t i = 0; i < s.size(); ++i)
+      for (int dir = 0; dir < 6; ++dir) {
+        Coord nb = s.coord[i];
+        nb[dir / 2] += dir % 2 ? 1 : -1;
+        if (acc.getValue(nb) < 0) pairs.emplace_back(i, dir);
+      }
+  }
+  const TriangleBins bins(rest, s.h);
+  s.crossing_of.assign(6 * s.size(), -1);
+  s.crossings.assign(pairs.size(), Crossing{});
+  std::vector<unsigned char> approximate(pairs.size(), 0), missing(pairs.size(), 0);
+  const tbb::blocked_range<std::size_t> all_pairs(0, pairs.size(), 64);
+  tbb::parallel_for(all_pairs, [&](const tbb::blocked_range<std::size_t>& r) {
+    openvdb::FloatGrid::ConstAccessor sdf = s.sdf->getConstAccessor();
+    for (std::size_t p = r.begin(); p != r.end(); ++p) {
+      const auto [i, dir] = pairs[p];
+      Coord nb = s.coord[i];
+      nb[dir / 2] += dir % 2 ? 1 : -1;
+      bool approx = false;
+      const auto c = find_crossing(rest, deformed, bins, s, i, nb, sdf.getValue(nb), min_fraction, approx);
+      approximate[p] = approx;
+      missing[p] = !c;
+      if (c) s.crossings[p] = *c;
+    }
+  });
+  long long approximate_count = 0;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const auto [i, dir] = pairs[p];
+    s.crossing_of[6 * i + dir] = static_cast<int>(p);
+    approximate_count += approximate[p];
+    if (missing[p]) s.failed[i] = 1;
+  }
+  return approximate_count;
+}
+
+/// Dirichlet data at the boundary points, second order and symmetric (Gibou, Fedkiw, Cheng, Kang
+/// 2002): the outside neighbour's value is extrapolated linearly from u_i and the boundary value g at
+/// fraction θ, u_ghost = (g + (θ − 1)·u_i)/θ, so the 7-point row gets (g − u_i)/θ for that neighbour.
+/// Exact for affine u; only the diagonal changes, so the matrix stays symmetric (PCG applies).
+struct BoundaryPointCondition {
+  const Samples* s;
+  int component;
+  void operator()(const Coord& ijk, const Coord& nb, double& source, double& diagonal) const {
+    const int i = s->slots->getValue(ijk);
+    int dir = 0;
+    for (int k = 0; k < 3; ++k)
+      if (nb[k] != ijk[k]) dir = 2 * k + (nb[k] > ijk[k]);
+    const int c = i < 0 ? -1 : s->crossing_of[6 * static_cast<std::size_t>(i) + dir];
+    if (c < 0) return;  // unresolved boundary point (sample failed): zero flux, the value is not used
+    const Crossing& x = s->crossings[c];
+    source -= x.w(component) / x.fraction;
+    diagonal -= 1.0 / x.fraction;
+  }
+};
+
+/// Δw = 0 inside with the boundary points as Dirichlet data, one solve per component (OpenVDB's PCG
+/// with incomplete Cholesky), then u = affine fit + w. The 7-point stencil is OpenVDB's "staggered"
+/// Laplacian; its default collocated one spans two voxels (u_{i±2}) and would reach past the boundary
+/// points.
+void solve_harmonic(const FieldDistortionSettings& settings, Samples& s, FieldDistortion& out) {
+  openvdb::DoubleTree source(0.0);
+  {
+    openvdb::tree::ValueAccessor<openvdb::DoubleTree> acc(source);
+    for (const Coord& c : s.coord) acc.setValue(c, 0.0);
+  }
+  for (int k = 0; k < 3; ++k) {
+    openvdb::math::pcg::State state = openvdb::math::pcg::terminationDefaults<double>();
+    state.iterations = settings.poisson_max_iterations;
+    state.relativeError = settings.poisson_tolerance;
+    state.absoluteError = 0.0;
+    openvdb::util::NullInterrupter interrupter;
+    const auto sol = openvdb::tools::poisson::solveWithBoundaryConditions(
+        source, BoundaryPointCondition{&s, k}, state, interrupter, /*staggered=*/true);
+    out.poisson_iterations = std::max(out.poisson_iterations, state.iterations);
+    out.poisson_residual = std::max(out.poisson_residual, state.relativeError);
+    openvdb::tree::ValueAccessor<const openvdb::DoubleTree> acc(*sol);
+    for (std::size_t i = 0; i < s.size(); ++i) s.u[i](k) = acc.getValue(s.coord[i]);
+  }
+  for (std::size_t i = 0; i < s.size(); ++i) s.u[i] += s.affine(s.centre(i));
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Step 3: F = I + ∇u on the evaluated voxels.
+
+/// A point of a derivative stencil on one grid line: its offset from the voxel centre and u there.
+struct LinePoint {
+  double x;
+  Eigen::Vector3d u;
+};
+
+/// d/dx at 0 of the quadratic through three points (Lagrange): second order, exact for quadratics.
+Eigen::Vector3d derivative_at_zero(const LinePoint& p0, const LinePoint& p1, const LinePoint& p2) {
+  const auto weight = [](double xj, double xa, double xb) { return -(xa + xb) / ((xj - xa) * (xj - xb)); };
+  return weight(p0.x, p1.x, p2.x) * p0.u + weight(p1.x, p0.x, p2.x) * p1.u + weight(p2.x, p0.x, p1.x) * p2.u;
+}
+
+/// The points of sample i's grid line along axis k on one side (step ±1): up to two sampled
+/// neighbours, or the boundary point. Returns how many (0: neither a neighbour nor a boundary point).
+int line_points(const Samples& s, openvdb::tree::ValueAccessor<const openvdb::Int32Tree>& acc, std::size_t i, int k,
+                int step, LinePoint out[2], bool& boundary) {
+  boundary = false;
+  int n = 0;
+  for (int m = 1; m <= 2; ++m) {
+    Coord nb = s.coord[i];
+    nb[k] += step * m;
+    const int j = acc.getValue(nb);
+    if (j < 0 || s.failed[j]) break;
+    out[n++] = {step * m * s.h, s.u[j]};
+  }
+  if (n > 0) return n;
+  const int c = s.crossing_of.empty() ? -1 : s.crossing_of[6 * i + 2 * k + (step > 0)];
+  if (c < 0) return 0;
+  boundary = true;
+  out[0] = {step * s.crossings[c].fraction * s.h, s.crossings[c].u};
+  return 1;
+}
+
+/// ∂u/∂x_k at sample i: the quadratic through the nearest point on each side (a sampled neighbour or a
+/// boundary point) and the centre; central differences between two neighbours. A boundary point
+/// closer than h/2 is used with the two neighbours on the other side instead of the centre: through
+/// the centre its weight would be ~1/θ and amplify the error of u_i.
+bool axis_derivative(const Samples& s, openvdb::tree::ValueAccessor<const openvdb::Int32Tree>& acc, std::size_t i,
+                     int k, Eigen::Vector3d& out) {
+  LinePoint lo[2], hi[2];
+  bool lo_boundary, hi_boundary;
+  const int nlo = line_points(s, acc, i, k, -1, lo, lo_boundary), nhi = line_points(s, acc, i, k, 1, hi, hi_boundary);
+  if (nlo == 0 || nhi == 0) return false;
+  const double near = 0.5 * s.h;
+  if (hi_boundary && hi[0].x < near && nlo == 2) {
+    out = derivative_at_zero(lo[1], lo[0], hi[0]);
+  } else if (lo_boundary && -lo[0].x < near && nhi == 2) {
+    out = derivative_at_zero(lo[0], hi[0], hi[1]);
+  } else {
+    out = derivative_at_zero(lo[0], {0.0, s.u[i]}, hi[0]);
+  }
+  return true;
+}
+
+/// F on the samples with SDF ≤ eval_reach whose stencil is complete.
+void differentiate(const Samples& s, float eval_reach, VoxelFields& fields) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+    openvdb::tree::ValueAccessor<const openvdb::Int32Tree> acc(*s.slots);
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      if (s.dist[i] > eval_reach || s.failed[i]) continue;
+      Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+      bool ok = true;
+      for (int k = 0; k < 3 && ok; ++k) {
+        Eigen::Vector3d col = Eigen::Vector3d::Zero();
+        ok = axis_derivative(s, acc, i, k, col);
+        F.col(k) += col;
+      }
+      if (ok) fields.record(i, F);
+    }
+  });
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Step 4: statistics; step 5: VDB output.
+
+/// Statistics over the evaluated samples that `in_region` selects; nullopt when there are none.
+template <class InRegion>
+std::optional<FieldVoxelStats> statistics(const VoxelFields& f, const InRegion& in_region) {
+  FieldVoxelStats st;
+  st.det_min = std::numeric_limits<double>::infinity();
+  st.det_max = -st.det_min;
+  double err = 0.0, isum = 0.0, csum = 0.0;
+  long long nonpos = 0;
+  std::vector<double> conf;
+  for (std::size_t i = 0; i < f.det.size(); ++i) {
+    if (!f.evaluated(i) || !in_region(i)) continue;
+    ++st.voxels;
+    st.det_min = std::min(st.det_min, f.det[i]);
+    st.det_max = std::max(st.det_max, f.det[i]);
+    err += std::abs(f.det[i] - 1.0);
+    nonpos += f.det[i] <= 0.0;
+    isum += f.iso[i];
+    csum += f.conf[i];
+    st.conformal_max = std::max(st.conformal_max, f.conf[i]);
+    conf.push_back(f.conf[i]);
+  }
+  const auto p95 = percentile(std::move(conf), 0.95);
+  if (st.voxels == 0 || !p95) return std::nullopt;
+  const double n = static_cast<double>(st.voxels);
+  st.det_abs_err_mean = err / n;
+  st.det_nonpositive_fraction = static_cast<double>(nonpos) / n;
+  st.isometric_mean = isum / n;
+  st.conformal_mean = csum / n;
+  st.conformal_p95 = *p95;
+  return st;
+}
+
+/// det_F.vdb, conformal.vdb and isometric.vdb (FloatGrids on the evaluated voxels) into `dir`.
+std::vector<std::filesystem::path> write_vdbs(const std::filesystem::path& dir, const Samples& s,
+                                              const VoxelFields& f) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) VFSD_THROW(IoError, dir.string(), ": cannot create folder: ", ec.message());
+  const std::tuple<const char*, const std::vector<double>*, float> grids[] = {
+      {"det_F", &f.det, 1.0f}, {"conformal", &f.conf, 1.0f}, {"isometric", &f.iso, 0.0f}};
+  std::vector<std::filesystem::path> files;
+  for (const auto& [name, values, background] : grids) {
+    auto g = openvdb::FloatGrid::create(background);
+    g->setTransform(s.xf->copy());
+    g->setName(name);
+    g->setGridClass(openvdb::GRID_FOG_VOLUME);
+    openvdb::FloatGrid::Accessor acc = g->getAccessor();
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (f.evaluated(i)) acc.setValue(s.coord[i], float((*values)[i]));
+    files.push_back(dir / (std::string(name) + ".vdb"));
+    write_grid(files.back(), g);
+  }
+  return files;
+}
+
+/// Null reason when the bounding box holds more voxels than allowed; empty otherwise.
+std::string voxel_budget_problem(const Positions& rest, double h, int band, double max_voxels) {
+  const Eigen::Vector3d ext = rest.colwise().maxCoeff() - rest.colwise().minCoeff();
+  double cells = 1.0;
+  for (int k = 0; k < 3; ++k) cells *= ext(k) / h + 2.0 * (band + 3);
+  if (cells <= max_voxels) return {};
+  return detail::concat("voxel size ", h, " gives ~", cells, " voxels in the bounding box, above max_voxels ",
+                        max_voxels, " (use a larger --voxel-size)");
 }
 
 }  // namespace
@@ -163,8 +613,9 @@ FieldDistortion evaluate_field_distortion(const Mesh& rest, const Positions& def
   init_openvdb();
   FieldDistortion out;
   out.extension = space_map ? "space_map" : "harmonic";
-  const bool variational = space_map && space_map->with_jacobian;
-  out.gradient = variational ? "variational" : "central_differences";
+  out.gradient = space_map && space_map->with_jacobian ? "variational"
+                 : space_map                            ? "central_differences"
+                                                        : "boundary_points";
   const double h = field_voxel_size(rest.V, settings);
   out.voxel_size = h;
   if (!(h > 0.0)) {
@@ -172,237 +623,52 @@ FieldDistortion evaluate_field_distortion(const Mesh& rest, const Positions& def
     return out;
   }
   const int band = settings.exterior_band;
-  {
-    const Eigen::Vector3d ext = rest.V.colwise().maxCoeff() - rest.V.colwise().minCoeff();
-    double cells = 1.0;
-    for (int k = 0; k < 3; ++k) cells *= ext(k) / h + 2.0 * (band + 3);
-    if (cells > settings.max_voxels) {
-      out.null_reason = detail::concat("voxel size ", h, " gives ~", cells, " voxels in the bounding box, above max_voxels ",
-                                       settings.max_voxels, " (use a larger --voxel-size)");
-      return out;
-    }
-  }
-
+  out.null_reason = voxel_budget_problem(rest.V, h, band, settings.max_voxels);
+  if (!out.null_reason.empty()) return out;
   if (settings.levelset_volumes) {
     out.levelset_volume_rest = levelset_volume(rest.V, rest.F, h);
     out.levelset_volume_deformed = levelset_volume(deformed, rest.F, h);
   }
 
-  // Interior-filled SDF of the rest mesh with the closest-triangle index, exterior band band+2 voxels
-  // (the sampled region reaches band+1, the stencil needs no more).
-  auto xf = openvdb::math::Transform::createLinearTransform(h);
-  const auto pts = world_points(rest.V, 1.0 / h);  // index space for the adapter
-  const auto tris = triangles(rest.F);
-  openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(pts, tris);
-  auto index_grid = openvdb::Int32Grid::create(std::numeric_limits<openvdb::Int32>::max());
-  index_grid->setTransform(xf->copy());
-  auto sdf = openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *xf, float(band + 2),
-                                                               std::numeric_limits<float>::max(), 0, index_grid.get());
-  sdf->tree().voxelizeActiveTiles();
-
-  // Sampled domain: active voxels with sdf ≤ (band+1)·h; slot grid maps ijk → domain index.
-  std::vector<Coord> dom;
-  std::vector<float> dom_sdf;
-  const float reach = float((band + 1) * h);
-  for (auto it = sdf->tree().cbeginValueOn(); it; ++it) {
-    if (*it <= reach) {
-      dom.push_back(it.getCoord());
-      dom_sdf.push_back(*it);
-    }
-  }
-  const std::size_t n = dom.size();
-  if (n == 0) {
+  // The space map is sampled one voxel beyond the evaluated band (the central-difference stencil);
+  // the harmonic extension lives inside the rest surface only.
+  const float eval_reach = space_map ? float(band * h) : 0.0f;
+  const float reach = space_map ? std::nextafter(float((band + 1) * h), std::numeric_limits<float>::max()) : 0.0f;
+  Samples s = voxelise(rest, h, band, reach);
+  if (s.size() == 0) {
     out.null_reason = detail::concat("no voxel inside the rest mesh at voxel size ", h);
     return out;
   }
-  openvdb::Int32Tree slots(-1);
-  {
-    openvdb::tree::ValueAccessor<openvdb::Int32Tree> acc(slots);
-    for (std::size_t i = 0; i < n; ++i) acc.setValue(dom[i], static_cast<openvdb::Int32>(i));
-  }
-
-  std::vector<Eigen::Vector3d> U(n, Eigen::Vector3d::Zero());
-  std::vector<unsigned char> failed(n, 0);
-  const float eval_reach = float(band * h);
-  std::vector<double> det(n, std::numeric_limits<double>::quiet_NaN()), iso(n, 0.0), conf(n, 0.0);
-  const auto record = [&](std::size_t i, const Eigen::Matrix3d& F) {
-    det[i] = F.determinant();
-    iso[i] = (F.transpose() * F - Eigen::Matrix3d::Identity()).norm();
-    const Eigen::Vector3d s = Eigen::JacobiSVD<Eigen::Matrix3d>(F).singularValues();
-    conf[i] = s(2) > 1e-12 * s(0) ? std::min(1e12, s(0) / s(2)) : 1e12;
-  };
-  if (variational) {
-    // F straight from the map, on the evaluated voxels only (no stencil, so no extra sampled shell).
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t i = r.begin(); i != r.end(); ++i) {
-        if (dom_sdf[i] > eval_reach) continue;
-        const Eigen::Vector3d X(dom[i].x() * h, dom[i].y() * h, dom[i].z() * h);
-        try {
-          Eigen::Matrix3d F;
-          const Eigen::Vector3d Y = space_map->with_jacobian(X, F);
-          if (Y.allFinite() && F.allFinite()) {
-            U[i] = Y - X;
-            record(i, F);
-          } else {
-            failed[i] = 1;
-          }
-        } catch (const std::exception&) {
-          failed[i] = 1;
-        }
-      }
-    });
-  } else if (space_map) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t i = r.begin(); i != r.end(); ++i) {
-        const Eigen::Vector3d X(dom[i].x() * h, dom[i].y() * h, dom[i].z() * h);
-        try {
-          const Eigen::Vector3d Y = (*space_map)(X);
-          if (Y.allFinite())
-            U[i] = Y - X;
-          else
-            failed[i] = 1;
-        } catch (const std::exception&) {
-          failed[i] = 1;
-        }
-      }
-    });
+  VoxelFields fields(s.size());
+  if (space_map) {
+    sample_space_map(*space_map, eval_reach, s, fields);
   } else {
-    // Dirichlet values on and outside the surface, from the closest rest triangle.
-    std::vector<unsigned char> known(n, 0);
-    std::vector<Eigen::Matrix3d> rot(static_cast<std::size_t>(rest.F.rows()));
-    tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, rest.F.rows(), 256), [&](const tbb::blocked_range<Eigen::Index>& r) {
-      for (Eigen::Index f = r.begin(); f != r.end(); ++f) {
-        const Eigen::Matrix3d M0 = triangle_frame(rest.V.row(rest.F(f, 0)), rest.V.row(rest.F(f, 1)), rest.V.row(rest.F(f, 2)));
-        const Eigen::Matrix3d M1 =
-            triangle_frame(deformed.row(rest.F(f, 0)), deformed.row(rest.F(f, 1)), deformed.row(rest.F(f, 2)));
-        rot[f] = M1 * M0.transpose();
-      }
-    });
-    const auto& index_tree = index_grid->tree();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& r) {
-      openvdb::tree::ValueAccessor<const openvdb::Int32Tree> acc(index_tree);
-      for (std::size_t i = r.begin(); i != r.end(); ++i) {
-        if (dom_sdf[i] < 0.0f) continue;
-        const int t = acc.getValue(dom[i]);
-        if (t < 0 || t >= rest.F.rows()) {
-          failed[i] = 1;
-          continue;
-        }
-        const Eigen::Vector3d X(dom[i].x() * h, dom[i].y() * h, dom[i].z() * h);
-        const int a = rest.F(t, 0), b = rest.F(t, 1), c = rest.F(t, 2);
-        const Eigen::Vector3d w = closest_barycentric(X, rest.V.row(a), rest.V.row(b), rest.V.row(c));
-        const Eigen::Vector3d P = w(0) * rest.V.row(a) + w(1) * rest.V.row(b) + w(2) * rest.V.row(c);
-        const Eigen::Vector3d P1 = w(0) * deformed.row(a) + w(1) * deformed.row(b) + w(2) * deformed.row(c);
-        U[i] = P1 + rot[t] * (X - P) - X;
-        known[i] = 1;
-      }
-    });
-    // Interior: Δu = 0 per component with OpenVDB's Poisson solver.
-    openvdb::DoubleTree source(0.0);
-    bool any_unknown = false;
-    {
-      openvdb::tree::ValueAccessor<openvdb::DoubleTree> acc(source);
-      for (std::size_t i = 0; i < n; ++i)
-        if (dom_sdf[i] < 0.0f) {
-          acc.setValue(dom[i], 0.0);
-          any_unknown = true;
-        }
-    }
-    if (any_unknown) {
-      std::vector<double> comp(n);
-      for (int k = 0; k < 3; ++k) {
-        for (std::size_t i = 0; i < n; ++i) comp[i] = U[i](k);
-        DirichletFromSlots op{&slots, &comp, &known};
-        openvdb::math::pcg::State state = openvdb::math::pcg::terminationDefaults<double>();
-        state.iterations = settings.poisson_max_iterations;
-        state.relativeError = settings.poisson_tolerance;
-        state.absoluteError = 0.0;
-        openvdb::util::NullInterrupter interrupter;
-        auto sol = openvdb::tools::poisson::solveWithBoundaryConditions(source, op, state, interrupter);
-        out.poisson_iterations = std::max(out.poisson_iterations, state.iterations);
-        out.poisson_residual = std::max(out.poisson_residual, state.relativeError);
-        openvdb::tree::ValueAccessor<const openvdb::DoubleTree> sacc(*sol);
-        for (std::size_t i = 0; i < n; ++i)
-          if (dom_sdf[i] < 0.0f) U[i](k) = sacc.getValue(dom[i]);
-      }
-    }
+    out.boundary_points_approximate = find_boundary_points(rest, deformed, settings.min_boundary_fraction, s);
+    out.boundary_points = static_cast<long long>(s.crossings.size());
+    solve_harmonic(settings, s, out);
   }
+  if (!(space_map && space_map->with_jacobian)) differentiate(s, eval_reach, fields);
+  out.failed_voxels = std::count(s.failed.begin(), s.failed.end(), 1);
 
-  // F = I + ∇u (central differences) on voxels with sdf ≤ band·h whose 6 neighbours were sampled.
-  if (!variational) tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& r) {
-    openvdb::tree::ValueAccessor<const openvdb::Int32Tree> acc(slots);
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      if (dom_sdf[i] > eval_reach || failed[i]) continue;
-      Eigen::Matrix3d G;
-      bool ok = true;
-      for (int k = 0; k < 3 && ok; ++k) {
-        Coord lo = dom[i], hi = dom[i];
-        lo[k] -= 1;
-        hi[k] += 1;
-        const int jl = acc.getValue(lo), jh = acc.getValue(hi);
-        if (jl < 0 || jh < 0 || failed[jl] || failed[jh]) {
-          ok = false;
-          break;
-        }
-        G.col(k) = (U[jh] - U[jl]) / (2.0 * h);
-      }
-      if (!ok) continue;
-      record(i, Eigen::Matrix3d::Identity() + G);
-    }
-  });
-
-  std::vector<double> conf_eval;
-  conf_eval.reserve(n);
-  double det_min = std::numeric_limits<double>::infinity(), det_max = -det_min, err = 0.0, isum = 0.0, csum = 0.0;
-  long long count = 0, nonpos = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (failed[i]) ++out.failed_voxels;
-    if (std::isnan(det[i])) continue;
-    ++count;
-    det_min = std::min(det_min, det[i]);
-    det_max = std::max(det_max, det[i]);
-    err += std::abs(det[i] - 1.0);
-    nonpos += det[i] <= 0.0;
-    isum += iso[i];
-    csum += conf[i];
-    conf_eval.push_back(conf[i]);
-  }
-  if (count == 0) {
+  const auto all = statistics(fields, [](std::size_t) { return true; });
+  if (!all) {
     out.null_reason = detail::concat("no voxel with a complete stencil at voxel size ", h, " (", out.failed_voxels,
                                      " voxels could not be mapped)");
     return out;
   }
+  const float band_edge = float(-h);
+  out.interior = statistics(fields, [&](std::size_t i) { return s.dist[i] <= band_edge; });
+  out.band = statistics(fields, [&](std::size_t i) { return s.dist[i] > band_edge; });
   out.available = true;
-  out.voxels = count;
-  out.det_min = det_min;
-  out.det_max = det_max;
-  out.det_abs_err_mean = err / count;
-  out.det_nonpositive_fraction = static_cast<double>(nonpos) / count;
-  out.isometric_mean = isum / count;
-  out.conformal_mean = csum / count;
-  out.conformal_p95 = percentile(std::move(conf_eval), 0.95);
-
-  if (!settings.vdb_dir.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(settings.vdb_dir, ec);
-    if (ec) VFSD_THROW(IoError, settings.vdb_dir.string(), ": cannot create folder: ", ec.message());
-    auto make = [&](const char* name, const std::vector<double>& values, float background) {
-      auto g = openvdb::FloatGrid::create(background);
-      g->setTransform(xf->copy());
-      g->setName(name);
-      g->setGridClass(openvdb::GRID_FOG_VOLUME);
-      openvdb::FloatGrid::Accessor acc = g->getAccessor();
-      for (std::size_t i = 0; i < n; ++i)
-        if (!std::isnan(det[i])) acc.setValue(dom[i], float(values[i]));
-      return g;
-    };
-    const std::pair<const char*, const std::vector<double>*> fields[] = {{"det_F", &det}, {"conformal", &conf}, {"isometric", &iso}};
-    for (const auto& [name, values] : fields) {
-      const auto path = settings.vdb_dir / (std::string(name) + ".vdb");
-      write_grid(path, make(name, *values, std::string(name) == "isometric" ? 0.0f : 1.0f));
-      out.vdb_files.push_back(path);
-    }
-  }
+  out.voxels = all->voxels;
+  out.det_min = all->det_min;
+  out.det_max = all->det_max;
+  out.det_abs_err_mean = all->det_abs_err_mean;
+  out.det_nonpositive_fraction = all->det_nonpositive_fraction;
+  out.isometric_mean = all->isometric_mean;
+  out.conformal_mean = all->conformal_mean;
+  out.conformal_p95 = all->conformal_p95;
+  if (!settings.vdb_dir.empty()) out.vdb_files = write_vdbs(settings.vdb_dir, s, fields);
   return out;
 }
 

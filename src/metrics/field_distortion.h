@@ -1,23 +1,31 @@
 #pragma once
 /// \file field_distortion.h
 /// Volumetric distortion of a deformation measured on an OpenVDB grid (BASELINES.md §2c): the
-/// displacement u(X) = φ(X) − X is sampled at voxel centres X covering the interior of the rest shape
-/// plus a narrow exterior band, F = I + ∇u by central differences (the sampled region is one voxel
-/// wider than the evaluated one: dilate before differencing), and per voxel det F (local volume
-/// ratio), ‖FᵀF − I‖_F (isometric distortion) and σmax/σmin of F (conformal distortion).
+/// displacement u(X) = φ(X) − X is sampled at voxel centres X, F = I + ∇u per voxel, and per voxel
+/// det F (local volume ratio), ‖FᵀF − I‖_F (isometric distortion) and σmax/σmin of F (conformal
+/// distortion, singular_values.h). Statistics are reported over all evaluated voxels and separately
+/// for the interior (SDF ≤ −h: farther than one voxel edge inside the rest surface) and the band
+/// (SDF > −h: within one voxel edge of the surface, inside or outside).
 ///
 /// Where u comes from (FieldDistortion::extension):
 ///  - "space_map": a callback φ defined on all of space (VFSD: every voxel centre integrated with the
-///    same field and integrator as the vertices, see vfsd_space_map.h). Exact up to the integrator.
-///    When the map also gives its Jacobian (VFSD: the variational equation dF/dt = J_v F integrated
-///    along the path line), F is that Jacobian per voxel (gradient "variational"); otherwise central
-///    differences (gradient "central_differences").
-///  - "harmonic": for surface-only methods. Voxels on or outside the rest surface (SDF ≥ 0) get the
-///    Dirichlet value φ(X) = P' + R_t (X − P), where t is the closest rest triangle (OpenVDB's
-///    polygon index grid), P the closest point on it, P' the same barycentric point on the deformed
-///    triangle and R_t the rotation taking t's rest frame (edge, in-plane normal, normal) to its
-///    deformed frame (exact for rigid motions). Interior voxels (SDF < 0) solve Δu = 0 with OpenVDB's
-///    Poisson solver (PCG, incomplete Cholesky), one solve per component. Identical for every method.
+///    same field and integrator as the vertices, see vfsd_space_map.h), sampled on the interior plus
+///    an exterior band. Exact up to the integrator. When the map also gives its Jacobian (VFSD: the
+///    variational equation dF/dt = J_v F integrated along the path line), F is that Jacobian per voxel
+///    (gradient "variational"); otherwise central differences (gradient "central_differences"; the
+///    sampled region is one voxel wider than the evaluated one).
+///  - "harmonic": for surface-only methods, u is known on the rest surface only (barycentric
+///    interpolation of the vertex displacements, exact for any affine map) and extended harmonically
+///    into the voxels inside it (SDF < 0). Boundary points: where the grid line from an inside voxel
+///    centre to an axis neighbour outside the surface crosses a rest triangle (exact intersection), at
+///    fraction θ ∈ [min_boundary_fraction, 1] of the voxel edge. Δu = 0 with the 7-point Laplacian and
+///    the symmetric second-order Dirichlet treatment of Gibou et al. (2002) at the boundary points
+///    (OpenVDB's Poisson solver, PCG with incomplete Cholesky, one solve per component); F from the
+///    second-order three-point derivative through the neighbours or boundary points on each axis
+///    (central differences away from the surface; gradient "boundary_points"). Both steps are exact
+///    for affine u, so a linear map or a rigid motion comes out exact (to the Poisson tolerance) in the
+///    interior and in the band. Only voxels inside the rest surface are evaluated (exterior_band
+///    applies to the space map). Identical for every method.
 /// The OpenVDB code is one translation unit; without OpenVDB every result is unavailable with a reason.
 
 #include <Eigen/Core>
@@ -60,13 +68,18 @@ struct FieldDistortionSettings {
   double voxel_size = 0.0;
   /// Used when voxel_size = 0. Default 100: ~1e5 voxels for the 4×1×1 cylinder, ~0.1–1 s per report.
   double voxels_per_diagonal = 100.0;
-  /// Exterior band evaluated outside the rest surface, in voxels (0, 1 or 2). Default 1.
+  /// Space map only: exterior band evaluated outside the rest surface, in voxels (0, 1 or 2). Default 1.
   int exterior_band = 1;
   /// Refuse (null figure with reason) when the bounding box holds more voxels than this. Default 5e7.
   double max_voxels = 5e7;
   /// Harmonic extension: relative residual and iteration cap of the Poisson solve per component.
   double poisson_tolerance = 1e-8;
   int poisson_max_iterations = 2000;
+  /// Harmonic extension: a boundary point closer to the voxel centre than this fraction of the voxel
+  /// edge is moved out to it (the stencil weight is 1/θ; without a floor a surface through a voxel
+  /// centre makes it unbounded). Shifts that boundary value by at most this·h·|∇u|. Default 1e-3
+  /// (in [1e-6, 0.5]).
+  double min_boundary_fraction = 1e-3;
   /// Also compute the OpenVDB level-set volumes of the rest and deformed meshes. Default true.
   bool levelset_volumes = true;
   /// When non-empty, write det_F.vdb, conformal.vdb and isometric.vdb (FloatGrids, world-space
@@ -77,22 +90,43 @@ struct FieldDistortionSettings {
   void validate() const;
 };
 
+/// Per-voxel statistics over a set of evaluated voxels.
+struct FieldVoxelStats {
+  long long voxels = 0;
+  double det_min = 0.0, det_max = 0.0;
+  double det_abs_err_mean = 0.0;          ///< mean |det F − 1|
+  double det_nonpositive_fraction = 0.0;  ///< fraction with det F ≤ 0 (inversions)
+  double isometric_mean = 0.0;            ///< mean ‖FᵀF − I‖_F
+  double conformal_mean = 1.0;            ///< mean σmax/σmin
+  double conformal_p95 = 1.0;             ///< 95th percentile (vfsd::percentile, type 7) of σmax/σmin
+  double conformal_max = 1.0;             ///< max σmax/σmin (kConformalCap for a collapsed voxel)
+};
+
 struct FieldDistortion {
   bool available = false;
   std::string null_reason;          ///< why not available
   std::string extension;            ///< "space_map" or "harmonic"
-  std::string gradient;             ///< how F was obtained: "variational" (SpaceMap::with_jacobian) or "central_differences"
+  /// How F was obtained: "variational" (SpaceMap::with_jacobian), "central_differences" (space map) or
+  /// "boundary_points" (harmonic: three-point derivatives through neighbours and boundary points).
+  std::string gradient;
   double voxel_size = 0.0;          ///< h used
-  long long voxels = 0;             ///< voxels evaluated (interior + exterior band)
+  long long voxels = 0;             ///< voxels evaluated (space map: interior + exterior band; harmonic: inside)
   long long failed_voxels = 0;      ///< space_map: voxel centres (or stencil neighbours) it could not map
   double det_min = 0.0, det_max = 0.0;
   double det_abs_err_mean = 0.0;    ///< mean |det F − 1|
   double det_nonpositive_fraction = 0.0;  ///< fraction of voxels with det F ≤ 0 (inversions)
   double isometric_mean = 0.0;      ///< mean ‖FᵀF − I‖_F
   double conformal_mean = 1.0;      ///< mean σmax/σmin
-  double conformal_p95 = 1.0;       ///< 95th percentile of σmax/σmin
+  double conformal_p95 = 1.0;       ///< 95th percentile (vfsd::percentile, type 7) of σmax/σmin
+  /// The same statistics over the interior (SDF ≤ −h) and the band (SDF > −h) voxels; nullopt when
+  /// the region holds no evaluated voxel (a shape thinner than two voxels has no interior).
+  std::optional<FieldVoxelStats> interior, band;
   int poisson_iterations = 0;       ///< harmonic: most PCG iterations of the three solves
   double poisson_residual = 0.0;    ///< harmonic: largest final relative residual
+  long long boundary_points = 0;    ///< harmonic: grid-line crossings with the rest surface used as Dirichlet data
+  /// Harmonic: boundary points where the exact intersection was not found (the SDF sign and the
+  /// triangles disagree within float rounding), taken at the SDF's zero instead. 0 in practice.
+  long long boundary_points_approximate = 0;
   std::optional<double> levelset_volume_rest;      ///< OpenVDB levelSetVolume of the rest mesh
   std::optional<double> levelset_volume_deformed;  ///< same for the deformed positions
   std::vector<std::filesystem::path> vdb_files;    ///< files written (vdb_dir)

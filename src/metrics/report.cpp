@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "core/errors.h"
 #include "core/timer.h"
@@ -184,6 +186,27 @@ json metrics_to_json(const MetricsReport& r) {
     if (f.extension == "harmonic") {
       m["field_distortion"]["poisson_iterations"] = f.poisson_iterations;
       m["field_distortion"]["poisson_residual"] = f.poisson_residual;
+      m["field_distortion"]["boundary_points"] = f.boundary_points;
+      m["field_distortion"]["boundary_points_approximate"] = f.boundary_points_approximate;
+    }
+    // Interior (SDF ≤ −h) and band (SDF > −h) statistics; null with a reason for an empty region.
+    for (const auto& [key, region] : {std::pair{"interior", &f.interior}, std::pair{"band", &f.band}}) {
+      auto& slot = m["field_distortion"][key];
+      if (!*region) {
+        slot = nullptr;
+        m["field_distortion"][std::string(key) + "_null_reason"] = "no evaluated voxel in the region";
+        continue;
+      }
+      const FieldVoxelStats& r = **region;
+      slot = {{"voxels", r.voxels},
+              {"det_min", r.det_min},
+              {"det_max", r.det_max},
+              {"det_abs_err_mean", r.det_abs_err_mean},
+              {"det_nonpositive_fraction", r.det_nonpositive_fraction},
+              {"isometric_mean", r.isometric_mean},
+              {"conformal_mean", r.conformal_mean},
+              {"conformal_p95", r.conformal_p95},
+              {"conformal_max", r.conformal_max}};
     }
   } else {
     m["field_distortion"] = nullptr;

@@ -2,9 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "core/errors.h"
+#include "metrics/singular_values.h"
 #include "test_shapes.h"
 
 namespace vfsd {
@@ -61,15 +67,153 @@ TEST_F(FieldDistortionTest, StretchSpaceMapHasDeterminant1_2) {
   EXPECT_NEAR(d.isometric_mean, 0.44, 1e-9);
 }
 
-TEST_F(FieldDistortionTest, StretchHarmonicIsCloseToTheTruth) {
-  const Mesh box = test::test_box();
-  const FieldDistortion d = evaluate_field_distortion(box, test::apply(box.V, test::stretch_x), nullptr, coarse());
-  ASSERT_TRUE(d.available);
-  // The Dirichlet values are exact only for rigid motions: near the surface the non-rigid part of the
-  // map is carried into the band with its tangential gradient only, so det F is underestimated
-  // there (measured mean |det F − 1| = 0.169 against the true 0.2 at h = diag/60).
-  EXPECT_NEAR(d.det_abs_err_mean, 0.2, 0.05);
-  EXPECT_NEAR(d.conformal_p95, 1.2, 0.1);
+// ---- Patch test of the harmonic extension: an affine map φ(X) = A·X + t is its own harmonic
+// extension; the boundary values at the exact surface points, the linear ghost extrapolation and the
+// three-point gradients are exact for it, and the affine part is split off before the Poisson solve,
+// so det F = det A and σmax/σmin = cond(A) on every voxel (det_min and det_max bound all of them), in
+// the interior and in the band, to rounding. Measured worst deviation on these shapes: 2e-14 interior,
+// 5e-14 band. The old extension (values off the surface from the triangle's rotation) gave det F in
+// [1.028, 1.251] for the ×1.2 stretch of the cylinder.
+
+/// Stated bounds on |det F − det A| and |σmax/σmin − cond A| per voxel (rounding plus a wide margin).
+constexpr double kInteriorTol = 1e-9;
+constexpr double kBandTol = 1e-9;
+
+struct AffineCase {
+  const char* name;
+  Eigen::Matrix3d A;
+  Eigen::Vector3d t;
+};
+
+std::vector<AffineCase> affine_cases() {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(2.0, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  Eigen::Matrix3d shear = Eigen::Matrix3d::Identity();
+  shear(0, 2) = 0.3;  // x += 0.3·z: det 1, not conformal
+  return {{"rigid", R, {0.3, -1.2, 2.5}},
+          {"stretch_x_1.2", Eigen::Vector3d(1.2, 1.0, 1.0).asDiagonal(), Eigen::Vector3d::Zero()},
+          {"anisotropic_1.2_0.9_1.1", Eigen::Vector3d(1.2, 0.9, 1.1).asDiagonal(), {0.1, 0.0, -0.2}},
+          {"shear_xz_0.3", shear, Eigen::Vector3d::Zero()}};
+}
+
+void expect_region_exact(const std::optional<FieldVoxelStats>& r, const char* region, const AffineCase& c,
+                         double tol) {
+  SCOPED_TRACE(region);
+  ASSERT_TRUE(r.has_value());
+  const Eigen::Vector3d sv = singular_values(c.A);
+  const double det = c.A.determinant(), cond = sv(0) / sv(2);
+  const double iso = (c.A.transpose() * c.A - Eigen::Matrix3d::Identity()).norm();
+  EXPECT_GT(r->voxels, 100);
+  EXPECT_NEAR(r->det_min, det, tol);
+  EXPECT_NEAR(r->det_max, det, tol);
+  EXPECT_NEAR(r->det_abs_err_mean, std::abs(det - 1.0), tol);
+  EXPECT_NEAR(r->conformal_mean, cond, tol);
+  EXPECT_NEAR(r->conformal_max, cond, tol);
+  EXPECT_NEAR(r->conformal_p95, cond, tol);
+  EXPECT_NEAR(r->isometric_mean, iso, tol);
+}
+
+void expect_affine_exact(const Mesh& shape, const char* shape_name) {
+  FieldDistortionSettings s;
+  s.voxels_per_diagonal = 60;
+  s.levelset_volumes = false;
+  for (const AffineCase& c : affine_cases()) {
+    SCOPED_TRACE(std::string(shape_name) + " " + c.name);
+    const auto phi = [&](const Eigen::Vector3d& x) -> Eigen::Vector3d { return c.A * x + c.t; };
+    const FieldDistortion d = evaluate_field_distortion(shape, test::apply(shape.V, phi), nullptr, s);
+    ASSERT_TRUE(d.available) << d.null_reason;
+    EXPECT_EQ(d.extension, "harmonic");
+    EXPECT_EQ(d.failed_voxels, 0);
+    EXPECT_EQ(d.boundary_points_approximate, 0);
+    EXPECT_GT(d.boundary_points, 0);
+    // The whole set, then each region against its own bound.
+    EXPECT_NEAR(d.det_min, c.A.determinant(), kBandTol);
+    EXPECT_NEAR(d.det_max, c.A.determinant(), kBandTol);
+    expect_region_exact(d.interior, "interior", c, kInteriorTol);
+    expect_region_exact(d.band, "band", c, kBandTol);
+    ASSERT_TRUE(d.interior && d.band);
+    EXPECT_EQ(d.interior->voxels + d.band->voxels, d.voxels);
+  }
+}
+
+TEST_F(FieldDistortionTest, HarmonicPatchTestCylinder) {
+  expect_affine_exact(make_builtin_mesh("builtin:cylinder?radius=1&height=4&segments=64&rings=80"), "cylinder");
+}
+
+TEST_F(FieldDistortionTest, HarmonicPatchTestBox) { expect_affine_exact(test::test_box(), "box"); }
+
+// Beyond affine maps: a quadratic harmonic displacement u = ε·(yz, zx, xy) is its own harmonic
+// extension, and the 7-point Laplacian and the central differences are exact for quadratics, so the
+// harmonic extension of its surface trace must match the space map (the same voxels, F by central
+// differences, exact here) up to the boundary treatment's and the surface interpolation's errors:
+// second order; measured on the cylinder at h = diag/60 (det F in [0.96, 1.0]): 8e-5 in the interior,
+// 2.2e-4 in the band (the tolerances below are 2.5× that).
+TEST_F(FieldDistortionTest, HarmonicQuadraticMatchesTheSpaceMap) {
+  const Mesh cyl = make_cylinder({});
+  const SpaceMap phi = [](const Eigen::Vector3d& x) -> Eigen::Vector3d {
+    return x + 0.05 * Eigen::Vector3d(x.y() * x.z(), x.z() * x.x(), x.x() * x.y());
+  };
+  FieldDistortionSettings s;
+  s.voxels_per_diagonal = 60;
+  s.levelset_volumes = false;
+  s.exterior_band = 0;  // the space map then evaluates the voxels the harmonic extension does
+  const Positions W = test::apply(cyl.V, phi.map);
+  const FieldDistortion harmonic = evaluate_field_distortion(cyl, W, nullptr, s);
+  const FieldDistortion exact = evaluate_field_distortion(cyl, W, &phi, s);
+  ASSERT_TRUE(harmonic.available && exact.available);
+  ASSERT_TRUE(harmonic.interior && harmonic.band && exact.interior && exact.band);
+  EXPECT_EQ(harmonic.interior->voxels, exact.interior->voxels);
+  EXPECT_GT(exact.interior->det_max - exact.interior->det_min, 0.03) << "the map is not trivial";
+  const auto compare = [](const FieldVoxelStats& a, const FieldVoxelStats& b, double tol) {
+    EXPECT_NEAR(a.det_min, b.det_min, tol);
+    EXPECT_NEAR(a.det_max, b.det_max, tol);
+    EXPECT_NEAR(a.det_abs_err_mean, b.det_abs_err_mean, tol);
+    EXPECT_NEAR(a.conformal_mean, b.conformal_mean, tol);
+    EXPECT_NEAR(a.conformal_max, b.conformal_max, tol);
+    EXPECT_NEAR(a.isometric_mean, b.isometric_mean, tol);
+  };
+  std::cout << "quadratic: interior det [" << harmonic.interior->det_min << ", " << harmonic.interior->det_max
+            << "] vs [" << exact.interior->det_min << ", " << exact.interior->det_max << "]; band det ["
+            << harmonic.band->det_min << ", " << harmonic.band->det_max << "] vs [" << exact.band->det_min << ", "
+            << exact.band->det_max << "]; conformal max " << harmonic.band->conformal_max << " vs "
+            << exact.band->conformal_max << "\n";
+  {
+    SCOPED_TRACE("interior");
+    compare(*harmonic.interior, *exact.interior, 2e-4);
+  }
+  {
+    SCOPED_TRACE("band");
+    compare(*harmonic.band, *exact.band, 5e-4);
+  }
+}
+
+// The reproduction: ×1.2 along x on the 64×80 cylinder at the default voxel size gave det F
+// in [1.028, 1.251], mean |det F − 1| 0.191 (true: 1.2, 1.2, 0.2).
+TEST_F(FieldDistortionTest, StretchHarmonicCylinderAtDefaultVoxelSize) {
+  const Mesh cyl = make_cylinder({});
+  FieldDistortionSettings s;
+  s.levelset_volumes = false;
+  const FieldDistortion d = evaluate_field_distortion(cyl, test::apply(cyl.V, test::stretch_x), nullptr, s);
+  ASSERT_TRUE(d.available) << d.null_reason;
+  EXPECT_NEAR(d.det_min, 1.2, kBandTol);
+  EXPECT_NEAR(d.det_max, 1.2, kBandTol);
+  EXPECT_NEAR(d.det_abs_err_mean, 0.2, kBandTol);
+  EXPECT_NEAR(d.conformal_mean, 1.2, kBandTol);
+  EXPECT_NEAR(d.conformal_p95, 1.2, kBandTol);
+}
+
+// A voxel centre exactly on the surface (box faces on the grid): the boundary point sits at the
+// floor min_boundary_fraction, and the result stays exact for an affine map.
+TEST_F(FieldDistortionTest, HarmonicSurfaceThroughVoxelCentres) {
+  const Mesh box = make_box({.size_x = 1.0, .size_y = 1.0, .size_z = 2.0, .nx = 4, .ny = 4, .nz = 8});
+  FieldDistortionSettings s;
+  s.voxel_size = 0.1;
+  s.levelset_volumes = false;
+  const auto phi = [](const Eigen::Vector3d& x) -> Eigen::Vector3d { return {1.2 * x.x(), 0.9 * x.y(), x.z()}; };
+  const FieldDistortion d = evaluate_field_distortion(box, test::apply(box.V, phi), nullptr, s);
+  ASSERT_TRUE(d.available) << d.null_reason;
+  EXPECT_NEAR(d.det_min, 1.08, kBandTol);
+  EXPECT_NEAR(d.det_max, 1.08, kBandTol);
+  EXPECT_NEAR(d.conformal_p95, 1.2 / 0.9, kBandTol);
 }
 
 TEST_F(FieldDistortionTest, TwistKeepsVolumeButIsNotConformal) {
