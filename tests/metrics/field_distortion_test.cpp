@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "metrics/report.h"
 #include "metrics/singular_values.h"
 #include "test_shapes.h"
 
@@ -214,6 +215,27 @@ TEST_F(FieldDistortionTest, HarmonicSurfaceThroughVoxelCentres) {
   EXPECT_NEAR(d.det_min, 1.08, kBandTol);
   EXPECT_NEAR(d.det_max, 1.08, kBandTol);
   EXPECT_NEAR(d.conformal_p95, 1.2 / 0.9, kBandTol);
+}
+
+// A slab thinner than two voxels has no voxel farther than h inside: the interior statistics are
+// null with a reason in the report, the band ones are there, and the whole-set keys are unchanged.
+TEST_F(FieldDistortionTest, ThinShapeHasANullInteriorAndABand) {
+  const Mesh slab = make_box({.size_x = 2.0, .size_y = 2.0, .size_z = 0.1, .nx = 8, .ny = 8, .nz = 1});
+  MetricsSettings s;
+  s.field.voxel_size = 0.06;  // half thickness 0.05 < h
+  const auto j = metrics_to_json(evaluate_metrics(slab, test::apply(slab.V, test::stretch_x), nullptr, s));
+  const auto& f = j["field_distortion"];
+  ASSERT_FALSE(f.is_null()) << j.dump();
+  EXPECT_TRUE(f["interior"].is_null());
+  EXPECT_TRUE(f.contains("interior_null_reason"));
+  ASSERT_TRUE(f["band"].is_object());
+  for (const char* k : {"voxels", "det_min", "det_max", "det_abs_err_mean", "det_nonpositive_fraction",
+                        "isometric_mean", "conformal_mean", "conformal_p95", "conformal_max"})
+    EXPECT_TRUE(f["band"].contains(k)) << k;
+  EXPECT_EQ(f["band"]["voxels"], f["voxels"]);
+  EXPECT_NEAR(f["band"]["det_min"].get<double>(), 1.2, kBandTol);
+  EXPECT_NEAR(f["det_max"].get<double>(), 1.2, kBandTol);
+  EXPECT_GT(f["boundary_points"].get<long long>(), 0);
 }
 
 TEST_F(FieldDistortionTest, TwistKeepsVolumeButIsNotConformal) {
