@@ -12,7 +12,6 @@
 #include <Eigen/QR>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -122,6 +121,10 @@ void write_grid(const std::filesystem::path& path, openvdb::GridBase::Ptr grid) 
 // ---------------------------------------------------------------------------------------------------------------
 // Step 1: voxelise the rest shape.
 
+/// A grid-line crossing counts within this fraction of h beyond either end of the segment: the SDF
+/// sign that chose the segment is float, the intersection double, and they may disagree by rounding.
+constexpr double kCrossingSlack = 1e-3;
+
 /// A boundary point of the harmonic extension: where the grid line from a voxel centre to an axis
 /// neighbour outside the rest surface crosses it, at `fraction`·h from the centre, with the exact
 /// displacement there (barycentric interpolation of the vertex displacements on the crossed triangle).
@@ -145,7 +148,6 @@ struct Samples {
   double h = 0.0;
   openvdb::math::Transform::Ptr xf;
   openvdb::FloatGrid::Ptr sdf;     ///< interior-filled signed distance of the rest mesh
-  openvdb::Int32Grid::Ptr index;   ///< closest rest triangle per band voxel
   std::vector<Coord> coord;        ///< sampled voxels
   std::vector<float> dist;         ///< their signed distance
   openvdb::Int32Tree::Ptr slots;   ///< ijk → position in `coord`, -1 elsewhere
@@ -160,8 +162,8 @@ struct Samples {
   Eigen::Vector3d centre(std::size_t i) const { return h * Eigen::Vector3d(coord[i].x(), coord[i].y(), coord[i].z()); }
 };
 
-/// Interior-filled SDF with the closest-triangle index (exterior band band+2 voxels: the sampled
-/// region reaches band+1, the stencil needs no more) and the voxels with SDF < reach.
+/// Interior-filled SDF (exterior band band+2 voxels: the sampled region reaches band+1, the stencil
+/// and the boundary points need no more) and the voxels with SDF < reach.
 Samples voxelise(const Mesh& rest, double h, int band, float reach) {
   Samples s;
   s.h = h;
@@ -169,10 +171,8 @@ Samples voxelise(const Mesh& rest, double h, int band, float reach) {
   const auto pts = world_points(rest.V, 1.0 / h);  // index space for the adapter
   const auto tris = triangles(rest.F);
   openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(pts, tris);
-  s.index = openvdb::Int32Grid::create(std::numeric_limits<openvdb::Int32>::max());
-  s.index->setTransform(s.xf->copy());
   s.sdf = openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *s.xf, float(band + 2),
-                                                            std::numeric_limits<float>::max(), 0, s.index.get());
+                                                            std::numeric_limits<float>::max());
   s.sdf->tree().voxelizeActiveTiles();
   for (auto it = s.sdf->tree().cbeginValueOn(); it; ++it) {
     if (*it < reach) {
@@ -332,7 +332,7 @@ std::optional<Crossing> find_crossing(const Mesh& rest, const Positions& deforme
   for (int f : candidates) {
     double t;
     Eigen::Vector3d w;
-    if (segment_hit(X, d, corner(rest.V, f, 0), corner(rest.V, f, 1), corner(rest.V, f, 2), 1e-3, t, w) &&
+    if (segment_hit(X, d, corner(rest.V, f, 0), corner(rest.V, f, 1), corner(rest.V, f, 2), kCrossingSlack, t, w) &&
         t < best_t) {
       best_t = t;
       out.u = displacement(f, w);

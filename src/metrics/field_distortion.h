@@ -23,9 +23,11 @@
 ///    (OpenVDB's Poisson solver, PCG with incomplete Cholesky, one solve per component); F from the
 ///    second-order three-point derivative through the neighbours or boundary points on each axis
 ///    (central differences away from the surface; gradient "boundary_points"). Both steps are exact
-///    for affine u, so a linear map or a rigid motion comes out exact (to the Poisson tolerance) in the
-///    interior and in the band. Only voxels inside the rest surface are evaluated (exterior_band
-///    applies to the space map). Identical for every method.
+///    for affine u, and the least-squares affine fit of the vertex displacements is split off before
+///    the solve (the extension is linear in its data), so a linear map or a rigid motion comes out
+///    exact to rounding in the interior and in the band, whatever the Poisson tolerance. Only voxels
+///    inside the rest surface are evaluated (exterior_band applies to the space map). Identical for
+///    every method.
 /// The OpenVDB code is one translation unit; without OpenVDB every result is unavailable with a reason.
 
 #include <Eigen/Core>
@@ -77,8 +79,8 @@ struct FieldDistortionSettings {
   int poisson_max_iterations = 2000;
   /// Harmonic extension: a boundary point closer to the voxel centre than this fraction of the voxel
   /// edge is moved out to it (the stencil weight is 1/θ; without a floor a surface through a voxel
-  /// centre makes it unbounded). Shifts that boundary value by at most this·h·|∇u|. Default 1e-3
-  /// (in [1e-6, 0.5]).
+  /// centre makes it unbounded). The value moves with the affine fit, so an affine map stays exact;
+  /// otherwise it shifts by at most this·h·|∇(u − affine fit)|. Default 1e-3 (in [1e-6, 0.5]).
   double min_boundary_fraction = 1e-3;
   /// Also compute the OpenVDB level-set volumes of the rest and deformed meshes. Default true.
   bool levelset_volumes = true;
