@@ -197,16 +197,16 @@ json metrics_to_json(const MetricsReport& r) {
         m["field_distortion"][std::string(key) + "_null_reason"] = "no evaluated voxel in the region";
         continue;
       }
-      const FieldVoxelStats& r = **region;
-      slot = {{"voxels", r.voxels},
-              {"det_min", r.det_min},
-              {"det_max", r.det_max},
-              {"det_abs_err_mean", r.det_abs_err_mean},
-              {"det_nonpositive_fraction", r.det_nonpositive_fraction},
-              {"isometric_mean", r.isometric_mean},
-              {"conformal_mean", r.conformal_mean},
-              {"conformal_p95", r.conformal_p95},
-              {"conformal_max", r.conformal_max}};
+      const FieldVoxelStats& st = **region;
+      slot = {{"voxels", st.voxels},
+              {"det_min", st.det_min},
+              {"det_max", st.det_max},
+              {"det_abs_err_mean", st.det_abs_err_mean},
+              {"det_nonpositive_fraction", st.det_nonpositive_fraction},
+              {"isometric_mean", st.isometric_mean},
+              {"conformal_mean", st.conformal_mean},
+              {"conformal_p95", st.conformal_p95},
+              {"conformal_max", st.conformal_max}};
     }
   } else {
     m["field_distortion"] = nullptr;
