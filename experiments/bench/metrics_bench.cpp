@@ -110,7 +110,7 @@ void BM_MetricsFullReport(benchmark::State& st) {
   in.rest = &c.rest;
   in.deformed = &c.deformed;
   auto names = vfsd::default_metric_names();
-  names.push_back("field_distortion");  // what evaluate_metrics computed by default
+  names.push_back("field_distortion");  // the full report of `vfsd metrics`
   for (auto _ : st) benchmark::DoNotOptimize(vfsd::compute_metrics(names, in));
   counters(st, c);
 }

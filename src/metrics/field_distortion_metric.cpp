@@ -2,6 +2,9 @@
 // OpenVDB grid inside the rest shape (field_distortion.h), for the harmonic extension of every
 // method's vertex displacements or, on request, a space deformation's own flow (vfsd_space_map.h);
 // also the level-set volumes that the volume metric reports.
+#include <string>
+#include <utility>
+
 #include "mesh/validate.h"
 #include "metrics/metric.h"
 #include "metrics/vfsd_space_map.h"
@@ -31,6 +34,26 @@ nlohmann::json field_json(const FieldDistortion& f) {
   if (f.extension == "harmonic") {
     j["poisson_iterations"] = f.poisson_iterations;
     j["poisson_residual"] = f.poisson_residual;
+    j["boundary_points"] = f.boundary_points;
+    j["boundary_points_approximate"] = f.boundary_points_approximate;
+  }
+  // Interior (SDF ≤ −h) and band (SDF > −h) statistics; null with a reason for an empty region.
+  for (const auto& [key, region] : {std::pair{"interior", &f.interior}, std::pair{"band", &f.band}}) {
+    if (!*region) {
+      j[key] = nullptr;
+      j[std::string(key) + "_null_reason"] = "no evaluated voxel in the region";
+      continue;
+    }
+    const FieldVoxelStats& st = **region;
+    j[key] = {{"voxels", st.voxels},
+              {"det_min", st.det_min},
+              {"det_max", st.det_max},
+              {"det_abs_err_mean", st.det_abs_err_mean},
+              {"det_nonpositive_fraction", st.det_nonpositive_fraction},
+              {"isometric_mean", st.isometric_mean},
+              {"conformal_mean", st.conformal_mean},
+              {"conformal_p95", st.conformal_p95},
+              {"conformal_max", st.conformal_max}};
   }
   return j;
 }
