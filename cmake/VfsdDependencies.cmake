@@ -7,7 +7,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
-# CGAL: header-only here; keep it in few translation units (see DESIGN.md).
+# CGAL: header-only here; keep it in few translation units (see docs/design.md).
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL REQUIRED)
 

@@ -2,8 +2,8 @@
 /// \file boundary_placement.h
 /// Boundary polygons from plane sections: pick the section loop nearest a seed, resample it to N
 /// points on the surface (corners kept), measure the loop, and choose the tube threshold from the
-/// local edge length (2t > local edge length, with margin: SPEC §4f) while keeping it thin against the
-/// loop (t ≤ ~0.15 × loop radius: SPEC §6.13). Eigen only.
+/// local edge length (2t > local edge length, with margin: docs/method.md §4f) while keeping it thin against the
+/// loop (t ≤ ~0.15 × loop radius: docs/method.md §6.13). Eigen only.
 
 #include <Eigen/Core>
 #include <optional>
@@ -50,7 +50,7 @@ std::vector<char> vertices_near_curve(const Mesh& mesh, const std::vector<Eigen:
 /// The rule for t.
 struct ThresholdRule {
   double factor = 1.5;             ///< 2t = factor × local edge length (> 1: margin over the leak bound)
-  double max_ratio = 0.15;         ///< t ≤ max_ratio × loop radius (SPEC §6.13)
+  double max_ratio = 0.15;         ///< t ≤ max_ratio × loop radius (docs/method.md §6.13)
   double min_ratio = 0.04;         ///< t ≥ min_ratio × loop radius on fine meshes (above the chord sag)
   std::optional<double> ratio;     ///< if set: t = ratio × loop radius exactly (checked against the rule)
 };

@@ -1,4 +1,4 @@
-// vfsd_datasets: builds the testbed's datasets (DESIGN.md, "Data").
+// vfsd_datasets: builds the testbed's datasets (docs/design.md, "Data").
 //   vfsd_datasets shapes    -o ROOT            paper shapes → ROOT/meshes/{paper_box,comb,leg,finger}.off
 //   vfsd_datasets import    SRC -o ROOT        CGAL data meshes SRC/NAME.off → ROOT/meshes/ + report.{md,json}
 //   vfsd_datasets scaling   -o ROOT            Loop-subdivision series → ROOT/scaling/

@@ -1,6 +1,6 @@
 #pragma once
 /// \file scenario_generator.h
-/// Generator spec + rest mesh → a scenario (DESIGN.md format) whose boundary polygons lie on the
+/// Generator spec + rest mesh → a scenario (docs/design.md format) whose boundary polygons lie on the
 /// surface, with thresholds from the local edge length kept thin against the loop, the rest mesh
 /// refined near a boundary where it is too coarse for both, knob and joint placed from the same
 /// description. The result is validated: classification (no leaks) and the tube pre-flight check.

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Why DOPRI5's error estimate misses the error of a step that crosses a kink of the field.
 
-The VFSD field is only Lipschitz across the end-cap planes of every boundary segment (SPEC §4a/b:
+The VFSD field is only Lipschitz across the end-cap planes of every boundary segment (docs/method.md §4a/b:
 the exact segment distance is C¹ there). Model: one step of size 1 of x' = f(t) with
 f(t) = max(0, t − θ), a slope jump of 1 at t = θ. The true local error of the 5th-order solution is
 |Σ b_i f(c_i) − (1 − θ)²/2|, the embedded estimate |Σ e_i f(c_i)|. Prints both and their ratio for

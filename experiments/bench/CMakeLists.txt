@@ -1,4 +1,5 @@
-# Google Benchmark suites (STYLE.md R11). One executable; add a suite's source to bench_sources.
+# Google Benchmark suites (docs/design.md "Code conventions" R11). One executable; add a suite's source to
+# bench_sources.
 # (Issue-5 session note: the uncommitted baselines lines were accidentally overwritten and restored
 # from build-baselines/experiments/bench: baselines_bench.cpp with vfsd_baselines + vfsd_problem.)
 set(bench_sources main.cpp vfsd_bench.cpp)  # VFSD field, path line, whole deformation (issue 6)
@@ -29,7 +30,7 @@ if(bench_sources)
       "VFSD_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";VFSD_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
   endif()
   target_link_libraries(vfsd_bench PRIVATE vfsd_problem)
-  # Context recorded in every JSON output: build type and git SHA (STYLE.md R11).
+  # Context recorded in every JSON output: build type and git SHA (docs/design.md "Code conventions" R11).
   get_filename_component(vfsd_bench_real_root ${PROJECT_SOURCE_DIR}/CMakeLists.txt REALPATH)
   get_filename_component(vfsd_bench_real_root ${vfsd_bench_real_root} DIRECTORY)
   execute_process(COMMAND git -C ${vfsd_bench_real_root} rev-parse --short HEAD OUTPUT_VARIABLE vfsd_bench_sha

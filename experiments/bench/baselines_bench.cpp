@@ -1,5 +1,5 @@
 // Setup and per-frame cost of vfsd (CPU) and every surface solve of the method registry on the builtin cylinder
-// bend at about 10k, 50k and 100k vertices (STYLE.md R11: phases timed separately).
+// bend at about 10k, 50k and 100k vertices (docs/design.md "Code conventions" R11: phases timed separately).
 //   BM_Setup/<method>/<size>: Deformer::prepare (factorisation, CGAL preprocess; vfsd: region lists)
 //   BM_Frame/<method>/<size>: Deformer::deform(1) after one prepare (basis product, back-substitution,
 //                             ARAP iterations, VFSD path lines), normals included; counter solve_ms is

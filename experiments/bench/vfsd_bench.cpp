@@ -1,4 +1,4 @@
-// VFSD benchmarks (issue 6, STYLE.md R11), phases separated:
+// VFSD benchmarks (issue 6, docs/design.md "Code conventions" R11), phases separated:
 //   BM_FieldVelocity/<points>      one field evaluation v(x,t) vs boundary points per polygon (8, 16, 23, 32)
 //   BM_FieldJacobian/<points>      J_v(x,t), same sweep
 //   BM_PathLine/<points>           one DOPRI5 path line of a support vertex, t: 0 → 1

@@ -124,7 +124,8 @@ Command add_compare_command(CLI::App& root) {
             require_known_metrics(opt->metrics, "--metrics");
             MethodOptions mo;
             mo.threads = opt->threads;
-            for (const auto& m : opt->methods) make_deformer(m, mo);  // unknown names: bad usage (exit 2), before any work
+            // Unknown names are bad usage (exit 2), before any work.
+            for (const auto& m : opt->methods) make_deformer(m, mo);
             VFSD_CHECK(std::filesystem::is_regular_file(opt->scenario), opt->scenario, ": no such scenario file");
             const experiments::ExperimentSpec spec = compare_spec(*opt);
             const std::filesystem::path dir(opt->output);
@@ -134,7 +135,8 @@ Command add_compare_command(CLI::App& root) {
             rs.make_method = [mo](const std::string& name) { return make_deformer(name, mo); };
             rs.on_result = [&dir](const experiments::Cell& cell, const Problem& problem, const std::string& method,
                                   const DeformResult& result) {
-              write_mesh(dir / (method + "_" + amount_tag(cell.amount) + ".off"), Mesh{result.positions, problem.rest.F});
+              const std::string name = method + "_" + amount_tag(cell.amount) + ".off";
+              write_mesh(dir / name, Mesh{result.positions, problem.rest.F});
             };
             rs.build_type = experiments::compiled_build_type();
             const experiments::RunResult r = experiments::run_experiment(spec, rs);

@@ -49,7 +49,7 @@ Command add_deform_command(CLI::App& root) {
   app->add_option("--amount,-a", opt->amount, "amount λ of the motion (1 = full)")->capture_default_str();
   app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(CLI::NonNegativeNumber);
   app->add_option("--output,-o", opt->output, "deformed mesh (.off .ply .obj .stl), written atomically");
-  app->add_option("--report,-r", opt->report, "report JSON (DESIGN.md keys), written atomically");
+  app->add_option("--report,-r", opt->report, "report JSON (docs/design.md, Report (JSON) keys), written atomically");
   app->add_flag("--quiet,-q", opt->quiet, "print nothing on success");
   app->add_option("--metrics", opt->metrics, "comma-separated metrics of the report: " + joined(metric_names()))
       ->delimiter(',')

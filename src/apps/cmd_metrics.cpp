@@ -31,7 +31,7 @@ struct MetricsOptions {
 Command add_metrics_command(CLI::App& root) {
   auto opt = std::make_shared<MetricsOptions>();
   CLI::App* app = root.add_subcommand("metrics", "Measure a deformation: volume, self-intersections, region checks, "
-                                                 "surface and field distortion (DESIGN.md report keys)");
+                                                 "surface and field distortion (docs/design.md, Report (JSON) keys)");
   app->add_option("rest", opt->rest, "rest mesh (.off .ply .obj .stl or builtin:...)")->required();
   app->add_option("deformed", opt->deformed, "deformed mesh with the same vertices in the same order and the same faces")
       ->required();

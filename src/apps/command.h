@@ -1,6 +1,6 @@
 #pragma once
 /// \file command.h
-/// The shape of one `vfsd` subcommand and the exit-code policy of DESIGN.md: 0 success, 1 a failure
+/// The shape of one `vfsd` subcommand and the exit-code policy of docs/design.md: 0 success, 1 a failure
 /// of the work, 2 bad usage or bad input; one line on stderr naming the file, key or value at fault.
 
 #include <CLI/CLI.hpp>

@@ -1,4 +1,4 @@
-// vfsd: the command-line tool of the testbed (DESIGN.md "Command-line tool").
+// vfsd: the command-line tool of the testbed (docs/design.md "Command-line tool").
 #include <cstdio>
 #include <iostream>
 #include <vector>

@@ -1,7 +1,8 @@
-# Boundary-constraint baselines behind the Deformer interface (BASELINES.md §1, STYLE.md R15).
+# Boundary-constraint baselines behind the Deformer interface (docs/baselines.md §1, docs/design.md
+# "Code conventions" R15).
 # CGAL (GPL-3.0-or-later Surface_mesh_deformation) is linked PRIVATE and compiled only in cgal_arap.cpp.
 # Sparse Cholesky is Eigen's SimplicialLLT/LDLT: without OpenBLAS (not installed), CHOLMOD supernodal
-# runs on reference BLAS and is not faster at the sizes we test (BASELINES.md §1(b)).
+# runs on reference BLAS and is not faster at the sizes we test (docs/baselines.md §1(b)).
 if(NOT TARGET CGAL::Eigen3_support)
   include(CGAL_Eigen3_support)
 endif()

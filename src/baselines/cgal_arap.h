@@ -1,10 +1,10 @@
 #pragma once
 /// \file cgal_arap.h
-/// CGAL 5.5 Surface_mesh_deformation (GPL-3.0-or-later; BASELINES.md §1(a)) behind the Deformer
+/// CGAL 5.5 Surface_mesh_deformation (GPL-3.0-or-later; docs/baselines.md §1(a)) behind the Deformer
 /// interface: `arap` (ORIGINAL_ARAP, Sorkine & Alexa 2007), `sr-arap` (SRE_ARAP, Levi & Gotsman 2014)
 /// and `spokes-rims` (SPOKES_AND_RIMS, Chao et al. 2010). ROI = S ∪ H ∪ I, control vertices = H ∪ I
 /// with targets T_λ(x); O ∪ Fx lie outside the ROI (CGAL fixes the ROI's outer one-ring itself).
-/// CGAL's default solver (Eigen SparseLU) only: UmfPackLU crashes (use-after-free, see BASELINES.md).
+/// CGAL's default solver (Eigen SparseLU) only: UmfPackLU crashes (use-after-free, see docs/baselines.md §1(a)).
 /// No CGAL type appears here; the CGAL objects live in cgal_arap.cpp.
 ///
 /// Each deform(λ) starts from the rest shape (CGAL reset(): rest positions, identity rotations), so a

@@ -1,6 +1,6 @@
 #pragma once
 /// \file laplacian_operators.h
-/// Discrete differential operators of the Laplacian baselines (BASELINES.md §1(b)): the cotangent
+/// Discrete differential operators of the Laplacian baselines (docs/baselines.md §1(b)): the cotangent
 /// stiffness matrix L_w and the mixed Voronoi lumped mass of Meyer et al. 2003. Δ = −M⁻¹ L_w.
 
 #include <Eigen/SparseCore>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file lse_deformer.h
-/// Laplacian surface editing (Sorkine et al. 2004, SGP; BASELINES.md §1(b)) with implicit linearised
+/// Laplacian surface editing (Sorkine et al. 2004, SGP; docs/baselines.md §1(b)) with implicit linearised
 /// similarity transforms per one-ring: minimise Σ_i ‖T_i(x′) δ_i − L(x′)_i‖² over the rows i of the
 /// support and its constrained one-ring, where T_i = s I + [h]× is the least-squares fit of the rest
 /// one-ring to the unknown deformed one-ring (so T_i δ_i is linear in x′). Hard constraints on H ∪ I

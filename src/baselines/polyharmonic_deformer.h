@@ -1,6 +1,6 @@
 #pragma once
 /// \file polyharmonic_deformer.h
-/// Linear variational boundary-constraint deformation (Botsch & Kobbelt 2004; BASELINES.md §1(b)):
+/// Linear variational boundary-constraint deformation (Botsch & Kobbelt 2004; docs/baselines.md §1(b)):
 /// Δᵏd = 0 on the support S, d = T_λ(x) − x on H ∪ I, d = 0 on O ∪ Fx, for k = 1 (`membrane`),
 /// 2 (`thin-plate`) and 3 (`minimal-variation`). Cotangent weights and mixed Voronoi areas, symmetric
 /// form K_ff d_f = −K_fH d_H with K_k = L_w (M⁻¹ L_w)^{k−1}, factorised once in prepare() with Eigen's

@@ -1,6 +1,6 @@
 #pragma once
 /// \file controls.h
-/// Knob and joint controls (paper Sec. 4, SPEC §4g): turn a dragged knob, an axis and angle, an
+/// Knob and joint controls (paper Sec. 4, docs/method.md §4g): turn a dragged knob, an axis and angle, an
 /// offset or a twist angle into the handle's rigid motion.
 
 #include <Eigen/Core>

@@ -34,7 +34,7 @@ struct DeformResult {
 class Deformer {
  public:
   virtual ~Deformer() = default;
-  /// The method name of DESIGN.md ("vfsd", "membrane", ...).
+  /// The method name of docs/design.md ("vfsd", "membrane", ...).
   virtual std::string method() const = 0;
   /// "cpu" or "glsl".
   virtual std::string backend() const { return "cpu"; }

@@ -43,7 +43,7 @@ __attribute__((always_inline)) inline double inv_fifth_root(double err) {
 __attribute__((always_inline)) inline double clamp_factor(double f) { return f < 0.2 ? 0.2 : (f > 5.0 ? 5.0 : f); }
 
 /// The step-size controller both integrators use (and the GLSL shader mirrors). With the elementary
-/// factor clamp(0.9·err^(−1/5), 0.2, 5) (SPEC §4h's controller): after a rejected step
+/// factor clamp(0.9·err^(−1/5), 0.2, 5) (docs/method.md §4h's elementary controller): after a rejected step
 /// h ← h·min(elementary, 1); after an accepted one h ← h·min(elementary, predictive, cap):
 /// - predictive (Gustafsson 1994, as in Hairer & Wanner's RADAU5): 0.9·(h/h_acc)·(err_acc/err)^(1/5)
 ///   ·err^(−1/5), where h_acc, err_acc belong to the previous accepted step (err_acc ≥ 1e-2). Path lines
@@ -51,7 +51,7 @@ __attribute__((always_inline)) inline double clamp_factor(double f) { return f <
 ///   the step after every success and so was rejected on every other step there (20 % of all steps
 ///   were rejections on the Table 1 leg 1 stand-in at tolerance 5e-8, 10 % with this controller);
 /// - cap: 1 right after a rejection (Hairer's DOPRI5 rule), 5 otherwise.
-/// From the same state it never takes a larger step than SPEC §4h's elementary controller.
+/// From the same state it never takes a larger step than docs/method.md §4h's elementary controller.
 /// Lane loops keep the history in arrays, hence the plain-number interface.
 struct StepHistory {
   double h_acc = 0.0;  ///< previous accepted step (0: none yet)

@@ -1,6 +1,6 @@
 #pragma once
 /// \file integrator.h
-/// Path-line integrators for dx/dt = v(x, t): adaptive Dormand–Prince 5(4) per path line (SPEC §4h)
+/// Path-line integrators for dx/dt = v(x, t): adaptive Dormand–Prince 5(4) per path line (docs/method.md §4h)
 /// and fixed-step classic RK4 (the test oracle). Templates on the field callable so the inner loop
 /// inlines; every RK stage is evaluated at its own stage time (the inner tube moves with t).
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file preflight.h
-/// Pre-flight check that the inner and outer tubes never touch during the motion (SPEC §5, §6.2):
+/// Pre-flight check that the inner and outer tubes never touch during the motion (docs/method.md §5, §6.2):
 /// where they touch, b is 0/0, v is singular, support vertices leak into the tubes and the
 /// integration does not converge.
 

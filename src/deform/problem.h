@@ -1,7 +1,7 @@
 #pragma once
 /// \file problem.h
 /// One deformation problem, shared by every method so all are compared on identical regions:
-/// H ∪ I move rigidly by the motion, O ∪ Fx stay, S is what each method computes (DESIGN.md).
+/// H ∪ I move rigidly by the motion, O ∪ Fx stay, S is what each method computes (docs/design.md).
 
 #include <memory>
 #include <string>

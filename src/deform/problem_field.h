@@ -14,7 +14,7 @@ namespace vfsd {
 
 /// The scalar pair (e, f) for `problem` under the handle motion `motion` (not the identity): the field of
 /// the motion, or the quadratic twist normalised at the axial coordinate s_h of the inner polygon's
-/// barycentre (SPEC §4d), so the handle turns by exactly the motion's angle.
+/// barycentre (docs/method.md §4d), so the handle turns by exactly the motion's angle.
 MotionField make_motion_field(const Problem& problem, const RigidMotion& motion);
 
 /// v(x, t) for `problem` under the handle motion `motion` (not the identity).

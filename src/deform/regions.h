@@ -1,6 +1,6 @@
 #pragma once
 /// \file regions.h
-/// Piecewise classification of the rest mesh (SPEC §4f, paper Sec. 3.3): handle H, inner band I,
+/// Piecewise classification of the rest mesh (docs/method.md §4f, paper Sec. 3.3): handle H, inner band I,
 /// support S, outer band O and fixed part Fx. Every method is compared on the same labels.
 
 #include <array>

@@ -29,7 +29,7 @@ std::string fat_tube_warning(const PolygonDistance& inner, double t_inner, const
     if (!(ratio > kFatTubeRatio)) return;
     if (os.tellp() > 0) os << "; ";
     os << which << " tube is fat: threshold " << t << " = " << ratio << " x loop radius " << loop_radius(p)
-       << " (> " << kFatTubeRatio << ", SPEC 6.13: fat tubes fold coarse meshes; refine the mesh near the "
+       << " (> " << kFatTubeRatio << ", docs/method.md §6.13: fat tubes fold coarse meshes; refine the mesh near the "
        << "boundary rather than raise t)";
   };
   one("inner", inner, t_inner);

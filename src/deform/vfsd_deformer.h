@@ -1,6 +1,6 @@
 #pragma once
 /// \file vfsd_deformer.h
-/// The CPU implementation of implicit-boundary VFSD (paper Sec. 3, SPEC §5): H ∪ I move by T_λ in
+/// The CPU implementation of implicit-boundary VFSD (paper Sec. 3, docs/method.md §5): H ∪ I move by T_λ in
 /// closed form, every support vertex follows its path line through the blended divergence-free field,
 /// O ∪ Fx stay bit-identical (VfsdFront, shared with the GLSL backend). Parallel over support vertices
 /// with TBB; the result does not depend on the thread count (vertices are independent, statistics are

@@ -1,6 +1,6 @@
 #pragma once
 /// \file vfsd_front.h
-/// What every VFSD deformer does around the path-line integration (paper Sec. 3, SPEC §5), once for the
+/// What every VFSD deformer does around the path-line integration (paper Sec. 3, docs/method.md §5), once for the
 /// CPU and the GLSL backends: the support and rigid vertex lists and the tube radii per problem; per amount
 /// the pre-flight check, the closed-form T_λ of H ∪ I, the statistics reduced in vertex order, the normals
 /// and the final finiteness check. A backend supplies the one step that differs: integrating the support

@@ -47,7 +47,7 @@ struct ScenarioEntry {
 
 /// One method entry.
 struct MethodEntry {
-  std::string name;        ///< DESIGN.md method name ("vfsd", "vfsd-glsl", "membrane", ...)
+  std::string name;        ///< docs/design.md method name ("vfsd", "vfsd-glsl", "membrane", ...)
   bool optional = false;   ///< the method factory refusing it (not in this build) skips its cells
 };
 

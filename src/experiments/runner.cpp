@@ -554,7 +554,8 @@ class Sweep {
                         {"wall_ms", stats(wall_ms)},
                         {"metrics_ms", metrics_ms},
                         {"vps_integration", dmed > 0 ? json(V * 1000.0 / dmed) : json(nullptr)},
-                        {"vps_integration_normals", dmed + nmed > 0 ? json(V * 1000.0 / (dmed + nmed)) : json(nullptr)}};
+                        {"vps_integration_normals",
+                         dmed + nmed > 0 ? json(V * 1000.0 / (dmed + nmed)) : json(nullptr)}};
     std::string error = result_failure(last);  // the one policy (deformation_report.h), as in vfsd deform
     if (error.empty() && settings_.on_result) settings_.on_result(cell, problem, method.name, last);
     return error;

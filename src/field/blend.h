@@ -1,6 +1,6 @@
 #pragma once
 /// \file blend.h
-/// The blending function of Eq. 7 in closed form (SPEC §4c):
+/// The blending function of Eq. 7 in closed form (docs/method.md §4c):
 ///   b = ω_i δ_o³ / (ω_i δ_o³ + ω_o δ_i³) = 1/(1+ρ),  ρ = (ω_o/ω_i)(δ_i/δ_o)³,
 /// with δ_i = d_i − t_i and δ_o = d_o − t_o, clamped to b = 1 inside the inner tube (δ_i ≤ 0, checked
 /// first) and b = 0 inside the outer tube (δ_o ≤ 0). b has two vanishing derivatives at both tubes.
@@ -30,7 +30,7 @@ struct BlendValue {
 };
 
 /// Evaluates b from the two distance values. Quotients β/δ are formed in the overflow-free way
-/// of SPEC §4c, so the result is finite for every δ_i, δ_o > 0 that are not both tiny.
+/// of docs/method.md §4c, so the result is finite for every δ_i, δ_o > 0 that are not both tiny.
 /// \param with_hessian requires the Hessians in `inner` and `outer`.
 BlendValue blend(const DistanceValue& inner, const DistanceValue& outer, const BlendParams& params,
                  bool with_hessian);

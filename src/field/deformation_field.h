@@ -1,6 +1,6 @@
 #pragma once
 /// \file deformation_field.h
-/// The time-dependent field of the implicit-boundary method (SPEC §4e): the inner polygon moves with
+/// The time-dependent field of the implicit-boundary method (docs/method.md §4e): the inner polygon moves with
 /// the handle, d_i(x,t) = d_i⁰(T_t⁻¹ x); the outer polygon, the centre and e, f stay fixed, so only
 /// b changes over time. Pure functions of (x, t); safe to call from many threads.
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file motion_fields.h
 /// The simple scalar-field pairs (e, f) whose v = ∇e×∇f is a translation, rotation or twist
-/// (Eq. 2, Eq. 3 and the quadratic twist of SPEC §4d), with the speed normalisation that makes
+/// (Eq. 2, Eq. 3 and the quadratic twist of docs/method.md §4d), with the speed normalisation that makes
 /// integration over t ∈ [0,1] reach exactly the motion's angle or offset where b ≡ 1.
 
 #include <Eigen/Core>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file polygon_distance.h
-/// The smooth approximate distance to a closed polygon, Eq. 6 of the paper (SPEC §4b):
+/// The smooth approximate distance to a closed polygon, Eq. 6 of the paper (docs/method.md §4b):
 ///   d(x) = (Σ_j l_j(x)^(−k))^(−1/k),  l_j the distance to segment j.
 /// It underestimates: min_j l_j · n^(−1/k) ≤ d ≤ min_j l_j.
 

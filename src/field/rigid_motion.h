@@ -1,6 +1,6 @@
 #pragma once
 /// \file rigid_motion.h
-/// The handle's rigid motion T_t, t ∈ [0,1] (SPEC §4e): rotation R(â, tθ) about centre c, or
+/// The handle's rigid motion T_t, t ∈ [0,1] (docs/method.md §4e): rotation R(â, tθ) about centre c, or
 /// translation by tD. T_0 is the identity; T_1 is the full motion.
 
 #include <Eigen/Core>

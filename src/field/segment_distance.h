@@ -1,6 +1,6 @@
 #pragma once
 /// \file segment_distance.h
-/// Euclidean distance to a line segment with its gradient and Hessian (SPEC §4a).
+/// Euclidean distance to a line segment with its gradient and Hessian (docs/method.md §4a).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products

@@ -1,5 +1,5 @@
 // OSMesa provider: Mesa's off-screen library (llvmpipe). A 4×4 colour buffer is required even for
-// compute work (BASELINES.md §3). OSMesa was removed in Mesa 25.1; EGL surfaceless replaces it.
+// compute work (docs/baselines.md §3). OSMesa was removed in Mesa 25.1; EGL surfaceless replaces it.
 #include <GL/osmesa.h>
 
 #include <vector>

@@ -1,4 +1,4 @@
-// The only translation unit of the mesh module that includes CGAL (DESIGN.md: heavy headers stay in few
+// The only translation unit of the mesh module that includes CGAL (docs/design.md: heavy headers stay in few
 // TUs). Files are read fully into memory first so that sizes can be checked before CGAL allocates.
 #include "mesh/io.h"
 

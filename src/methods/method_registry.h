@@ -1,7 +1,8 @@
 #pragma once
 /// \file method_registry.h
-/// Every deformation method this build knows, in one table: its name (DESIGN.md method names), aliases,
-/// kind, a one-line summary, the MethodOptions fields that apply to it and how to build its Deformer.
+/// Every deformation method this build knows, in one table: its name (docs/design.md "Command-line
+/// tool"), aliases, kind, a one-line summary, the MethodOptions fields that apply to it and how to build
+/// its Deformer.
 /// The tool, the experiments, the benches and the tests all build methods here, so a method is added
 /// in one place (its own source and test, plus one entry in method_registry.cpp) and code that needs to
 /// know what a method is asks its kind instead of matching its name.

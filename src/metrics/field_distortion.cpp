@@ -1,4 +1,4 @@
-// The only OpenVDB translation unit of the testbed (DESIGN.md: heavy headers stay inside few TUs).
+// The only OpenVDB translation unit of the testbed (docs/design.md: heavy headers stay inside few TUs).
 #include "metrics/field_distortion.h"
 
 #include <openvdb/openvdb.h>

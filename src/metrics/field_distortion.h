@@ -1,6 +1,6 @@
 #pragma once
 /// \file field_distortion.h
-/// Volumetric distortion of a deformation measured on an OpenVDB grid (BASELINES.md §2c): the
+/// Volumetric distortion of a deformation measured on an OpenVDB grid (docs/baselines.md §2(c)): the
 /// displacement u(X) = φ(X) − X is sampled at voxel centres X, F = I + ∇u per voxel, and per voxel
 /// det F (local volume ratio), ‖FᵀF − I‖_F (isometric distortion) and σmax/σmin of F (conformal
 /// distortion, singular_values.h). Statistics are reported over all evaluated voxels and separately

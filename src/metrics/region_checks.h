@@ -1,6 +1,6 @@
 #pragma once
 /// \file region_checks.h
-/// Checks of the shared boundary conditions (DESIGN.md): H ∪ I must move rigidly, O ∪ Fx must stay.
+/// Checks of the shared boundary conditions (docs/design.md): H ∪ I must move rigidly, O ∪ Fx must stay.
 
 #include <Eigen/Geometry>
 #include <vector>

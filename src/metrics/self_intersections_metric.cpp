@@ -47,7 +47,8 @@ Metric self_intersections_metric() {
   m.keys.push_back("self_intersections_capped");
   m.null_reason_key = "self_intersections_null_reason";
   m.compute = compute_self_intersections;
-  m.columns = {{"self_intersections_new", "self_intersections_new", "new self-int. (max)", MetricColumn::Worst::Max, "%.0f"}};
+  m.columns = {
+      {"self_intersections_new", "self_intersections_new", "new self-int. (max)", MetricColumn::Worst::Max, "%.0f"}};
   m.summarize = summarize_self_intersections;
   return m;
 }

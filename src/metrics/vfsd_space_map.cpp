@@ -36,7 +36,7 @@ SpaceMap make_vfsd_space_map(const Problem& problem, double amount) {
                                         : integrate_dopri5(velocity, x0, 0.0, 1.0, is);
   };
   // The variational equation dF/dt = J_v(x(t), t) F, F(0) = I, along the path line: F(1) = ∂φ/∂X.
-  // tr J_v = 0 exactly (SPEC), so det F = 1 up to the integrator (Liouville).
+  // tr J_v = 0 exactly (docs/method.md §4d), so det F = 1 up to the integrator (Liouville).
   SpaceMap::MapWithJacobian with_jacobian = [field, is, length](const Eigen::Vector3d& x0,
                                                                  Eigen::Matrix3d& F) -> Eigen::Vector3d {
     const auto rhs = [&field](const FlowState& y, double t) {

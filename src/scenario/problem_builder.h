@@ -13,7 +13,7 @@ namespace vfsd {
 /// Loads the scenario's rest mesh (load_mesh: a builtin: spec or a file).
 Mesh load_scenario_mesh(const Scenario& scenario);
 
-/// The rigid motion of the scenario (SPEC §4g): rotate (axis/angle or knob_to about the joint),
+/// The rigid motion of the scenario (docs/method.md §4g): rotate (axis/angle or knob_to about the joint),
 /// translate (offset or knob_to, centre = inner polygon's barycentre), twist (axis joint→knob).
 RigidMotion scenario_motion(const Scenario& scenario);
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file scenario.h
-/// The JSON scenario file of DESIGN.md: one deformation problem, parsed strictly (unknown keys,
+/// The JSON scenario file of docs/design.md: one deformation problem, parsed strictly (unknown keys,
 /// wrong types, missing fields and out-of-range values are InvalidInput naming the key).
 
 #include <Eigen/Core>

@@ -1,1 +1,2 @@
-vfsd_test(vfsd_core_test SOURCES atomic_file_test.cpp errors_test.cpp statistics_test.cpp json_path_test.cpp DEPS vfsd_core)
+vfsd_test(vfsd_core_test SOURCES atomic_file_test.cpp errors_test.cpp statistics_test.cpp json_path_test.cpp
+          DEPS vfsd_core)

@@ -1,4 +1,4 @@
-// SPEC §8 item 31: knob/joint controls round-trip.
+// docs/method.md §8 item 31: knob/joint controls round-trip.
 #include "deform/controls.h"
 
 #include <gmock/gmock.h>

@@ -1,4 +1,4 @@
-// SPEC §8 items 19 and 24: RK4 convergence order, DOPRI5 accuracy, reversibility.
+// docs/method.md §8 items 19 and 24: RK4 convergence order, DOPRI5 accuracy, reversibility.
 #include "deform/integrator.h"
 
 #include <gtest/gtest.h>
@@ -35,7 +35,7 @@ TEST(Integrator, Rk4ConvergesAtFourthOrderOnLinearOde) {
 }
 
 TEST(Integrator, Rk4ConvergesOnTheCylinderBend) {
-  // SPEC §4h: max error against RK4(800) falls ~16× per doubling once asymptotic (60° bend).
+  // docs/method.md §4h: max error against RK4(800) falls ~16× per doubling once asymptotic (60° bend).
   const auto P = test::cylinder_problem({.motion = R"({"type":"rotate","axis":[1,0,0],"angle_deg":60})"});
   const DeformationField f = cylinder_field(*P);
   const auto v = [&](const Eigen::Vector3d& x, double t) { return f.velocity(x, t); };
@@ -48,8 +48,8 @@ TEST(Integrator, Rk4ConvergesOnTheCylinderBend) {
       e = std::max(e, (integrate_rk4(v, P->rest.V.row(support[i]).transpose(), 0, 1, n) - ref[k]).norm());
     return e;
   };
-  // The field is only Lipschitz across the segments' end-cap planes (SPEC §0.6), so the worst path
-  // line converges at about second order, not RK4's fourth (the SPEC's own table: 25→50 steps 4.5×).
+  // The field is only Lipschitz across the segments' end-cap planes (docs/method.md §0.6), so the worst path
+  // line converges at about second order, not RK4's fourth (docs/method.md §4h).
   // Measured here: e25/e50 = 2.7, e50/e100 = 4.5, e100 ≈ 1e-6. The smooth ODE above shows the 16×.
   const double e25 = max_err(25), e50 = max_err(50), e100 = max_err(100);
   EXPECT_GT(e25 / e50, 2.0);
@@ -71,9 +71,9 @@ TEST(Integrator, Dopri5MeetsItsToleranceOnTheCylinderBend) {
       errs.push_back((integrate_dopri5(v, x0, 0, 1, s) - integrate_rk4(v, x0, 0, 1, 2000)).norm());
     }
     std::sort(errs.begin(), errs.end());
-    // SPEC §4h: the local controller gives global errors of 25–150·atol on the steepest path lines
+    // docs/method.md §4h: the local controller gives global errors of 25–150·atol on the steepest path lines
     // (measured here: worst 114·atol at 1e-7, on the compressed side of the bend); typical ones are far
-    // smaller. SPEC §8.24's "≤ 100·atol" holds for all but a few path lines.
+    // smaller. docs/method.md §8.24's "≤ 100·atol" holds for all but a few path lines.
     EXPECT_LT(errs.back(), 150 * s.atol) << "atol " << atol;
     EXPECT_LT(errs[errs.size() * 99 / 100], 100 * s.atol) << "atol " << atol;
     EXPECT_LT(errs[errs.size() / 2], 10 * s.atol) << "atol " << atol;
@@ -81,7 +81,7 @@ TEST(Integrator, Dopri5MeetsItsToleranceOnTheCylinderBend) {
 }
 
 TEST(Integrator, BackwardIntegrationReturnsToRest) {
-  // SPEC §8.19: integrating −v(x, 1−t) from the deformed positions recovers the rest positions.
+  // docs/method.md §8.19: integrating −v(x, 1−t) from the deformed positions recovers the rest positions.
   const auto P = test::cylinder_problem();
   const DeformationField f = cylinder_field(*P);
   const auto fwd = [&](const Eigen::Vector3d& x, double t) { return f.velocity(x, t); };
@@ -126,7 +126,7 @@ namespace vfsd {
 namespace {
 
 TEST(Integrator, ElementaryFactorIsTheClampedPowerLaw) {
-  // SPEC §4h: clamp(0.9·err^(−1/5), 0.2, 5) without pow, within 4 ulp over 20 decades, exact at the
+  // docs/method.md §4h: clamp(0.9·err^(−1/5), 0.2, 5) without pow, within 4 ulp over 20 decades, exact at the
   // clamps. It is the factor of a first accepted step (no history) and, capped at 1, of a rejection.
   const auto first_accepted = [](double err) { return dopri5::next_step_factor(true, dopri5::inv_fifth_root(err), 0.1, 0.0, 1.0, 5.0); };
   double worst = 0;
@@ -166,7 +166,7 @@ TEST(Integrator, PredictiveFactorFollowsTheErrorTrend) {
 }
 
 TEST(Integrator, PredictiveControllerRejectsLessOnASteepeningField) {
-  // v = sin(1/(1.08 − t)): the step must shrink steadily. The elementary controller (SPEC §4h, written
+  // v = sin(1/(1.08 − t)): the step must shrink steadily. The elementary controller (docs/method.md §4h, written
   // out here as the yardstick) grows the step after each success and is rejected often; the
   // predictive one follows the trend. Measured: 14 against 6 rejections, 49 against 52 accepted.
   const auto v = [](const Eigen::Vector3d&, double t) { return Eigen::Vector3d(std::sin(1.0 / (1.08 - t)), 0, 0); };

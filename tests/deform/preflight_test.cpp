@@ -1,4 +1,4 @@
-// SPEC §8 item 10 (contact during the motion) and the tube-radius bound of §4b.
+// docs/method.md §8 item 10 (contact during the motion) and the tube-radius bound of §4b.
 #include "deform/preflight.h"
 
 #include <gmock/gmock.h>
@@ -23,7 +23,7 @@ TEST(Preflight, TubeRadiusBoundsEveryTubePoint) {
   const PolygonDistance poly(ring(0.0), 2);
   for (double t : {0.05, 0.1, 0.2}) {
     const double r = tube_radius(poly, t);
-    EXPECT_GT(r, 1.4 * t);                      // SPEC §4b: ≈1.42–1.56·t at the vertices
+    EXPECT_GT(r, 1.4 * t);                      // docs/method.md §4b: ≈1.42–1.56·t at the vertices
     EXPECT_LE(r, std::sqrt(8.0) * t * 1.0201);  // d ≥ n^(−1/k)·min l_j
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -58,7 +58,7 @@ TEST(Preflight, SegmentSegmentDistanceMatchesSampling) {
 }
 
 TEST(Preflight, AcceptsSeparatedRingsAndRefusesTouchingOnes) {
-  // The SPEC's passing 90° setup (rings at 0.6 and 3.4, joint midway) and its failing one (1 and 3).
+  // The passing 90° setup of docs/method.md §6.2 (rings at 0.6 and 3.4, joint midway) and its failing one (1 and 3).
   const auto motion = RigidMotion::rotation(Eigen::Vector3d::UnitX(), M_PI / 2, Eigen::Vector3d(0, 0, 2));
   const PreflightReport ok = preflight_tubes(PolygonDistance(ring(3.4), 2), 0.1, PolygonDistance(ring(0.6), 2), 0.1, motion);
   EXPECT_TRUE(ok.ok) << ok.message;

@@ -41,7 +41,7 @@ TEST(ProblemField, MotionFieldIsTheOneOfTheField) {
   EXPECT_EQ(mf.direction, field.field().direction);
 }
 
-// SPEC §4d: the twist normalisation. Inside the inner tube b ≡ 1 and the field is the bare twist; a point
+// docs/method.md §4d: the twist normalisation. Inside the inner tube b ≡ 1 and the field is the bare twist; a point
 // of the inner polygon (all at the axial coordinate s_h the quadratic twist is normalised at) follows the
 // moving polygon and turns by exactly the motion's angle, for the quadratic twist field and the rotation
 // field alike. RK4 with 400 steps on a 60° turn of radius 1 is exact to about 1e-13; tolerance 1e-10.

@@ -1,4 +1,4 @@
-// SPEC §8 items 26–28: classification counts, every classification error, renumbering invariance.
+// docs/method.md §8 items 26–28: classification counts, every classification error, renumbering invariance.
 #include "deform/regions.h"
 
 #include <gmock/gmock.h>

@@ -1,4 +1,4 @@
-// SPEC §8 items 17, 18, 20–23, 25 and the issue's done-when figures for the CPU VFSD deformer.
+// docs/method.md §8 items 17, 18, 20–23, 25 and the issue's done-when figures for the CPU VFSD deformer.
 #include "deform/vfsd_deformer.h"
 
 #include <gtest/gtest.h>
@@ -26,7 +26,7 @@ const char* kRotate60 = R"({"type":"rotate","axis":[1,0,0],"angle_deg":60})";
 const char* kTranslate = R"({"type":"translate","offset":[0,0.8,0.4]})";
 
 TEST(VfsdDeformer, PiecewiseSemantics) {
-  // SPEC §8.22: O ∪ Fx bit-identical to rest; H ∪ I equal T_1 in closed form to 1e-12.
+  // docs/method.md §8.22: O ∪ Fx bit-identical to rest; H ∪ I equal T_1 in closed form to 1e-12.
   const auto P = test::cylinder_problem();
   const DeformResult r = run(P);
   for (int v = 0; v < P->rest.num_vertices(); ++v) {
@@ -38,13 +38,13 @@ TEST(VfsdDeformer, PiecewiseSemantics) {
     }
   }
   ASSERT_TRUE(r.integration.has_value());
-  EXPECT_EQ(r.integration->band_violations, 0);  // SPEC §8.18
+  EXPECT_EQ(r.integration->band_violations, 0);  // docs/method.md §8.18
   EXPECT_GT(r.integration->steps_mean, 1.0);
   EXPECT_EQ(r.normals.rows(), P->rest.num_vertices());
 }
 
 TEST(VfsdDeformer, ZeroMotionIsBitExactIdentity) {
-  // SPEC §8.21, for amount 0 and for a zero angle.
+  // docs/method.md §8.21, for amount 0 and for a zero angle.
   const auto P = test::cylinder_problem();
   const DeformResult a = run(P, 0.0);
   EXPECT_TRUE((a.positions.array() == P->rest.V.array()).all());
@@ -55,7 +55,7 @@ TEST(VfsdDeformer, ZeroMotionIsBitExactIdentity) {
 }
 
 TEST(VfsdDeformer, DeterministicAcrossThreadCounts) {
-  // SPEC §8.25: vertices are independent, so 1 and 2 threads give bit-identical output.
+  // docs/method.md §8.25: vertices are independent, so 1 and 2 threads give bit-identical output.
   const auto P = test::cylinder_problem();
   const DeformResult one = run(P, 1.0, 1), two = run(P, 1.0, 2);
   EXPECT_TRUE((one.positions.array() == two.positions.array()).all());
@@ -63,8 +63,8 @@ TEST(VfsdDeformer, DeterministicAcrossThreadCounts) {
 }
 
 TEST(VfsdDeformer, VolumeOnClosedCylinderIsSecondOrderInEdgeLength) {
-  // SPEC §8.23. Measured (this implementation, DOPRI5 1e-7): 60° bend +5.5e-4 (32×40) and
-  // +1.3e-4 (64×80); translation +6.1e-4 and +1.5e-4: ratios ≈ 4, the O(h²) of the SPEC.
+  // docs/method.md §8.23. Measured (this implementation, DOPRI5 1e-7): 60° bend +5.5e-4 (32×40) and
+  // +1.3e-4 (64×80); translation +6.1e-4 and +1.5e-4: ratios ≈ 4, the O(h²) of docs/method.md §0.5.
   for (const char* motion : {kRotate60, kTranslate}) {
     const auto coarse = test::cylinder_problem({.segments = 32, .rings = 40, .motion = motion});
     const auto fine = test::cylinder_problem({.segments = 64, .rings = 80, .motion = motion});
@@ -78,7 +78,7 @@ TEST(VfsdDeformer, VolumeOnClosedCylinderIsSecondOrderInEdgeLength) {
 }
 
 TEST(VfsdDeformer, VolumeDoesNotDependOnTheIntegratorOnceConverged) {
-  // SPEC §8.23: tightening the tolerance beyond convergence changes ΔV/V by < 10 %.
+  // docs/method.md §8.23: tightening the tolerance beyond convergence changes ΔV/V by < 10 %.
   const auto a = test::cylinder_problem({.motion = kRotate60, .integration = R"({"method":"dopri5","tolerance":1e-7})"});
   const auto b = test::cylinder_problem({.motion = kRotate60, .integration = R"({"method":"dopri5","tolerance":1e-9})"});
   const auto c = test::cylinder_problem({.motion = kRotate60, .integration = R"({"method":"rk4","steps":200})"});
@@ -97,7 +97,7 @@ TEST(VfsdDeformer, NinetyDegreeCylinderBendAtDefaultResolution) {
 }
 
 TEST(VfsdDeformer, TimeReparametrisation) {
-  // SPEC §8.20: deform(λ) equals the state at t = λ of the full deformation.
+  // docs/method.md §8.20: deform(λ) equals the state at t = λ of the full deformation.
   const auto P = test::cylinder_problem();
   const DeformationField full(P->boundaries.inner, P->boundaries.outer, P->boundaries.params, P->motion,
                               MotionField::from_motion(P->motion));
@@ -114,7 +114,7 @@ TEST(VfsdDeformer, TimeReparametrisation) {
 }
 
 TEST(VfsdDeformer, PointsInsideTheInnerTubeMoveRigidly) {
-  // SPEC §8.17: where b ≡ 1 the path line lands on T_1(x), for rotation and translation.
+  // docs/method.md §8.17: where b ≡ 1 the path line lands on T_1(x), for rotation and translation.
   for (const char* motion : {kRotate60, kTranslate}) {
     const auto P = test::cylinder_problem({.motion = motion});
     const DeformationField f(P->boundaries.inner, P->boundaries.outer, P->boundaries.params, P->motion,
@@ -130,7 +130,7 @@ TEST(VfsdDeformer, PointsInsideTheInnerTubeMoveRigidly) {
 }
 
 TEST(VfsdDeformer, InnerTubeSurfaceIsMaterial) {
-  // SPEC §8.18: points started on the inner tube surface stay on the moving tube.
+  // docs/method.md §8.18: points started on the inner tube surface stay on the moving tube.
   const auto P = test::cylinder_problem();
   const auto& in = P->boundaries.inner;
   const double ti = P->boundaries.params.t_inner;

@@ -28,9 +28,11 @@ json record(const std::string& scenario, const std::string& method, double verti
   r["cell"] = {{"scenario", scenario}, {"method", method}, {"amount", 1.0}, {"boundary_points", 23}};
   r["status"] = "ok";
   r["error"] = nullptr;
-  r["report"] = {{"vertices", vertices}, {"metrics", {{"reference_error", {{"max_relative", 3.1e-6}, {"samples", 42}}}}}};
+  const json reference = {{"max_relative", 3.1e-6}, {"samples", 42}};
+  r["report"] = {{"vertices", vertices}, {"metrics", {{"reference_error", reference}}}};
+  const json deform = {{"median", median}, {"min", sorted.front()}, {"max", sorted.back()}, {"all", deform_ms}};
   r["timing"] = {{"setup_ms", setup_ms},
-                 {"deform_ms", {{"median", median}, {"min", sorted.front()}, {"max", sorted.back()}, {"all", deform_ms}}},
+                 {"deform_ms", deform},
                  {"normals_ms", {{"median", ns[ns.size() / 2]}, {"all", normals_ms}}}};
   return r;
 }
@@ -44,7 +46,8 @@ TEST(Reports, Table1PrintsVerticesPerSecondNextToThePaper) {
   // 100,000 vertices in 10 ms = 10,000,000 v/s; the range comes from the slowest and fastest repetition.
   const std::vector<json> records = {record("box", "vfsd", 100000, {10.0, 20.0, 8.0}, {2.0, 2.0, 2.0})};
   const std::string md = table1_markdown(spec, records);
-  EXPECT_THAT(md, HasSubstr("| box | 100,000 / 47,296 | 23 | vfsd | 1 | 10,000,000 [5,000,000–12,500,000] | 788,267 |"));
+  EXPECT_THAT(md,
+              HasSubstr("| box | 100,000 / 47,296 | 23 | vfsd | 1 | 10,000,000 [5,000,000–12,500,000] | 788,267 |"));
   // Integration + normals: 100,000 / (10 + 2) ms; range over the per-repetition sums 10, 22, 12.
   EXPECT_THAT(md, HasSubstr("| 8,333,333 [4,545,455–10,000,000] | 647,890 |"));
   EXPECT_THAT(md, HasSubstr("3.1e-06 (42 vertices)"));

@@ -1,4 +1,4 @@
-// Tests of field/blend: SPEC §4c and §8 items 6–9.
+// Tests of field/blend: docs/method.md §4c and §8 items 6–9.
 #include "field/blend.h"
 #include "field_fixtures.h"
 
@@ -395,12 +395,12 @@ TEST(Blend, WeightsMoveTheHalfLevel) {
       }
       const double x_half = 0.5 * (lo + hi);
       EXPECT_NEAR(x_half / G, c / (1 + c), 1e-12);  // exact: bisection to machine precision
-      EXPECT_NEAR(x_half / G, fraction, 1e-3);      // the SPEC table, quoted to 3 digits
+      EXPECT_NEAR(x_half / G, fraction, 1e-3);      // docs/method.md §4c's table, quoted to 3 digits
     }
   }
 }
 
-// SPEC §4c: in 1D with equal weights the steepest slope is 3/G at mid-gap (3× a linear ramp).
+// docs/method.md §4c: in 1D with equal weights the steepest slope is 3/G at mid-gap (3× a linear ramp).
 TEST(Blend, MaximumSlopeInOneDimension) {
   const BlendParams p0{};
   BlendParams p = p0;

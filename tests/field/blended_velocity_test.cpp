@@ -1,4 +1,4 @@
-// Tests of field/blended_velocity: SPEC §4d and §8 items 11–15, on the reference cylinder set-up:
+// Tests of field/blended_velocity: docs/method.md §4d and §8 items 11–15, on the reference cylinder set-up:
 // radius-1 octagon rings at z = 3.4 (inner) and z = 0.6 (outer), t_i = t_o = 0.1, joint (0,0,2),
 // rotation by 90° about x, translation D = (0, 0.8, 0.4) about the inner barycentre.
 #include "field/blended_velocity.h"

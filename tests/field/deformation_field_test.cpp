@@ -1,4 +1,4 @@
-// Tests of field/deformation_field: SPEC §4e and §8 item 16 (time-dependent inner distance), plus the
+// Tests of field/deformation_field: docs/method.md §4e and §8 item 16 (time-dependent inner distance), plus the
 // consistency of evaluate / velocity / jacobian / blend with the lower-level functions.
 #include "field/deformation_field.h"
 #include "field_fixtures.h"

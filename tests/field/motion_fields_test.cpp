@@ -1,4 +1,4 @@
-// Tests of field/motion_fields: SPEC §4d (simple fields, normalisation, twist) and §4e (invariance of
+// Tests of field/motion_fields: docs/method.md §4d (simple fields, normalisation, twist) and §4e (invariance of
 // e, f under T_t).
 #include "field/motion_fields.h"
 #include "field_fixtures.h"
@@ -81,7 +81,7 @@ TEST(MotionFields, ScalarPairDerivativesMatchFiniteDifferences) {
   }
 }
 
-// Speed normalisation: ∇e×∇f = D for translation and θ â×y for rotation (SPEC §4d), and the raw
+// Speed normalisation: ∇e×∇f = D for translation and θ â×y for rotation (docs/method.md §4d), and the raw
 // Eq. 3 pair e = â·y, f = |â×y|² (i.e. magnitude 2 here) spins at 2 rad per unit time.
 TEST(MotionFields, InnerVelocityNormalisation) {
   std::mt19937_64 rng(503);
@@ -179,7 +179,7 @@ TEST(MotionFields, WithUKeepsTranslation) {
   }
 }
 
-// SPEC §4e: e and f are invariant under T_t (rotation about â through c; translation along D ⟂ û, ŵ),
+// docs/method.md §4e: e and f are invariant under T_t (rotation about â through c; translation along D ⟂ û, ŵ),
 // which is why only b depends on time.
 TEST(MotionFields, ScalarPairInvariantUnderMotion) {
   std::mt19937_64 rng(506);

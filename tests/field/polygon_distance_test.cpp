@@ -1,4 +1,4 @@
-// Tests of field/polygon_distance: SPEC §4b and §8 items 3–5.
+// Tests of field/polygon_distance: docs/method.md §4b and §8 items 3–5.
 #include "field/polygon_distance.h"
 #include "field_fixtures.h"
 
@@ -184,7 +184,8 @@ TEST(PolygonDistance, DerivativesMatchFiniteDifferences) {
         g_fd[i] = (p.value - m.value) / (2 * h);
         H_fd.col(i) = (p.gradient - m.gradient) / (2 * h);
       }
-      // Gradient: truncation h²|∇³d| ≲ 1e-12·(k+1)²/l² ≲ 1e-8, round-off ε·d/h ~ 1e-10: 1e-7 (SPEC §8.2 bound).
+      // Gradient: truncation h²|∇³d| ≲ 1e-12·(k+1)²/l² ≲ 1e-8, round-off ε·d/h ~ 1e-10: 1e-7
+      // (docs/method.md §8.2 bound).
       EXPECT_LT((g_fd - dv.gradient).lpNorm<Eigen::Infinity>(), 1e-7) << "k=" << k;
       // Hessian (|H| up to (k+1)/l ~ 100): truncation ≲ 1e-12/l³ ~ 1e-8, round-off ε/h: 1e-6 absolute
       // (relative 1e-6 of max(1,|H|)).
@@ -228,14 +229,14 @@ TEST(PolygonDistance, GradientVanishesAtCentreOfRegularPolygon) {
   }
 }
 
-// SPEC §4b: the unit octagon with k = 2 has d(centre) = 0.327 and true distance 0.92. Independent
+// docs/method.md §4b: the unit octagon with k = 2 has d(centre) = 0.327 and true distance 0.92. Independent
 // check: every segment is at the apothem cos(π/8) from the centre, so d = cos(π/8)·8^(−1/2).
 TEST(PolygonDistance, UnitOctagonCentreValue) {
   const PolygonDistance poly(regular_polygon(8, 1.0, 0.0), 2);
   const double d = poly.value(Vec::Zero());
   const double expected = std::cos(std::numbers::pi / 8) / std::sqrt(8.0);  // 0.32664...
   EXPECT_NEAR(d, expected, 1e-15);
-  EXPECT_NEAR(d, 0.327, 1e-3);  // the SPEC's rounded number
+  EXPECT_NEAR(d, 0.327, 1e-3);  // docs/method.md §0.7's rounded number
   EXPECT_NEAR(poly.true_distance(Vec::Zero()), std::cos(std::numbers::pi / 8), 1e-15);
   EXPECT_NEAR(poly.true_distance(Vec::Zero()), 0.92, 5e-3);
 }

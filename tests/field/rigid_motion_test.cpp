@@ -1,4 +1,4 @@
-// Tests of field/rigid_motion: SPEC §4e (T_t), round trips, scaling, validation.
+// Tests of field/rigid_motion: docs/method.md §4e (T_t), round trips, scaling, validation.
 #include "field/rigid_motion.h"
 #include "field_fixtures.h"
 

@@ -1,4 +1,4 @@
-// Tests of field/segment_distance: SPEC §4a and §8 items 1–2.
+// Tests of field/segment_distance: docs/method.md §4a and §8 items 1–2.
 #include "field/segment_distance.h"
 #include "field_fixtures.h"
 
@@ -74,7 +74,7 @@ TEST(SegmentDistance, MatchesBruteForce) {
     const DistanceValue dv = segment_distance(seg, x, false);
     const double brute = brute_force_distance(P, Q, x);
     // Sample spacing is L/10⁴, so the nearest sample is at most L/(2·10⁴) farther than the exact
-    // closest point: |l − brute| ≤ 0.5e-4·L; 1e-4·L is the SPEC bound.
+    // closest point: |l − brute| ≤ 0.5e-4·L; 1e-4·L is the bound of docs/method.md §8.1.
     EXPECT_NEAR(dv.value, brute, 1e-4 * L) << "trial " << trial;
     // The exact distance can never exceed a sampled one (beyond rounding, 1e-12).
     EXPECT_LE(dv.value, brute + 1e-12);
@@ -185,7 +185,8 @@ TEST(SegmentDistance, GradientMatchesCentralDifferences) {
       e[i] = h;
       fd[i] = (segment_distance(seg, x + e, false).value - segment_distance(seg, x - e, false).value) / (2 * h);
     }
-    // Central differences: truncation h²|l'''|/6 ~ 1e-12/l², round-off ε·l/h ~ 1e-9; the SPEC bound is 1e-7.
+    // Central differences: truncation h²|l'''|/6 ~ 1e-12/l², round-off ε·l/h ~ 1e-9; the bound of
+    // docs/method.md §8.2 is 1e-7.
     EXPECT_LT((fd - dv.gradient).lpNorm<Eigen::Infinity>(), 1e-7) << "trial " << trial;
   }
   EXPECT_GT(checked, 300);

@@ -332,5 +332,5 @@ TEST(GlslDeformerTest, ChunkedDispatchOn300kVertices) {
 }  // namespace
 }  // namespace vfsd::gpu
 
-// Line-buffered stdout: a crash in a driver must not swallow the output (BASELINES.md §3).
+// Line-buffered stdout: a crash in a driver must not swallow the output (docs/baselines.md §3).
 static const bool kLineBuffered = [] { return std::setvbuf(stdout, nullptr, _IOLBF, 0) == 0; }();

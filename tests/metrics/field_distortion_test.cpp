@@ -255,7 +255,7 @@ TEST_F(FieldDistortionTest, TwistKeepsVolumeButIsNotConformal) {
 
 TEST_F(FieldDistortionTest, LevelSetVolumeMatchesMeshVolume) {
   // Stated bound: |V_levelset − V_mesh| ≤ 0.5·h·A (A the surface area, h the voxel size); in
-  // practice (this test and BASELINES.md §2c) the error is 1–2 orders below that.
+  // practice (this test and docs/baselines.md §2(c)) the error is 1–2 orders below that.
   for (const Mesh& m : {test::make_icosphere(4), test::test_box(), make_cylinder({})}) {
     const double h = bounding_box_diagonal(m.V) / 100.0;
     double area = 0.0;

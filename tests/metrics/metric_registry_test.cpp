@@ -45,7 +45,8 @@ TEST(MetricRegistry, NamesAreUniqueAndEveryEntryIsComplete) {
   // The experiment files' names (docs/design.md) and the order of the CSV columns.
   EXPECT_EQ(metric_names(), (std::vector<std::string>{"volume", "self_intersections", "distortion",
                                                       "field_distortion", "regions", "reference_error", "hausdorff"}));
-  EXPECT_EQ(default_metric_names(), (std::vector<std::string>{"volume", "self_intersections", "distortion", "regions"}));
+  EXPECT_EQ(default_metric_names(),
+            (std::vector<std::string>{"volume", "self_intersections", "distortion", "regions"}));
 }
 
 TEST(MetricRegistry, EveryMetricWritesExactlyItsDeclaredKeys) {

@@ -53,7 +53,7 @@ void expect_valid(const std::shared_ptr<Problem>& p, const DeformResult& r, doub
 // ---- bends ------------------------------------------------------------------------------------------
 
 TEST(Extremes, Bend179_9AboutTheMidJointIsRefusedByThePreflight) {
-  // The joint lies midway between the rings: at ~180° the inner ring lands on the outer one (SPEC §6.2).
+  // The joint lies midway between the rings: at ~180° the inner ring lands on the outer one (docs/method.md §6.2).
   CylinderScenario c;
   c.angle_deg = 179.9;
   EXPECT_THAT(refusal(c), AllOf(HasSubstr("pre-flight"), HasSubstr("amount 1")));
@@ -62,7 +62,7 @@ TEST(Extremes, Bend179_9AboutTheMidJointIsRefusedByThePreflight) {
 TEST(Extremes, Bend179_9AboutAnOffsetJointIsComputed) {
   // The same bend about a joint beside the cylinder, away from the outer ring: the handle swings round
   // to the side (a U-turn) and the tubes never meet. The short support is stretched about 5×, so the
-  // discrete volume error of the coarse mesh (SPEC §6.8 (i)) is large (measured 2.4 % at 32×40), but
+  // discrete volume error of the coarse mesh (docs/method.md §6.8 (i)) is large (measured 2.4 % at 32×40), but
   // it is discretisation, not the flow: it falls with refinement and no vertex enters a tube.
   CylinderScenario c;
   c.z_inner = 2.6;
@@ -116,7 +116,7 @@ TEST(Extremes, FullAndOneAndAHalfTurnTwistsAreComputed) {
 }
 
 TEST(Extremes, KnobDraggedOppositeTheJointIsRefused) {
-  // rotate with knob_to exactly across the joint: the axis is ambiguous (SPEC §4g).
+  // rotate with knob_to exactly across the joint: the axis is ambiguous (docs/method.md §4g).
   Scenario s = parse_scenario(cylinder_json({}), "");
   s.motion.axis.reset();
   s.motion.angle_deg.reset();
@@ -294,7 +294,7 @@ TEST(Extremes, KnobOnABandIsRefused) {
 
 TEST(Extremes, JointOnTheAxisOfSymmetry) {
   // Joints on the cylinder axis, including the centres of both rings where ∇d = 0 (the saddle of
-  // SPEC §4b), bend and twist correctly.
+  // docs/method.md §4b), bend and twist correctly.
   for (double zj : {2.0, 3.4, 0.6, 4.0}) {
     for (const char* motion : {"rotate", "twist"}) {
       SCOPED_TRACE(std::string(motion) + " joint z " + std::to_string(zj));

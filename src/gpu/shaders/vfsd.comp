@@ -1,4 +1,4 @@
-// vfsd.comp — implicit-boundary VFSD path lines, one support vertex per invocation (SPEC §4a–4e, §4h).
+// vfsd.comp — implicit-boundary VFSD path lines, one support vertex per invocation (docs/method.md §4a–4e, §4h).
 // The same field, moving inner boundary and DOPRI5 as the CPU deformer (src/field, src/deform/integrator.h).
 // Injected by the host before `#line 1` (see glsl_deformer.cpp):
 //   VFSD_DOUBLE  0 | 1      precision of every computation
@@ -69,7 +69,7 @@ REAL inv_root(REAL S, int k) {
   return y;
 }
 
-// The smooth polygon distance of Eq. 6 and its gradient (SPEC §4b), in one pass: the running sums
+// The smooth polygon distance of Eq. 6 and its gradient (docs/method.md §4b), in one pass: the running sums
 // S = Σ (m/l_j)^k and G = Σ (m/l_j)^(k+1) ∇l_j are rescaled whenever the running minimum m drops.
 // Returns false (d = 0, ∇d = 0) when x lies on the polygon, as PolygonDistance::evaluate.
 bool polygon_distance(int base, int n, VEC3 x, out REAL d, out VEC3 grad) {
@@ -164,7 +164,7 @@ MAT3 rotation_at(REAL t) {
   return MAT3(r00, r10, r20, r01, r11, r21, r02, r12, r22);  // column-major
 }
 
-// v(x, t) (SPEC §4d–e) with δ_i(x,t) and δ_o(x).
+// v(x, t) (docs/method.md §4d–e) with δ_i(x,t) and δ_o(x).
 VEC3 velocity(VEC3 x, REAL t, out REAL delta_i, out REAL delta_o) {
   REAL di, dd;
   VEC3 gi, go;
@@ -179,7 +179,7 @@ VEC3 velocity(VEC3 x, REAL t, out REAL delta_i, out REAL delta_o) {
   polygon_distance(MAX_SEG, counts.y, x, dd, go);
   delta_i = di - blend_params.x;
   delta_o = dd - blend_params.y;
-  // Blend of Eq. 7 in closed form (SPEC §4c), overflow-free quotients as in field/blend.cpp.
+  // Blend of Eq. 7 in closed form (docs/method.md §4c), overflow-free quotients as in field/blend.cpp.
   REAL b;
   VEC3 gb;
   if (delta_i <= REAL(0)) {
