@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "methods/method_registry.h"
+#include "scenario/paper_cylinder.h"
 #include "scenario/problem_builder.h"
 #include "scenario/scenario.h"
 
@@ -22,28 +23,14 @@ using namespace vfsd;
 // (segments, rings) giving about 10k, 50k and 100k vertices with square-ish side cells.
 constexpr int kSizes[3][2] = {{104, 66}, {232, 148}, {328, 209}};
 
-std::string octagon(double z) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "[";
-  for (int j = 0; j < 8; ++j) {
-    const double a = 2.0 * M_PI * j / 8;
-    os << (j ? "," : "") << "[" << std::cos(a) << "," << std::sin(a) << "," << z << "]";
-  }
-  return os.str() + "]";
-}
-
 std::shared_ptr<const Problem> cylinder(int size) {
   static std::map<int, std::shared_ptr<const Problem>> cache;
   auto& p = cache[size];
   if (!p) {
-    std::ostringstream os;
-    os << R"({"name":"cylinder_bend90","mesh":"builtin:cylinder?segments=)" << kSizes[size][0] << "&rings="
-       << kSizes[size][1] << R"(","boundaries":{"k":2,"inner":{"points":)" << octagon(3.4)
-       << R"(,"threshold":0.1},"outer":{"points":)" << octagon(0.6)
-       << R"(,"threshold":0.1}},"handle":{"knob":[0,0,4],"joint":[0,0,2]},)"
-       << R"("motion":{"type":"rotate","axis":[1,0,0],"angle_deg":90}})";
-    p = build_problem(parse_scenario(os.str(), ""));
+    PaperCylinder c;  // scenario/paper_cylinder.h: octagons at z 3.4 and 0.6, t 0.1, bent 90° about x
+    c.segments = kSizes[size][0];
+    c.rings = kSizes[size][1];
+    p = build_problem(parse_scenario(paper_cylinder_json(c), ""));
   }
   return p;
 }

@@ -20,6 +20,7 @@
 #include "deform/vfsd_deformer.h"
 #include "field/deformation_field.h"
 #include "field/field_kernel.h"
+#include "scenario/paper_cylinder.h"
 #include "scenario/problem_builder.h"
 #include "scenario/scenario.h"
 
@@ -102,15 +103,6 @@ void BM_FmaPeak(benchmark::State& state) {
 BENCHMARK(BM_FmaPeak)->ArgNames({"threads", "single"})->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
     ->Unit(benchmark::kMillisecond)->Iterations(3);
 
-std::string ring_json(double z, int n, double r = 1.0) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "[";
-  for (int j = 0; j < n; ++j)
-    os << (j ? "," : "") << "[" << r * std::cos(2 * M_PI * j / n) << "," << r * std::sin(2 * M_PI * j / n) << "," << z << "]";
-  return os.str() + "]";
-}
-
 std::string rect_json(double z, int per_side) {
   std::ostringstream os;
   os.precision(17);
@@ -128,13 +120,16 @@ std::string rect_json(double z, int per_side) {
 }
 
 std::shared_ptr<Problem> cylinder(int segments, int rings, int points, double tolerance) {
-  std::ostringstream os;
-  os << R"({"name":"cyl","mesh":"builtin:cylinder?segments=)" << segments << "&rings=" << rings
-     << R"(","boundaries":{"inner":{"points":)" << ring_json(3.4, points) << R"(,"threshold":0.1},"outer":{"points":)"
-     << ring_json(0.6, points) << R"(,"threshold":0.1}},"handle":{"knob":[0,0,4],"joint":[0,0,2]},)"
-     << R"("motion":{"type":"rotate","axis":[1,0,0],"angle_deg":90},"integration":{"method":"dopri5","tolerance":)"
-     << tolerance << "}}";
-  return build_problem(parse_scenario(os.str(), ""));
+  PaperCylinder c;  // scenario/paper_cylinder.h, bent 90° about x
+  c.segments = segments;
+  c.rings = rings;
+  c.inner_points = ring_points(3.4, points);
+  c.outer_points = ring_points(0.6, points);
+  std::ostringstream integration;
+  integration.precision(17);
+  integration << R"({"method":"dopri5","tolerance":)" << tolerance << "}";
+  c.integration = integration.str();
+  return build_problem(parse_scenario(paper_cylinder_json(c), ""));
 }
 
 // The 50k box: 1×1×4, 40×40×292 divisions (49,922 vertices), 8-point rectangles at z = 1 and 3.

@@ -20,6 +20,7 @@
 #include "deform/vfsd_deformer.h"
 #include "field/deformation_field.h"
 #include "field/motion_fields.h"
+#include "scenario/paper_cylinder.h"
 #include "scenario/problem_builder.h"
 #include "scenario/scenario.h"
 
@@ -37,26 +38,17 @@ namespace {
 
 using namespace vfsd;
 
-std::string ring_json(int n, double z) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "[";
-  for (int j = 0; j < n; ++j)
-    os << (j ? "," : "") << "[" << std::cos(2 * M_PI * j / n) << "," << std::sin(2 * M_PI * j / n) << "," << z << "]";
-  return os.str() + "]";
-}
-
 /// The paper-style cylinder (R 1, height 4) bent 90° with n-point polygons at z 3.4 and 0.6.
 const Problem& cylinder_problem(int points) {
   static std::map<int, std::shared_ptr<Problem>> cache;
   auto& p = cache[points];
   if (!p) {
-    const std::string json = R"({"name":"bench","mesh":"builtin:cylinder?segments=64&rings=80",)"
-                             R"("boundaries":{"k":2,"inner":{"points":)" + ring_json(points, 3.4) +
-                             R"(,"threshold":0.1},"outer":{"points":)" + ring_json(points, 0.6) +
-                             R"(,"threshold":0.1}},"handle":{"knob":[0,0,4],"joint":[0,0,2]},)"
-                             R"("motion":{"type":"rotate","axis":[1,0,0],"angle_deg":90}})";
-    p = build_problem(parse_scenario(json, ""));
+    PaperCylinder c;  // scenario/paper_cylinder.h, bent 90° about x
+    c.segments = 64;
+    c.rings = 80;
+    c.inner_points = ring_points(3.4, points);
+    c.outer_points = ring_points(0.6, points);
+    p = build_problem(parse_scenario(paper_cylinder_json(c), ""));
   }
   return *p;
 }
