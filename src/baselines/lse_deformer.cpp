@@ -22,6 +22,79 @@ struct LseDeformer::Impl {
 LseDeformer::LseDeformer(LseSettings settings) : settings_(settings) { settings_.validate(); }
 LseDeformer::~LseDeformer() = default;
 
+namespace {
+
+/// The Laplacian weights w_j of vertex i's one-ring: uniform 1/d, or its cotangent weights normalised to
+/// sum 1 (from the cotangent stiffness matrix Lw).
+Eigen::VectorXd one_ring_weights(int i, const std::vector<int>& ring, const SparseMatrix* Lw) {
+  const int d = static_cast<int>(ring.size());
+  Eigen::VectorXd w(d);
+  if (!Lw) {
+    w.setConstant(1.0 / d);
+    return w;
+  }
+  for (int j = 0; j < d; ++j) w(j) = -Lw->coeff(i, ring[j]);
+  const double sw = w.sum();
+  VFSD_CHECK(sw > 0.0 && std::isfinite(sw), "lse: vertex ", i, ": cotangent weights of its one-ring sum to ", sw,
+             " (obtuse or degenerate triangles); use uniform weights");
+  w /= sw;
+  return w;
+}
+
+/// Row block i of the LSE energy (docs/baselines.md §1(b)): T_i δ_i − L(x′)_i = G b′ with b′ the deformed
+/// positions of verts = (i, ring...), T_i the similarity fitted to the one-ring (linearised rotation,
+/// scale, translation), δ_i the rest Laplacian. G is 3 × 3·(d + 1).
+Eigen::MatrixXd lse_row_block(const Mesh& mesh, int i, const std::vector<int>& verts, const Eigen::VectorXd& w) {
+  const int m = static_cast<int>(verts.size()), d = m - 1;
+  // Rest one-ring relative to x_i (the linear part of the fit does not depend on the origin).
+  const Eigen::Vector3d xi = mesh.V.row(i).transpose();
+  Eigen::MatrixXd A(3 * m, 7);
+  for (int j = 0; j < m; ++j) {
+    const Eigen::Vector3d p = mesh.V.row(verts[j]).transpose() - xi;
+    A.row(3 * j + 0) << p.x(), 0, p.z(), -p.y(), 1, 0, 0;
+    A.row(3 * j + 1) << p.y(), -p.z(), 0, p.x(), 0, 1, 0;
+    A.row(3 * j + 2) << p.z(), p.y(), -p.x(), 0, 0, 0, 1;
+  }
+  Eigen::Vector3d delta = Eigen::Vector3d::Zero();
+  for (int j = 0; j < d; ++j) delta -= w(j) * (mesh.V.row(verts[j + 1]).transpose() - xi);
+  const Eigen::Matrix<double, 7, 7> AtA = A.transpose() * A;
+  Eigen::FullPivLU<Eigen::Matrix<double, 7, 7>> lu(AtA);
+  VFSD_CHECK(lu.rank() == 7, "lse: the one-ring of vertex ", i, " (", d,
+             " neighbours) is degenerate: its similarity fit is singular");
+  const Eigen::MatrixXd fit = lu.solve(A.transpose());  // 7 × 3m: (s, h, t) from b′
+  Eigen::Matrix<double, 3, 7> D;
+  D << delta.x(), 0, delta.z(), -delta.y(), 0, 0, 0,  //
+      delta.y(), -delta.z(), 0, delta.x(), 0, 0, 0,   //
+      delta.z(), delta.y(), -delta.x(), 0, 0, 0, 0;
+  Eigen::MatrixXd G = D * fit;  // 3 × 3m: T_i δ_i = G b′
+  // minus L(x′)_i = x′_i − Σ w_j x′_j
+  for (int c = 0; c < 3; ++c) {
+    G(c, c) -= 1.0;
+    for (int j = 0; j < d; ++j) G(c, 3 * (j + 1) + c) += w(j);
+  }
+  return G;
+}
+
+/// A_f, A_c from their triplets, the normal equations A_fᵀA_f (factorised) and A_fᵀA_c.
+void factorise(const std::vector<Eigen::Triplet<double>>& tf, const std::vector<Eigen::Triplet<double>>& tc,
+               int rows, int nf, int n, SparseMatrix& normal, SparseMatrix& N,
+               Eigen::SimplicialLDLT<SparseMatrix>& ldlt) {
+  SparseMatrix Af(3 * rows, 3 * nf), Ac(3 * rows, 3 * n);
+  Af.setFromTriplets(tf.begin(), tf.end());
+  Ac.setFromTriplets(tc.begin(), tc.end());
+  const SparseMatrix Aft = Af.transpose();
+  normal = (Aft * Af).pruned();
+  N = (Aft * Ac).pruned();
+  ldlt.compute(normal);
+  if (ldlt.info() != Eigen::Success)
+    VFSD_THROW(SolverFailure, "lse: LDLT factorisation of the normal equations (", 3 * nf, "×", 3 * nf, ", ",
+               normal.nonZeros(), " non-zeros) failed with Eigen info ", static_cast<int>(ldlt.info()));
+  if ((ldlt.vectorD().array() <= 0.0).any())
+    VFSD_THROW(SolverFailure, "lse: the normal equations (", 3 * nf, " unknowns) are not positive definite");
+}
+
+}  // namespace
+
 void LseDeformer::prepare(std::shared_ptr<const Problem> problem) {
   VFSD_CHECK(problem != nullptr, "lse: no problem given");
   Stopwatch watch;
@@ -34,7 +107,6 @@ void LseDeformer::prepare(std::shared_ptr<const Problem> problem) {
   const int n = mesh.num_vertices();
   const int nf = static_cast<int>(s.free.size());
   if (nf > 0) {
-    // Laplacian weights per one-ring: uniform 1/d, or normalised cotangent weights.
     SparseMatrix Lw;
     if (settings_.cotangent_weights) {
       try {
@@ -53,52 +125,14 @@ void LseDeformer::prepare(std::shared_ptr<const Problem> problem) {
     std::vector<Eigen::Triplet<double>> tf, tc;  // A_f and A_c
     int r = 0;
     for (int i : rows) {
-      const std::vector<int>& ring = adj[i];
-      const int d = static_cast<int>(ring.size());
-      const int m = d + 1;
-      std::vector<int> verts(m);
-      verts[0] = i;
-      for (int j = 0; j < d; ++j) verts[j + 1] = ring[j];
-      Eigen::VectorXd w(d);
-      if (settings_.cotangent_weights) {
-        for (int j = 0; j < d; ++j) w(j) = -Lw.coeff(i, ring[j]);
-        const double sw = w.sum();
-        VFSD_CHECK(sw > 0.0 && std::isfinite(sw), "lse: vertex ", i, ": cotangent weights of its one-ring sum to ", sw,
-                   " (obtuse or degenerate triangles); use uniform weights");
-        w /= sw;
-      } else {
-        w.setConstant(1.0 / d);
-      }
-      // Rest one-ring relative to x_i (the linear part of the fit does not depend on the origin).
-      const Eigen::Vector3d xi = mesh.V.row(i).transpose();
-      Eigen::MatrixXd A(3 * m, 7);
-      for (int j = 0; j < m; ++j) {
-        const Eigen::Vector3d p = mesh.V.row(verts[j]).transpose() - xi;
-        A.row(3 * j + 0) << p.x(), 0, p.z(), -p.y(), 1, 0, 0;
-        A.row(3 * j + 1) << p.y(), -p.z(), 0, p.x(), 0, 1, 0;
-        A.row(3 * j + 2) << p.z(), p.y(), -p.x(), 0, 0, 0, 1;
-      }
-      Eigen::Vector3d delta = Eigen::Vector3d::Zero();
-      for (int j = 0; j < d; ++j) delta -= w(j) * (mesh.V.row(ring[j]).transpose() - xi);
-      const Eigen::Matrix<double, 7, 7> AtA = A.transpose() * A;
-      Eigen::FullPivLU<Eigen::Matrix<double, 7, 7>> lu(AtA);
-      VFSD_CHECK(lu.rank() == 7, "lse: the one-ring of vertex ", i, " (", d,
-                 " neighbours) is degenerate: its similarity fit is singular");
-      const Eigen::MatrixXd fit = lu.solve(A.transpose());  // 7 × 3m: (s, h, t) from b′
-      Eigen::Matrix<double, 3, 7> D;
-      D << delta.x(), 0, delta.z(), -delta.y(), 0, 0, 0,  //
-          delta.y(), -delta.z(), 0, delta.x(), 0, 0, 0,   //
-          delta.z(), delta.y(), -delta.x(), 0, 0, 0, 0;
-      Eigen::MatrixXd G = D * fit;  // 3 × 3m: T_i δ_i = G b′
-      // minus L(x′)_i = x′_i − Σ w_j x′_j
-      for (int c = 0; c < 3; ++c) {
-        G(c, c) -= 1.0;
-        for (int j = 0; j < d; ++j) G(c, 3 * (j + 1) + c) += w(j);
-      }
+      std::vector<int> verts = {i};
+      verts.insert(verts.end(), adj[i].begin(), adj[i].end());
+      const Eigen::MatrixXd G =
+          lse_row_block(mesh, i, verts, one_ring_weights(i, adj[i], settings_.cotangent_weights ? &Lw : nullptr));
       for (int c = 0; c < 3; ++c)
-        for (int j = 0; j < m; ++j)
+        for (std::size_t j = 0; j < verts.size(); ++j)
           for (int e = 0; e < 3; ++e) {
-            const double g = G(c, 3 * j + e);
+            const double g = G(c, 3 * static_cast<Eigen::Index>(j) + e);
             if (g == 0.0) continue;
             const int v = verts[j];
             if (s.free_index[v] >= 0)
@@ -108,18 +142,7 @@ void LseDeformer::prepare(std::shared_ptr<const Problem> problem) {
           }
       ++r;
     }
-    SparseMatrix Af(3 * r, 3 * nf), Ac(3 * r, 3 * n);
-    Af.setFromTriplets(tf.begin(), tf.end());
-    Ac.setFromTriplets(tc.begin(), tc.end());
-    const SparseMatrix Aft = Af.transpose();
-    impl->normal = (Aft * Af).pruned();
-    impl->N = (Aft * Ac).pruned();
-    impl->ldlt.compute(impl->normal);
-    if (impl->ldlt.info() != Eigen::Success)
-      VFSD_THROW(SolverFailure, "lse: LDLT factorisation of the normal equations (", 3 * nf, "×", 3 * nf, ", ",
-                 impl->normal.nonZeros(), " non-zeros) failed with Eigen info ", static_cast<int>(impl->ldlt.info()));
-    if ((impl->ldlt.vectorD().array() <= 0.0).any())
-      VFSD_THROW(SolverFailure, "lse: the normal equations (", 3 * nf, " unknowns) are not positive definite");
+    factorise(tf, tc, r, nf, n, impl->normal, impl->N, impl->ldlt);
   }
   impl_ = std::move(impl);
   setup_ms_ = watch.elapsed_ms();

@@ -60,14 +60,8 @@ HausdorffDistance vertex_hausdorff(const Mesh& rest, const Positions& deformed,
 namespace {
 
 void compute_hausdorff(const MetricInput& in, const MetricOptions&, nlohmann::json& m) {
-  std::vector<unsigned char> outside;
-  if (in.regions) {
-    const Faces& F = in.rest->F;
-    outside.assign(static_cast<std::size_t>(F.rows()), 1);
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-      for (int k = 0; k < 3; ++k)
-        if (in.regions->labels[F(f, k)] == Region::Support) outside[f] = 0;
-  }
+  std::vector<unsigned char> outside = in.support_faces();  // empty without regions: every face
+  for (auto& f : outside) f = !f;
   const HausdorffDistance h = vertex_hausdorff(*in.rest, *in.deformed, outside);
   m["hausdorff_outside_support"] = nullptr;
   if (h.faces == 0) {

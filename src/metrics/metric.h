@@ -32,6 +32,9 @@ struct MetricInput {
   /// The method defines a map of all of space (VFSD; MethodKind::SpaceDeformation): its flow can be
   /// sampled (field distortion with MetricOptions::vfsd_space_map) and compared with RK4 (reference_error).
   bool space_deformation = false;
+
+  /// 1 for every face of rest->F with a support vertex; empty without regions.
+  std::vector<unsigned char> support_faces() const;
 };
 
 /// The options of all metrics (each reads its own part). Defaults are those of `vfsd deform`.

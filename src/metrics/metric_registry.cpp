@@ -119,6 +119,16 @@ std::vector<MetricColumn> metric_columns() {
   return cols;
 }
 
+std::vector<unsigned char> MetricInput::support_faces() const {
+  std::vector<unsigned char> touches;
+  if (!regions) return touches;
+  const Faces& F = rest->F;
+  touches.assign(static_cast<std::size_t>(F.rows()), 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) touches[f] |= regions->labels[F(f, k)] == Region::Support;
+  return touches;
+}
+
 void MetricOptions::validate() const {
   intersections.validate();
   field.validate();

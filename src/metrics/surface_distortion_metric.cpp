@@ -17,13 +17,7 @@ nlohmann::json stats_json(const DistortionStats& s) {
 }
 
 void compute_surface_distortion(const MetricInput& in, const MetricOptions&, nlohmann::json& m) {
-  std::vector<unsigned char> support_face;
-  if (in.regions) {
-    const Faces& F = in.rest->F;
-    support_face.assign(static_cast<std::size_t>(F.rows()), 0);
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-      for (int k = 0; k < 3; ++k) support_face[f] |= in.regions->labels[F(f, k)] == Region::Support;
-  }
+  const std::vector<unsigned char> support_face = in.support_faces();
   const SurfaceDistortion s = evaluate_surface_distortion(*in.rest, *in.deformed, in.regions ? &support_face : nullptr);
   m["flipped_faces"] = s.flipped_faces;
   m["flipped_faces_vs_rest"] = s.flipped_faces_vs_rest;

@@ -21,7 +21,9 @@ namespace fs = std::filesystem;
 
 using cli::CliRun;
 using cli::scenario_dir;
-using cli::vfsd;
+
+/// `vfsd ARGS` (a function named vfsd would clash with the namespace of the scenario builder).
+CliRun run_vfsd(const std::string& args) { return cli::vfsd(args); }
 
 fs::path temp_dir() { return cli::temp_dir("vfsd_cli_test"); }
 
@@ -41,23 +43,23 @@ std::string cylinder(double zi, double zo, const std::string& rotation = R"("axi
 }
 
 TEST(Cli, HelpExitsZero) {
-  EXPECT_EQ(vfsd("--help").code, 0);
-  EXPECT_EQ(vfsd("deform --help").code, 0);
-  EXPECT_EQ(vfsd("regions --help").code, 0);
-  EXPECT_EQ(vfsd("info --help").code, 0);
+  EXPECT_EQ(run_vfsd("--help").code, 0);
+  EXPECT_EQ(run_vfsd("deform --help").code, 0);
+  EXPECT_EQ(run_vfsd("regions --help").code, 0);
+  EXPECT_EQ(run_vfsd("info --help").code, 0);
 }
 
 TEST(Cli, UsageErrorsExitTwo) {
-  EXPECT_EQ(vfsd("").code, 2);
-  EXPECT_EQ(vfsd("frobnicate").code, 2);
-  const CliRun r = vfsd("deform");
+  EXPECT_EQ(run_vfsd("").code, 2);
+  EXPECT_EQ(run_vfsd("frobnicate").code, 2);
+  const CliRun r = run_vfsd("deform");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("scenario"));
 }
 
 TEST(Cli, DeformWritesMeshAndReport) {
   const fs::path mesh = temp_dir() / "out.off", report = temp_dir() / "out.json";
-  const CliRun r = vfsd("deform " + scenario_dir() + "box_bend90.json -o " + mesh.string() + " --report " + report.string());
+  const CliRun r = run_vfsd("deform " + scenario_dir() + "box_bend90.json -o " + mesh.string() + " --report " + report.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("dV/V"));
   EXPECT_TRUE(fs::exists(mesh));
@@ -70,7 +72,7 @@ TEST(Cli, DeformWritesMeshAndReport) {
 }
 
 TEST(Cli, MissingScenarioFileExitsTwoNamingIt) {
-  const CliRun r = vfsd("deform /nonexistent/scenario.json");
+  const CliRun r = run_vfsd("deform /nonexistent/scenario.json");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("/nonexistent/scenario.json"));
 }
@@ -79,7 +81,7 @@ TEST(Cli, UnknownKeyExitsTwoNamingIt) {
   std::string text = cylinder(3.4, 0.6);
   text.insert(text.size() - 1, R"(,"colour":"red")");
   const fs::path s = write("unknown_key.json", text);
-  const CliRun r = vfsd("deform " + s.string());
+  const CliRun r = run_vfsd("deform " + s.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("colour"));
 }
@@ -87,7 +89,7 @@ TEST(Cli, UnknownKeyExitsTwoNamingIt) {
 TEST(Cli, TouchingTubesExitTwoAndWriteNothing) {
   const fs::path s = write("touching.json", cylinder(3.0, 1.0));
   const fs::path mesh = temp_dir() / "touching.off";
-  const CliRun r = vfsd("deform " + s.string() + " -o " + mesh.string());
+  const CliRun r = run_vfsd("deform " + s.string() + " -o " + mesh.string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_THAT(r.out, HasSubstr("touch"));
   EXPECT_FALSE(fs::exists(mesh));
@@ -95,17 +97,17 @@ TEST(Cli, TouchingTubesExitTwoAndWriteNothing) {
 
 TEST(Cli, BadOutputExtensionAndUnknownMethodExitTwo) {
   const std::string s = scenario_dir() + "box_bend90.json";
-  CliRun r = vfsd("deform " + s + " -o " + (temp_dir() / "x.xyz").string());
+  CliRun r = run_vfsd("deform " + s + " -o " + (temp_dir() / "x.xyz").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("x.xyz"));
-  r = vfsd("deform " + s + " --method nosuch");
+  r = run_vfsd("deform " + s + " --method nosuch");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("nosuch"));
 }
 
 TEST(Cli, RegionsCsvHasOneRowPerVertex) {
   const fs::path csv = temp_dir() / "labels.csv";
-  const CliRun r = vfsd("regions " + write("regions.json", cylinder(3.4, 0.6)).string() + " -o " + csv.string());
+  const CliRun r = run_vfsd("regions " + write("regions.json", cylinder(3.4, 0.6)).string() + " -o " + csv.string());
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream in(csv);
   std::string line;
@@ -117,11 +119,11 @@ TEST(Cli, RegionsCsvHasOneRowPerVertex) {
 }
 
 TEST(Cli, InfoReportsBuiltinMesh) {
-  const CliRun r = vfsd("info 'builtin:box?nx=2&ny=2&nz=2'");
+  const CliRun r = run_vfsd("info 'builtin:box?nx=2&ny=2&nz=2'");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("vertices              26"));
   EXPECT_THAT(r.out, HasSubstr("closed                yes"));
-  EXPECT_EQ(vfsd("info 'builtin:nosuch'").code, 2);
+  EXPECT_EQ(run_vfsd("info 'builtin:nosuch'").code, 2);
 }
 
 }  // namespace
@@ -176,7 +178,7 @@ TEST(Cli, HugePageMallocIsRecordedAndChangesNoResult) {
 TEST(Cli, CompareRunsEveryMethodThroughTheRunner) {
   const fs::path s = write("compare.json", cylinder(3.4, 0.6));
   const fs::path dir = temp_dir() / "compare_out";
-  const CliRun r = vfsd("compare " + s.string() + " --methods vfsd,membrane --amounts 0.5,1 -j 1 -o " + dir.string());
+  const CliRun r = run_vfsd("compare " + s.string() + " --methods vfsd,membrane --amounts 0.5,1 -j 1 -o " + dir.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("volume_change_pct"));
   EXPECT_THAT(r.out, HasSubstr("handle_rigidity_error"));
@@ -193,22 +195,22 @@ TEST(Cli, CompareRunsEveryMethodThroughTheRunner) {
   // Running again into the same folder is refused (the runner's rule) unless --resume, which finds
   // every cell done.
   const std::string again = "compare " + s.string() + " --methods vfsd,membrane --amounts 0.5,1 -o " + dir.string();
-  const CliRun refused = vfsd(again);
+  const CliRun refused = run_vfsd(again);
   EXPECT_EQ(refused.code, 2) << refused.out;
   EXPECT_THAT(refused.out, HasSubstr("--resume"));
-  EXPECT_EQ(vfsd(again + " --resume").code, 0);
+  EXPECT_EQ(run_vfsd(again + " --resume").code, 0);
 }
 
 TEST(Cli, CompareRefusesBadInputBeforeAnyWork) {
   const fs::path s = write("compare_bad.json", cylinder(3.4, 0.6));
   const fs::path dir = temp_dir() / "compare_bad_out";
-  CliRun r = vfsd("compare " + s.string() + " --methods vfsd,nosuch -o " + dir.string());
+  CliRun r = run_vfsd("compare " + s.string() + " --methods vfsd,nosuch -o " + dir.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("nosuch"));
-  r = vfsd("compare " + s.string() + " --metrics volume,volumes -o " + dir.string());
+  r = run_vfsd("compare " + s.string() + " --metrics volume,volumes -o " + dir.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("unknown metric 'volumes'"));
-  r = vfsd("compare " + (temp_dir() / "missing.json").string() + " -o " + dir.string());
+  r = run_vfsd("compare " + (temp_dir() / "missing.json").string() + " -o " + dir.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("missing.json"));
   EXPECT_FALSE(fs::exists(dir));
@@ -218,7 +220,7 @@ TEST(Cli, CompareRefusesBadInputBeforeAnyWork) {
 TEST(Cli, CompareReportsFailedCellsAndExitsOne) {
   const fs::path s = write("compare_touch.json", cylinder(3.0, 1.0));
   const fs::path dir = temp_dir() / "compare_touch_out";
-  const CliRun r = vfsd("compare " + s.string() + " --methods vfsd,membrane --amounts 1 -o " + dir.string());
+  const CliRun r = run_vfsd("compare " + s.string() + " --methods vfsd,membrane --amounts 1 -o " + dir.string());
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_THAT(r.out, HasSubstr("FAILED"));
   EXPECT_THAT(r.out, HasSubstr("touch"));

@@ -236,7 +236,7 @@ std::vector<Eigen::Vector3d> nearly_doubled(const std::vector<Eigen::Vector3d>& 
 
 TEST(Extremes, DegeneratePolygonsGiveAFiniteDistance) {
   // d is defined for repeated, collinear and nearly coincident points: zero-length segments act as points.
-  const auto oct = ring(0.0);
+  const auto oct = ring_points(0.0);
   std::vector<std::vector<Eigen::Vector3d>> polys = {
       repeated(oct), with_midpoints(oct), nearly_doubled(oct, 1e-15), nearly_doubled(oct, 1e-300),
       {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(2, 0, 0)},  // all collinear
@@ -274,8 +274,8 @@ TEST(Extremes, DeformationWithDegeneratePolygonsIsComputed) {
     SCOPED_TRACE(name);
     CylinderScenario c;
     c.angle_deg = 60;
-    c.inner_points = make(ring(3.4));
-    c.outer_points = make(ring(0.6));
+    c.inner_points = make(ring_points(3.4));
+    c.outer_points = make(ring_points(0.6));
     const auto p = cylinder_problem(c);
     expect_valid(p, deform(p), 1e-2);
   }
