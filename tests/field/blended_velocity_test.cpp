@@ -15,6 +15,7 @@
 #include <random>
 #include <vector>
 
+#include "core/statistics.h"
 #include "field/deformation_field.h"
 
 namespace vfsd {
@@ -96,11 +97,8 @@ std::string kind_name(const DeformationField& f) {
   return "?";
 }
 
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(std::ceil(p * (v.size() - 1))));
-  return v[i];
-}
+/// The project's percentile (core/statistics.h); every sample here is finite.
+double quantile(const std::vector<double>& v, double p) { return percentile(v, p).value(); }
 
 // §8.11: the closed forms equal the brute-force ∇p×∇q to 1e-14 relative (to |∇p||∇q|), and so does
 // the generic expanded form, for rotation, translation and the quadratic twist.
@@ -186,7 +184,7 @@ TEST(VectorField, FiniteDifferenceDivergenceAndJacobian) {
       div.push_back(std::abs(J_fd.trace()));
       rel.push_back((J_fd - J).norm() / J.norm());
     }
-    const double div999 = percentile(div, 0.999), med = percentile(rel, 0.5), rel99 = percentile(rel, 0.99);
+    const double div999 = quantile(div, 0.999), med = quantile(rel, 0.5), rel99 = quantile(rel, 0.99);
     RecordProperty(kind_name(*f) + "_div_p999_over_maxJ", sci(div999 / max_J));
     RecordProperty(kind_name(*f) + "_max_J", sci(max_J));
     RecordProperty(kind_name(*f) + "_jac_rel_median", sci(med));
