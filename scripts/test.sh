@@ -3,7 +3,7 @@
 # Usage: scripts/test.sh [--sanitize | --sanitize-subset]
 #   --sanitize         ASan + UBSan build of the whole tree and the whole test suite in build-sanitize
 #   --sanitize-subset  ASan + UBSan build of the `vfsd` tool and the input-facing test suites only (core,
-#                      mesh, field, deform, scenario, experiments, the CLI and reliability tests) in
+#                      mesh, field, deform, scenario, sweep, the CLI and reliability tests) in
 #                      build-sanitize: the part of the suite that parses files and runs the deformer, at a
 #                      fraction of the time (what CI runs; see README "Testing").
 set -euo pipefail
@@ -32,7 +32,7 @@ if [ $sanitize -eq 1 ]; then
     # before cmake has written everything (SIGPIPE), which silently dropped most targets.
     help="$(cmake --build "$BUILD_DIR" --target help 2>/dev/null || true)"
     for t in vfsd vfsd_core_test vfsd_mesh_test vfsd_field_test vfsd_deform_test vfsd_scenario_test \
-             vfsd_experiments_test vfsd_cli_test vfsd_reliability_test; do
+             vfsd_sweep_test vfsd_cli_test vfsd_reliability_test; do
       # Only targets this configuration has (a module may be skipped or not written yet).
       if grep -q "\.\.\. $t\$" <<< "$help"; then targets+=("$t"); fi
     done

@@ -1,5 +1,5 @@
 # One target per module; the dependency DAG is enforced by target_link_libraries.
-foreach(module core mesh field deform scenario metrics baselines gpu methods render experiments apps)
+foreach(module core mesh field deform scenario metrics baselines gpu methods render sweep apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND NOT module IN_LIST VFSD_SKIP_MODULES)
     add_subdirectory(${module})
   endif()

@@ -1,4 +1,4 @@
-foreach(module core mesh field deform scenario metrics baselines gpu methods render experiments apps datasets
+foreach(module core mesh field deform scenario metrics baselines gpu methods render sweep apps datasets
                reliability)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND NOT module IN_LIST VFSD_SKIP_MODULES)
     add_subdirectory(${module})

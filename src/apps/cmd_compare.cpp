@@ -14,8 +14,8 @@
 #include "apps/command.h"
 #include "core/errors.h"
 #include "core/json_path.h"
-#include "experiments/reports.h"
-#include "experiments/runner.h"
+#include "sweep/reports.h"
+#include "sweep/runner.h"
 #include "mesh/io.h"
 #include "methods/method_registry.h"
 #include "metrics/metric_registry.h"
@@ -51,11 +51,11 @@ std::string cell_text(const nlohmann::json* v) {
 }
 
 /// The one-scenario experiment of the options.
-experiments::ExperimentSpec compare_spec(const CompareOptions& o) {
-  experiments::ExperimentSpec spec;
+sweep::ExperimentSpec compare_spec(const CompareOptions& o) {
+  sweep::ExperimentSpec spec;
   spec.name = "compare";
   spec.source = o.scenario;
-  experiments::ScenarioEntry entry;
+  sweep::ScenarioEntry entry;
   entry.file = o.scenario;
   entry.label = std::filesystem::path(o.scenario).stem().string();
   spec.scenarios.push_back(entry);
@@ -67,7 +67,7 @@ experiments::ExperimentSpec compare_spec(const CompareOptions& o) {
 }
 
 /// The table of the records: one row per cell, the metric columns of the computed metrics.
-std::string compare_table(const experiments::ExperimentSpec& spec, const std::vector<nlohmann::json>& records) {
+std::string compare_table(const sweep::ExperimentSpec& spec, const std::vector<nlohmann::json>& records) {
   std::vector<MetricColumn> cols;
   for (const Metric& m : metric_registry())
     if (m.always_on || std::find(spec.metrics.begin(), spec.metrics.end(), m.name) != spec.metrics.end())
@@ -127,21 +127,21 @@ Command add_compare_command(CLI::App& root) {
             // Unknown names are bad usage (exit 2), before any work.
             for (const auto& m : opt->methods) make_deformer(m, mo);
             VFSD_CHECK(std::filesystem::is_regular_file(opt->scenario), opt->scenario, ": no such scenario file");
-            const experiments::ExperimentSpec spec = compare_spec(*opt);
+            const sweep::ExperimentSpec spec = compare_spec(*opt);
             const std::filesystem::path dir(opt->output);
-            experiments::RunnerSettings rs;
+            sweep::RunnerSettings rs;
             rs.output_dir = dir;
             rs.resume = opt->resume;
             rs.make_method = [mo](const std::string& name) { return make_deformer(name, mo); };
-            rs.on_result = [&dir](const experiments::Cell& cell, const Problem& problem, const std::string& method,
+            rs.on_result = [&dir](const sweep::Cell& cell, const Problem& problem, const std::string& method,
                                   const DeformResult& result) {
               const std::string name = method + "_" + amount_tag(cell.amount) + ".off";
               write_mesh(dir / name, Mesh{result.positions, problem.rest.F});
             };
-            rs.build_type = experiments::compiled_build_type();
-            const experiments::RunResult r = experiments::run_experiment(spec, rs);
-            const auto records = experiments::load_records(spec, dir);
-            experiments::write_reports(spec, dir, r.total + r.resumed);
+            rs.build_type = sweep::compiled_build_type();
+            const sweep::RunResult r = sweep::run_experiment(spec, rs);
+            const auto records = sweep::load_records(spec, dir);
+            sweep::write_reports(spec, dir, r.total + r.resumed);
             const auto& problem_row = records.empty() ? nlohmann::json() : records.front();
             std::cout << spec.scenarios.front().label;
             if (problem_row.contains("report"))

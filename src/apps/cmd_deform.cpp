@@ -8,7 +8,7 @@
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "deform/tube_fatness.h"
-#include "experiments/deformation_report.h"
+#include "sweep/deformation_report.h"
 #include "mesh/io.h"
 #include "methods/method_registry.h"
 #include "metrics/metric_registry.h"

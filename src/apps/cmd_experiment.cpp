@@ -12,10 +12,10 @@
 
 #include "apps/command.h"
 #include "core/errors.h"
-#include "experiments/cells.h"
-#include "experiments/experiment_spec.h"
-#include "experiments/reports.h"
-#include "experiments/runner.h"
+#include "sweep/cells.h"
+#include "sweep/experiment_spec.h"
+#include "sweep/reports.h"
+#include "sweep/runner.h"
 #include "methods/method_registry.h"
 
 namespace vfsd::app {
@@ -66,7 +66,7 @@ Command add_experiment_command(CLI::App& root) {
   app->add_flag("--allow-debug", opt->allow_debug, "run on a Debug build anyway (timings are then meaningless)");
   app->add_flag("--quiet,-q", opt->quiet, "no progress output");
   return {app, [opt] {
-            using namespace vfsd::experiments;
+            using namespace vfsd::sweep;
             const ExperimentSpec spec = load_experiment(opt->file);
             const Shard shard = parse_shard(opt->shard);
             std::filesystem::path dir = opt->output;

@@ -6,7 +6,7 @@
 #include "apps/command.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
-#include "experiments/deformation_report.h"
+#include "sweep/deformation_report.h"
 #include "mesh/io.h"
 #include "metrics/metric_registry.h"
 #include "scenario/problem_builder.h"

@@ -5,7 +5,7 @@
 #   CC=clang-14 CXX=clang++-14 cmake -S tests/fuzz -B build-fuzz && cmake --build build-fuzz
 #
 # Targets: fuzz_mesh_reader (OFF/OBJ/PLY/STL through vfsd::read_mesh), fuzz_scenario
-# (vfsd::parse_scenario), fuzz_experiment (vfsd::experiments::parse_experiment, when src/experiments exists).
+# (vfsd::parse_scenario), fuzz_experiment (vfsd::sweep::parse_experiment, when src/sweep exists).
 cmake_minimum_required(VERSION 3.20)
 project(vfsd_fuzz LANGUAGES C CXX)
 
@@ -50,10 +50,13 @@ endfunction()
 vfsd_fuzzer(fuzz_mesh_reader vfsd_fuzz_mesh)
 vfsd_fuzzer(fuzz_scenario vfsd_fuzz_scenario)
 
-# The experiment parser belongs to src/experiments (issue 6); the target is built when that exists.
-if(EXISTS ${VFSD_ROOT}/src/experiments/experiment_spec.cpp)
-  vfsd_fuzz_library(vfsd_fuzz_experiment ${VFSD_ROOT}/src/experiments/experiment_spec.cpp)
+# The experiment parser belongs to src/sweep (issue 6); the target is built when that exists.
+if(EXISTS ${VFSD_ROOT}/src/sweep/experiment_spec.cpp)
+  # The metric names come from the metric registry in the main build (src/sweep/known_metric_names.cpp);
+  # here from fuzz_metric_names.cpp, so the parser is fuzzed without compiling the metrics.
+  vfsd_fuzz_library(vfsd_fuzz_experiment ${VFSD_ROOT}/src/sweep/experiment_spec.cpp
+                    ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_metric_names.cpp)
   vfsd_fuzzer(fuzz_experiment vfsd_fuzz_experiment)
 else()
-  message(STATUS "vfsd_fuzz: src/experiments/experiment_spec.cpp not found; fuzz_experiment not built")
+  message(STATUS "vfsd_fuzz: src/sweep/experiment_spec.cpp not found; fuzz_experiment not built")
 endif()

@@ -21,8 +21,8 @@
 #include "mesh/io.h"
 #include "mesh/validate.h"
 #include "scenario/scenario.h"
-#if __has_include("experiments/experiment_spec.h") && !defined(VFSD_FUZZ_NO_EXPERIMENTS)
-#include "experiments/experiment_spec.h"
+#if __has_include("sweep/experiment_spec.h") && !defined(VFSD_FUZZ_NO_EXPERIMENTS)
+#include "sweep/experiment_spec.h"
 #define VFSD_FUZZ_HAVE_EXPERIMENTS 1
 #endif
 
@@ -121,9 +121,9 @@ inline void scenario_contract(const std::uint8_t* data, std::size_t size) {
 /// paths but opens no file.
 inline void experiment_contract(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  experiments::ExperimentSpec spec;
+  sweep::ExperimentSpec spec;
   try {
-    spec = experiments::parse_experiment(text, "fuzz/experiment.json");
+    spec = sweep::parse_experiment(text, "fuzz/experiment.json");
   } catch (const InvalidInput& e) {
     require(std::string(e.what()).rfind("fuzz/experiment.json: ", 0) == 0,
             std::string("parse_experiment message does not start with the file name: ") + e.what());

@@ -8,7 +8,7 @@ set(reliability_sources extremes_test.cpp concurrency_test.cpp finite_output_tes
                         fuzz_replay_test.cpp)
 # The libraries only (methods from the registry, require_finite_json from the experiments module); the
 # tool itself is run as a binary.
-set(reliability_deps vfsd_problem vfsd_methods vfsd_experiments)
+set(reliability_deps vfsd_problem vfsd_methods vfsd_sweep)
 vfsd_test(vfsd_reliability_test SOURCES ${reliability_sources} DEPS ${reliability_deps} LABELS reliability)
 target_include_directories(vfsd_reliability_test PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/fuzz)
 target_compile_definitions(vfsd_reliability_test PRIVATE VFSD_BINARY="$<TARGET_FILE:vfsd>")

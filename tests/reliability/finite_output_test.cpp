@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "core/errors.h"
-#include "experiments/deformation_report.h"
+#include "sweep/deformation_report.h"
 #include "mesh/io.h"
 #include "reliability_support.h"
 

@@ -1,4 +1,4 @@
-#include "experiments/deformation_report.h"
+#include "sweep/deformation_report.h"
 
 #include <cmath>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "experiments/runner.h"
+#include "sweep/runner.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -19,7 +19,7 @@
 #include "core/json_path.h"
 #include "core/statistics.h"
 #include "core/timer.h"
-#include "experiments/deformation_report.h"
+#include "sweep/deformation_report.h"
 #include "metrics/metric_registry.h"
 #include "scenario/problem_builder.h"
 #include "scenario/scenario.h"
@@ -28,7 +28,7 @@
 #define VFSD_BUILD_TYPE ""
 #endif
 
-namespace vfsd::experiments {
+namespace vfsd::sweep {
 
 using json = nlohmann::json;
 namespace fs = std::filesystem;
@@ -606,4 +606,4 @@ RunResult run_experiment(const ExperimentSpec& spec, const RunnerSettings& setti
   return Sweep(spec, settings).run();
 }
 
-}  // namespace vfsd::experiments
+}  // namespace vfsd::sweep

@@ -1,4 +1,4 @@
-#include "experiments/experiment_spec.h"
+#include "sweep/experiment_spec.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/errors.h"
-#include "metrics/metric_registry.h"
 
-namespace vfsd::experiments {
+namespace vfsd::sweep {
 
 namespace {
 
@@ -165,11 +164,6 @@ std::vector<double> parse_amounts(const Reader& r, const json& j) {
 
 }  // namespace
 
-const std::vector<std::string>& known_metric_names() {
-  static const std::vector<std::string> names = metric_names();
-  return names;
-}
-
 const std::vector<std::string>& known_report_names() {
   static const std::vector<std::string> names = {"summary", "table1", "scaling"};
   return names;
@@ -262,4 +256,4 @@ ExperimentSpec load_experiment(const std::filesystem::path& path) {
   return parse_experiment(os.str(), path);
 }
 
-}  // namespace vfsd::experiments
+}  // namespace vfsd::sweep

@@ -9,12 +9,12 @@
 
 #include "core/errors.h"
 #include "deform/vfsd_deformer.h"
-#include "experiments/reports.h"
-#include "experiments/runner.h"
-#include "experiments/test_helpers.h"
+#include "sweep/reports.h"
+#include "sweep/runner.h"
+#include "sweep/test_helpers.h"
 #include "support/scenarios.h"
 
-namespace vfsd::experiments {
+namespace vfsd::sweep {
 namespace {
 
 namespace fs = std::filesystem;
@@ -264,4 +264,4 @@ TEST(Reports, FitExponent) {
 }
 
 }  // namespace
-}  // namespace vfsd::experiments
+}  // namespace vfsd::sweep

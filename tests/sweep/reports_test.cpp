@@ -1,15 +1,15 @@
 // The Markdown reports of an experiment folder from synthetic records: table1.md's vertices per
 // second next to the paper's figures, and scaling.md's fitted exponents.
-#include "experiments/reports.h"
+#include "sweep/reports.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "experiments/experiment_spec.h"
+#include "sweep/experiment_spec.h"
 
-namespace vfsd::experiments {
+namespace vfsd::sweep {
 namespace {
 
 using ::testing::HasSubstr;
@@ -88,4 +88,4 @@ TEST(Reports, FitExponentNeedsTwoPositivePairs) {
 }
 
 }  // namespace
-}  // namespace vfsd::experiments
+}  // namespace vfsd::sweep

@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-namespace vfsd::experiments {
+namespace vfsd::sweep {
 
 /// One scenario entry of the experiment.
 struct ScenarioEntry {
@@ -52,6 +52,8 @@ struct MethodEntry {
 };
 
 /// The metric names accepted in "metrics": those of the metric registry (metrics/metric_registry.h).
+/// Defined in known_metric_names.cpp, apart from the parser, so the parser's fuzz target
+/// (tests/fuzz) can link it without the metrics.
 const std::vector<std::string>& known_metric_names();
 /// The post-processing report names accepted in "reports".
 const std::vector<std::string>& known_report_names();
@@ -76,4 +78,4 @@ ExperimentSpec parse_experiment(const std::string& json_text, const std::filesys
 /// Reads and parses an experiment file. \throw IoError if unreadable, InvalidInput if malformed.
 ExperimentSpec load_experiment(const std::filesystem::path& path);
 
-}  // namespace vfsd::experiments
+}  // namespace vfsd::sweep

@@ -5,11 +5,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <sstream>
 
 #include "core/errors.h"
-#include "experiments/experiment_spec.h"
+#include "metrics/metric_registry.h"
+#include "sweep/experiment_spec.h"
 
-namespace vfsd::experiments {
+namespace vfsd::sweep {
 namespace {
 
 using ::testing::HasSubstr;
@@ -127,5 +130,21 @@ TEST(ExperimentSpec, RepositoryExperimentsParse) {
   }
 }
 
+// The experiment parser accepts the registry's metric names; the standalone fuzz build links its own copy
+// of the list (tests/fuzz/fuzz_metric_names.cpp), which must stay the registry's.
+TEST(ExperimentSpec, FuzzMetricNamesAreTheRegistrys) {
+  EXPECT_EQ(known_metric_names(), metric_names());
+  std::ifstream in(std::string(VFSD_SOURCE_DIR) + "/tests/fuzz/fuzz_metric_names.cpp");
+  ASSERT_TRUE(in) << "tests/fuzz/fuzz_metric_names.cpp not found";
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string body = text.str().substr(text.str().find("names = {"));
+  std::vector<std::string> listed;
+  const std::regex quoted("\"([a-z_]+)\"");
+  for (auto it = std::sregex_iterator(body.begin(), body.end(), quoted); it != std::sregex_iterator(); ++it)
+    listed.push_back((*it)[1]);
+  EXPECT_EQ(listed, metric_names());
+}
+
 }  // namespace
-}  // namespace vfsd::experiments
+}  // namespace vfsd::sweep

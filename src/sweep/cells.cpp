@@ -1,4 +1,4 @@
-#include "experiments/cells.h"
+#include "sweep/cells.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -6,7 +6,7 @@
 
 #include "core/errors.h"
 
-namespace vfsd::experiments {
+namespace vfsd::sweep {
 
 std::vector<Cell> enumerate_cells(const ExperimentSpec& spec) {
   std::vector<Cell> cells;
@@ -63,4 +63,4 @@ std::vector<Cell> shard_cells(const std::vector<Cell>& cells, const Shard& shard
   return out;
 }
 
-}  // namespace vfsd::experiments
+}  // namespace vfsd::sweep

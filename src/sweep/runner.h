@@ -21,10 +21,10 @@
 #include <vector>
 
 #include "deform/deformer.h"
-#include "experiments/cells.h"
-#include "experiments/experiment_spec.h"
+#include "sweep/cells.h"
+#include "sweep/experiment_spec.h"
 
-namespace vfsd::experiments {
+namespace vfsd::sweep {
 
 /// Builds the deformer of a method name. Throwing InvalidInput or BackendUnavailable for an entry
 /// marked optional skips its cells (with a warning); any other failure fails its cells.
@@ -101,4 +101,4 @@ nlohmann::json read_complete_record(const std::filesystem::path& dir, const Cell
 /// The compiled-in CMAKE_BUILD_TYPE of this library ("" when none was set).
 const char* compiled_build_type();
 
-}  // namespace vfsd::experiments
+}  // namespace vfsd::sweep

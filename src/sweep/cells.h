@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "experiments/experiment_spec.h"
+#include "sweep/experiment_spec.h"
 
-namespace vfsd::experiments {
+namespace vfsd::sweep {
 
 struct Cell {
   int index = 0;            ///< position in the full enumeration (0-based); stable for a given file
@@ -35,4 +35,4 @@ Shard parse_shard(const std::string& text);
 /// The cells of `shard`, in order.
 std::vector<Cell> shard_cells(const std::vector<Cell>& cells, const Shard& shard);
 
-}  // namespace vfsd::experiments
+}  // namespace vfsd::sweep

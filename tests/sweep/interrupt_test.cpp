@@ -14,11 +14,11 @@
 #include <sstream>
 #include <thread>
 
-#include "experiments/cells.h"
-#include "experiments/test_helpers.h"
+#include "sweep/cells.h"
+#include "sweep/test_helpers.h"
 #include "support/scenarios.h"
 
-namespace vfsd::experiments {
+namespace vfsd::sweep {
 namespace {
 
 namespace fs = std::filesystem;
@@ -207,4 +207,4 @@ TEST(Interrupt, NeedsTheVfsdBinary) { GTEST_SKIP() << "built without the vfsd to
 #endif
 
 }  // namespace
-}  // namespace vfsd::experiments
+}  // namespace vfsd::sweep

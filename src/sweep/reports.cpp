@@ -1,4 +1,4 @@
-#include "experiments/reports.h"
+#include "sweep/reports.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,11 +12,11 @@
 #include "core/huge_pages.h"
 #include "core/json_path.h"
 #include "core/statistics.h"
-#include "experiments/cells.h"
-#include "experiments/runner.h"
+#include "sweep/cells.h"
+#include "sweep/runner.h"
 #include "metrics/metric_registry.h"
 
-namespace vfsd::experiments {
+namespace vfsd::sweep {
 
 using json = nlohmann::json;
 namespace fs = std::filesystem;
@@ -272,4 +272,4 @@ std::vector<fs::path> write_reports(const ExperimentSpec& spec, const fs::path& 
   return written;
 }
 
-}  // namespace vfsd::experiments
+}  // namespace vfsd::sweep

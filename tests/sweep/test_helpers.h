@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "experiments/runner.h"
+#include "sweep/runner.h"
 
-namespace vfsd::experiments {
+namespace vfsd::sweep {
 
 inline std::vector<std::string> read_lines(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -54,4 +54,4 @@ inline std::vector<std::string> rows_without_timings(const std::filesystem::path
 }
 
 
-}  // namespace vfsd::experiments
+}  // namespace vfsd::sweep

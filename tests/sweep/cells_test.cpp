@@ -4,9 +4,9 @@
 #include <set>
 
 #include "core/errors.h"
-#include "experiments/cells.h"
+#include "sweep/cells.h"
 
-namespace vfsd::experiments {
+namespace vfsd::sweep {
 namespace {
 
 ExperimentSpec spec3x3x4() {
@@ -51,4 +51,4 @@ TEST(Cells, BadShards) {
 }
 
 }  // namespace
-}  // namespace vfsd::experiments
+}  // namespace vfsd::sweep

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "experiments/experiment_spec.h"
+#include "sweep/experiment_spec.h"
 
-namespace vfsd::experiments {
+namespace vfsd::sweep {
 
 /// The complete records of the experiment's cells found in `dir`, in cell order.
 std::vector<nlohmann::json> load_records(const ExperimentSpec& spec, const std::filesystem::path& dir);
@@ -39,4 +39,4 @@ double fit_exponent(const std::vector<double>& x, const std::vector<double>& y);
 std::vector<std::filesystem::path> write_reports(const ExperimentSpec& spec, const std::filesystem::path& dir,
                                                  int total_cells);
 
-}  // namespace vfsd::experiments
+}  // namespace vfsd::sweep

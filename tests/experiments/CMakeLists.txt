@@ -1,9 +1,0 @@
-# Experiment files, cells and shards, the resumable runner, and a killed `vfsd experiment` run.
-vfsd_test(vfsd_experiments_test
-  SOURCES experiment_spec_test.cpp cells_test.cpp runner_test.cpp interrupt_test.cpp reports_test.cpp
-  DEPS vfsd_experiments vfsd_problem)
-target_include_directories(vfsd_experiments_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-if(TARGET vfsd)
-  target_compile_definitions(vfsd_experiments_test PRIVATE VFSD_BINARY="$<TARGET_FILE:vfsd>")
-  add_dependencies(vfsd_experiments_test vfsd)
-endif()
