@@ -24,11 +24,15 @@ void compute_volume(const MetricInput& in, const MetricOptions&, nlohmann::json&
 }
 
 std::string summarize_volume(const nlohmann::json& m) {
-  return "  volume          rest " + fmt::value(m, "volume_rest", 7) + ", deformed " +
-         fmt::value(m, "volume_deformed", 7) + ", dV/V " + fmt::value(m, "volume_change_pct") + " %" +
-         fmt::reason(m, "volume_null_reason") + "\n  level-set vol.  rest " +
-         fmt::value(m, "volume_levelset_rest", 7) + ", deformed " + fmt::value(m, "volume_levelset_deformed", 7) +
-         ", change " + fmt::value(m, "volume_levelset_change_pct") + " %\n";
+  std::string text = "  volume          rest " + fmt::value(m, "volume_rest", 7) + ", deformed " +
+                     fmt::value(m, "volume_deformed", 7) + ", dV/V " + fmt::value(m, "volume_change_pct") + " %" +
+                     fmt::reason(m, "volume_null_reason") + "\n";
+  // The level-set volumes come with the field distortion: shown when it ran.
+  if (m.contains("volume_levelset_rest") && !m["volume_levelset_rest"].is_null())
+    text += "  level-set vol.  rest " + fmt::value(m, "volume_levelset_rest", 7) + ", deformed " +
+            fmt::value(m, "volume_levelset_deformed", 7) + ", change " +
+            fmt::value(m, "volume_levelset_change_pct") + " %\n";
+  return text;
 }
 
 }  // namespace

@@ -182,7 +182,8 @@ ExperimentSpec parse_experiment(const std::string& json_text, const std::filesys
     VFSD_THROW(InvalidInput, file, ": not valid JSON: ", e.what());
   }
   if (!j.is_object()) VFSD_THROW(InvalidInput, file, ": expected a JSON object at the top level, got ", type_name(j));
-  r.only_keys(j, "", {"name", "description", "scenarios", "methods", "amounts", "repetitions", "metrics", "reports", "output"});
+  r.only_keys(j, "", {"name", "description", "scenarios", "methods", "amounts", "repetitions", "metrics", "space_map",
+                      "reports", "output"});
 
   ExperimentSpec s;
   s.source = source;
@@ -227,6 +228,7 @@ ExperimentSpec parse_experiment(const std::string& json_text, const std::filesys
 
   s.amounts = parse_amounts(r, r.require(j, "", "amounts"));
   if (j.contains("repetitions")) s.repetitions = r.integer(j["repetitions"], "repetitions", 1, 1000);
+  if (j.contains("space_map")) s.space_map = r.boolean(j["space_map"], "space_map");
 
   auto parse_names = [&](const char* key, const std::vector<std::string>& known, std::vector<std::string>& out) {
     if (!j.contains(key)) return;

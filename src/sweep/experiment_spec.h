@@ -21,6 +21,7 @@
 ///   "metrics": ["volume", "self_intersections", "distortion", "field_distortion", "reference_error",
 ///               "hausdorff"],                                         (metric registry names; "regions"
 ///                                                                     is always computed)
+///   "space_map": false,                                               (field_distortion of VFSD: its flow)
 ///   "reports": ["summary", "table1", "scaling"],                      (post-processing, default summary)
 ///   "output": "../results/comparison"                                 (default -o, relative to this file)
 /// }
@@ -67,6 +68,9 @@ struct ExperimentSpec {
   std::vector<double> amounts;            ///< ≥ 1 finite values, in file order
   int repetitions = 3;                    ///< timed deform() repeats per cell, 1..1000. Default 3.
   std::vector<std::string> metrics = {"volume", "self_intersections", "distortion"};  ///< default
+  /// field_distortion of a space deformation (VFSD) samples the method's own flow instead of the harmonic
+  /// extension every method gets (MetricOptions::vfsd_space_map). Default false, as in `vfsd deform`.
+  bool space_map = false;
   std::vector<std::string> reports = {"summary"};  ///< "summary" is always written
   std::optional<std::filesystem::path> output;     ///< default output folder (resolved)
 };

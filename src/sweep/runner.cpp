@@ -389,6 +389,12 @@ class Sweep {
  private:
   bool cancelled() const { return settings_.cancelled && settings_.cancelled(); }
 
+  MetricOptions metric_options() const {
+    MetricOptions o;
+    o.vfsd_space_map = spec_.space_map;
+    return o;
+  }
+
   /// Checks, creates and cleans DIR, reads the finished records and rebuilds cells.csv from them.
   void open_folder() {
     VFSD_CHECK(settings_.make_method, "run_experiment: no method factory");
@@ -542,7 +548,7 @@ class Sweep {
     const Problem& problem = *loaded.problem;
     record["report"] = settings_.make_report
                            ? settings_.make_report(problem, deformer, cell.amount, last, spec_.metrics)
-                           : measured_report(problem, deformer, cell.amount, last, spec_.metrics);
+                           : measured_report(problem, deformer, cell.amount, last, spec_.metrics, metric_options());
     const double metrics_ms = msw.elapsed_ms();
     const double V = static_cast<double>(problem.rest.num_vertices());
     const double dmed = median(deform_ms).value_or(0.0), nmed = median(normals_ms).value_or(0.0);

@@ -5,7 +5,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "core/errors.h"
@@ -27,6 +26,7 @@ const char* kGood = R"({
   "amounts": {"from": 0, "to": 1, "steps": 4},
   "repetitions": 5,
   "metrics": ["volume"],
+  "space_map": true,
   "reports": ["table1"],
   "output": "../out"
 })";
@@ -49,6 +49,7 @@ TEST(ExperimentSpec, ParsesAGoodFileAndResolvesPaths) {
   EXPECT_EQ(s.amounts, (std::vector<double>{0, 0.25, 0.5, 0.75, 1}));
   EXPECT_EQ(s.repetitions, 5);
   EXPECT_EQ(s.metrics, std::vector<std::string>{"volume"});
+  EXPECT_TRUE(s.space_map);
   EXPECT_EQ(s.reports, (std::vector<std::string>{"summary", "table1"}));
   EXPECT_EQ(*s.output, std::filesystem::path("/x/out"));
 }
@@ -58,6 +59,7 @@ TEST(ExperimentSpec, Defaults) {
   EXPECT_EQ(s.repetitions, 3);
   EXPECT_EQ(s.metrics, (std::vector<std::string>{"volume", "self_intersections", "distortion"}));
   EXPECT_EQ(s.reports, std::vector<std::string>{"summary"});
+  EXPECT_FALSE(s.space_map);
   EXPECT_FALSE(s.output.has_value());
 }
 
@@ -113,6 +115,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"{" BASE R"(,"repetitions":1.5})", "repetitions"},
                       BadCase{"{" BASE R"(,"metrics":["volume","colour"]})", "metrics[1]"},
                       BadCase{"{" BASE R"(,"metrics":"volume"})", "metrics"},
+                      BadCase{"{" BASE R"(,"space_map":1})", "space_map"},
                       BadCase{"{" BASE R"(,"reports":["table2"]})", "reports[0]"},
                       BadCase{"{" BASE R"(,"output":false})", "output"}));
 
@@ -139,10 +142,13 @@ TEST(ExperimentSpec, FuzzMetricNamesAreTheRegistrys) {
   std::stringstream text;
   text << in.rdbuf();
   const std::string body = text.str().substr(text.str().find("names = {"));
-  std::vector<std::string> listed;
-  const std::regex quoted("\"([a-z_]+)\"");
-  for (auto it = std::sregex_iterator(body.begin(), body.end(), quoted); it != std::sregex_iterator(); ++it)
-    listed.push_back((*it)[1]);
+  std::vector<std::string> listed;  // the quoted names, in order
+  for (std::size_t open = body.find('"'); open != std::string::npos; open = body.find('"', open + 1)) {
+    const std::size_t close = body.find('"', open + 1);
+    ASSERT_NE(close, std::string::npos);
+    listed.push_back(body.substr(open + 1, close - open - 1));
+    open = close;
+  }
   EXPECT_EQ(listed, metric_names());
 }
 
