@@ -35,7 +35,7 @@ endfunction()
 
 vfsd_fuzz_library(vfsd_fuzz_mesh
   ${VFSD_ROOT}/src/core/atomic_file.cpp ${VFSD_ROOT}/src/mesh/mesh.cpp ${VFSD_ROOT}/src/mesh/validate.cpp
-  ${VFSD_ROOT}/src/mesh/io.cpp)
+  ${VFSD_ROOT}/src/mesh/builtin.cpp ${VFSD_ROOT}/src/mesh/io.cpp)  # io.cpp's load_mesh takes builtin: specs
 target_link_libraries(vfsd_fuzz_mesh PRIVATE CGAL::CGAL)
 vfsd_fuzz_library(vfsd_fuzz_scenario ${VFSD_ROOT}/src/scenario/scenario.cpp)
 
