@@ -21,7 +21,7 @@ done
 exclude=""
 if [ $sanitize -eq 1 ]; then
   export BUILD_DIR="${BUILD_DIR:-$root/build-sanitize}"
-  flags=(-DVFSD_SANITIZE=ON -DVFSD_BUILD_BENCH=OFF)
+  flags=(-DVFSD_SANITIZE=ON -DVFSD_BUILD_TESTS=ON -DVFSD_BUILD_BENCH=OFF)
   if [ $subset -eq 1 ]; then
     # Same configure as scripts/build.sh, then only the subset's targets.
     mkdir -p "$BUILD_DIR"
@@ -47,11 +47,13 @@ if [ $sanitize -eq 1 ]; then
          LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0"
 else
   export BUILD_DIR="${BUILD_DIR:-$root/build}"
-  "$root/scripts/build.sh"
+  # Tests and benchmarks on explicitly: scripts/run.sh configures the same folder with both off, and the
+  # CMake cache would keep that.
+  "$root/scripts/build.sh" -DVFSD_BUILD_TESTS=ON -DVFSD_BUILD_BENCH=ON
 fi
 cd "$BUILD_DIR"
 if [ -n "$exclude" ]; then
-  ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 600 -E "$exclude"
+  ctest --output-on-failure --no-tests=error -j "${JOBS:-$(nproc)}" --timeout 600 -E "$exclude"
 else
-  ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 600
+  ctest --output-on-failure --no-tests=error -j "${JOBS:-$(nproc)}" --timeout 600
 fi

@@ -70,8 +70,7 @@ sweep::ExperimentSpec compare_spec(const CompareOptions& o) {
 std::string compare_table(const sweep::ExperimentSpec& spec, const std::vector<nlohmann::json>& records) {
   std::vector<MetricColumn> cols;
   for (const Metric& m : metric_registry())
-    if (m.always_on || std::find(spec.metrics.begin(), spec.metrics.end(), m.name) != spec.metrics.end())
-      cols.insert(cols.end(), m.columns.begin(), m.columns.end());
+    if (m.selected_by(spec.metrics)) cols.insert(cols.end(), m.columns.begin(), m.columns.end());
   std::ostringstream out;
   char buf[256];
   std::snprintf(buf, sizeof buf, "%-18s %6s", "method", "amount");

@@ -83,7 +83,7 @@ Command add_deform_command(CLI::App& root) {
               VFSD_THROW(InvalidInput, opt->scenario, ": ", e.what());
             }
             // The one failure policy (deformation_report.h), as in compare and experiments.
-            const std::string failure = result_failure(result);
+            const std::string failure = result_failure(result, opt->method);
             if (!failure.empty()) {
               std::cerr << "vfsd deform: " << opt->scenario << ": " << failure << "; nothing written\n";
               return static_cast<int>(kWorkFailed);

@@ -88,6 +88,9 @@ struct Metric {
   std::vector<MetricColumn> columns;
   /// The metric's line(s) of the human summary from a metrics block (ends with '\n'); may be empty.
   std::function<std::string(const nlohmann::json& block)> summarize;
+
+  /// Whether a list of metric names computes this metric: it is listed, or always_on.
+  bool selected_by(const std::vector<std::string>& names) const;
 };
 
 namespace metric_format {

@@ -82,8 +82,7 @@ nlohmann::json compute_metrics(const std::vector<std::string>& names, const Metr
   nlohmann::json timing = nlohmann::json::object();
   double total = 0.0;
   for (const Metric& m : metric_registry()) {
-    const bool selected = m.always_on || std::find(names.begin(), names.end(), m.name) != names.end();
-    if (!selected) {
+    if (!m.selected_by(names)) {
       for (const auto& k : m.keys) block[k] = nullptr;
       block[m.null_reason_key] = "not requested";
       continue;
@@ -108,15 +107,14 @@ std::string summarize_metrics(const nlohmann::json& block) {
   return text;
 }
 
-nlohmann::json metric_value(const nlohmann::json& block, const std::string& dotted_key) {
-  const nlohmann::json* v = json_at_path(block, dotted_key);
-  return v ? *v : nlohmann::json(nullptr);
-}
-
 std::vector<MetricColumn> metric_columns() {
   std::vector<MetricColumn> cols;
   for (const Metric& m : metric_registry()) cols.insert(cols.end(), m.columns.begin(), m.columns.end());
   return cols;
+}
+
+bool Metric::selected_by(const std::vector<std::string>& names) const {
+  return always_on || std::find(names.begin(), names.end(), name) != names.end();
 }
 
 std::vector<unsigned char> MetricInput::support_faces() const {

@@ -39,9 +39,6 @@ nlohmann::json compute_metrics(const std::vector<std::string>& names, const Metr
 /// The human summary of a metrics block: the summary lines of the registry's metrics, in order.
 std::string summarize_metrics(const nlohmann::json& block);
 
-/// A value of a metrics block at a dotted key ("surface_distortion.conformal_p95"); null if absent.
-nlohmann::json metric_value(const nlohmann::json& block, const std::string& dotted_key);
-
 /// Every column of every metric, in registry order (what cells.csv prints, for experiments and compare).
 std::vector<MetricColumn> metric_columns();
 

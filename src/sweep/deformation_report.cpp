@@ -61,11 +61,12 @@ json measured_report(const Problem& problem, const Deformer& deformer, double am
   return r;
 }
 
-std::string result_failure(const DeformResult& result) {
-  for (Eigen::Index v = 0; v < result.positions.rows(); ++v)
-    if (!result.positions.row(v).allFinite())
-      return detail::concat("vertex ", v, " has a non-finite position (", result.positions(v, 0), ", ",
-                            result.positions(v, 1), ", ", result.positions(v, 2), ")");
+std::string result_failure(const DeformResult& result, const std::string& method) {
+  try {
+    require_finite_result(result, method);
+  } catch (const SolverFailure& e) {
+    return e.what();
+  }
   if (result.integration && result.integration->band_violations > 0)
     return detail::concat(result.integration->band_violations,
                           " support vertices ended inside a tube (the tubes nearly touch)");

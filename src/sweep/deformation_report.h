@@ -25,11 +25,11 @@ nlohmann::json measured_report(const Problem& problem, const Deformer& deformer,
                                const DeformResult& result, const std::vector<std::string>& metrics,
                                const MetricOptions& options = {});
 
-/// Why a result must not be used, or "" when it may (docs/design.md "Failure policy"): a non-finite
-/// position (names the vertex), or support vertices that ended inside a tube (band violations: the
+/// Why a result of `method` must not be used, or "" when it may (docs/design.md "Failure policy"): a
+/// non-finite position (require_finite_result's message, naming the vertex), or support vertices that ended inside a tube (band violations: the
 /// tubes nearly touch, so the piecewise deformation is not the flow there). A failed result is
 /// recorded as failed by experiments and compare and writes nothing in `vfsd deform` (exit 1).
-std::string result_failure(const DeformResult& result);
+std::string result_failure(const DeformResult& result, const std::string& method);
 
 /// nlohmann::json silently writes NaN and ±Inf as null, so a non-finite number anywhere in `j` throws
 /// SolverFailure (exit 1) naming `what` and the key path of the first one, e.g. "R.json: non-finite

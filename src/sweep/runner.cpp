@@ -84,8 +84,6 @@ std::string format_duration(double s) {
   return buf;
 }
 
-const json* at_path(const json& j, const std::string& dotted) { return json_at_path(j, dotted); }
-
 std::string csv_escape(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string out = "\"";
@@ -270,7 +268,7 @@ std::string csv_row(const json& record) {
   for (const auto& [c, src] : column_sources()) {
     if (!first) row += ",";
     first = false;
-    row += csv_value(at_path(record, src));
+    row += csv_value(json_at_path(record, src));
   }
   return row;
 }
@@ -286,7 +284,7 @@ json read_complete_record(const fs::path& dir, const Cell& cell) {
   json j = json::parse(os.str(), nullptr, false);
   if (j.is_discarded() || !j.is_object() || j.value("format", "") != kRecordFormat) return nullptr;
   if (!j.contains("complete") || !j["complete"].is_boolean() || !j["complete"].get<bool>()) return nullptr;
-  const json* id = at_path(j, "cell.id");
+  const json* id = json_at_path(j, "cell.id");
   if (!id || !id->is_string() || id->get<std::string>() != cell.id) return nullptr;
   return j;
 }
@@ -543,7 +541,7 @@ class Sweep {
       discard = true;
       return "";
     }
-    require_finite_result(last, method.name);
+    require_finite_result(last, method.name);  // before the metrics, which refuse non-finite positions
     Stopwatch msw;
     const Problem& problem = *loaded.problem;
     record["report"] = settings_.make_report
@@ -562,7 +560,8 @@ class Sweep {
                         {"vps_integration", dmed > 0 ? json(V * 1000.0 / dmed) : json(nullptr)},
                         {"vps_integration_normals",
                          dmed + nmed > 0 ? json(V * 1000.0 / (dmed + nmed)) : json(nullptr)}};
-    std::string error = result_failure(last);  // the one policy (deformation_report.h), as in vfsd deform
+    // The one policy (deformation_report.h), as in vfsd deform: band violations fail the cell.
+    std::string error = result_failure(last, method.name);
     if (error.empty() && settings_.on_result) settings_.on_result(cell, problem, method.name, last);
     return error;
   }

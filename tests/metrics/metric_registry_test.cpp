@@ -5,6 +5,7 @@
 #include <set>
 
 #include "core/errors.h"
+#include "core/json_path.h"
 #include "deform/vfsd_deformer.h"
 #include "support/scenarios.h"
 #include "test_shapes.h"
@@ -68,7 +69,10 @@ TEST(MetricRegistry, EveryMetricWritesExactlyItsDeclaredKeys) {
                             (m.name == "field_distortion" && k.rfind("volume_levelset", 0) == 0);
       EXPECT_TRUE(declared) << m.name << " wrote the undeclared key " << k;
     }
-    for (const auto& c : m.columns) EXPECT_FALSE(metric_value(block, c.key).is_string()) << c.key;
+    for (const auto& c : m.columns) {
+      const nlohmann::json* v = json_at_path(block, c.key);
+      EXPECT_TRUE(v == nullptr || v->is_number() || v->is_null()) << c.key;
+    }
     if (m.summarize) {
       EXPECT_EQ(m.summarize(block).back(), '\n') << m.name;
     }
