@@ -38,8 +38,11 @@ if [ $sanitize -eq 1 ]; then
     done
     echo "test: sanitizer subset: ${targets[*]}"
     cmake --build "$BUILD_DIR" -j "${JOBS:-$(nproc)}" --target "${targets[@]}"
-    # gtest_discover_tests registers "<target>_NOT_BUILT" for the executables left out.
-    exclude="_NOT_BUILT"
+    # gtest_discover_tests registers "<target>_NOT_BUILT" for the executables left out. The two accuracy
+    # tests against a 2000-step RK4 reference of every support vertex are pure arithmetic on fixed
+    # arrays (no input, no allocation that varies) and took two of the subset's five minutes under the
+    # sanitizers; the normal build runs them.
+    exclude="_NOT_BUILT|Integrator.Dopri5MeetsItsToleranceOnTheCylinderBend|LaneDriver.AccurateAgainstRk4Reference"
   else
     "$root/scripts/build.sh" "${flags[@]}"
   fi
