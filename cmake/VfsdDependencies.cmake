@@ -6,6 +6,9 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+# Google Highway: the field kernel's segment loop and the FMA-peak benchmark, one source for every SIMD
+# target with run-time dispatch (src/field/segment_lanes_simd.h, issue 21).
+find_package(hwy REQUIRED)
 
 # CGAL: header-only here; keep it in few translation units (see docs/design.md).
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)

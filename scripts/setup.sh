@@ -10,7 +10,7 @@ PACKAGES=(
   libopenvdb-dev libboost-iostreams-dev libtbb-dev libblosc-dev
   libsuitesparse-dev
   libosmesa6-dev libegl-dev libgl-dev
-  libcli11-dev nlohmann-json3-dev
+  libcli11-dev nlohmann-json3-dev libhwy-dev
   libgtest-dev libgmock-dev libbenchmark-dev libpng-dev
   libcgal-demo
   python3-matplotlib

@@ -4,6 +4,7 @@
 # from build-baselines/experiments/bench: baselines_bench.cpp with vfsd_baselines + vfsd_problem.)
 set(bench_sources main.cpp vfsd_bench.cpp)  # VFSD field, path line, whole deformation (issue 6)
 list(APPEND bench_sources kernel_bench.cpp)  # issue 8: FMA peak, kernel GFLOP/s, 50k bend, scaling
+list(APPEND bench_sources fma_peak.cpp)  # issue 21: the FMA loops over Highway, once per SIMD target
 set_source_files_properties(kernel_bench.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-trapping-math")
 if(TARGET vfsd_metrics)
   list(APPEND bench_sources metrics_bench.cpp)
@@ -16,7 +17,9 @@ if(TARGET vfsd_gpu)
 endif()
 if(bench_sources)
   add_executable(vfsd_bench ${bench_sources})
-  target_link_libraries(vfsd_bench PRIVATE benchmark::benchmark vfsd_core)
+  target_link_libraries(vfsd_bench PRIVATE benchmark::benchmark vfsd_core hwy::hwy)
+  # fma_peak.cpp names itself to Highway's foreach_target.h by its file name.
+  target_include_directories(vfsd_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   if(TARGET vfsd_metrics)
     target_link_libraries(vfsd_bench PRIVATE vfsd_metrics)
   endif()

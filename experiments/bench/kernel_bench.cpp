@@ -1,21 +1,29 @@
 // Issue 8: the CPU VFSD speed targets, measured with their own yardsticks in the same run:
-//  - BM_FmaPeak: the machine's FMA peak in double and single precision (independent chains, 1 and 2 cores);
+//  - BM_FmaPeak: the machine's FMA peak in double and single precision (independent chains, 1 and 2 cores)
+//    on every SIMD target this CPU runs (fma_peak.h; issue 21);
 //  - BM_FieldKernel: the vectorised field kernel in GFLOP/s (analytic flop count) and as a fraction
-//    of the peak measured in this process, in the precision its segment loop runs in;
+//    of the peak measured in this process, in the precision its segment loop runs in, on every SIMD
+//    target (BM_FieldKernelOneThread: the same on one thread by CPU time, for a loaded machine);
 //  - BM_Bend50k: a 90° bend of a 50k-vertex box, normals included, after checking the accuracy target
 //    (final positions within 1e-5 × bbox diagonal of RK4 with 1000 steps, on every support vertex);
 //  - BM_Preflight: the tube-contact check every deform() runs first;
 //  - BM_ScalingCylinder: vertices/s from 10k to 1M vertices with the peak resident memory.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
+#include <time.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
 #include <sstream>
 
 #include "deform/preflight.h"
+#include "fma_peak.h"
 #include "deform/reference_error.h"
 #include "deform/vfsd_deformer.h"
 #include "field/deformation_field.h"
@@ -28,79 +36,67 @@ namespace {
 
 using namespace vfsd;
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define VFSD_BENCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define VFSD_BENCH_CLONES
+// The SIMD targets the benchmarks run besides the dispatched one (index 0): every Highway target of
+// the field kernel this CPU runs, and the hand-written AVX-512 loop where the CPU has AVX-512.
+const std::vector<std::string>& bench_targets() {
+  static const std::vector<std::string> t = [] {
+    std::vector<std::string> out{""};
+    for (const std::string& n : field_kernel_simd_targets()) out.push_back(n);
+#if defined(__x86_64__)
+    __builtin_cpu_init();  // benchmarks register (and call this) during static initialisation
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq"))
+      out.emplace_back(kAvx512IntrinsicsTarget);
 #endif
-
-// 16 independent chains of 8-lane FMAs: 256 flops per iteration, no dependency stalls.
-VFSD_BENCH_CLONES double fma_chains(long iterations) {
-  alignas(64) double acc[16][8];
-  for (int c = 0; c < 16; ++c)
-    for (int l = 0; l < 8; ++l) acc[c][l] = 1.0 + 1e-3 * (c + l);
-  const double a = 0.999999, b = 1e-7;
-  for (long i = 0; i < iterations; ++i)
-    for (int c = 0; c < 16; ++c) {
-#pragma omp simd
-      for (int l = 0; l < 8; ++l) acc[c][l] = acc[c][l] * a + b;
-    }
-  double s = 0;
-  for (int c = 0; c < 16; ++c)
-    for (int l = 0; l < 8; ++l) s += acc[c][l];
-  return s;
+    return out;
+  }();
+  return t;
 }
 
-// The same in single precision: 16 chains of 16-lane FMAs, 512 flops per iteration.
-VFSD_BENCH_CLONES float fma_chains_f32(long iterations) {
-  alignas(64) float acc[16][16];
-  for (int c = 0; c < 16; ++c)
-    for (int l = 0; l < 16; ++l) acc[c][l] = 1.0f + 1e-3f * (c + l);
-  const float a = 0.999999f, b = 1e-7f;
-  for (long i = 0; i < iterations; ++i)
-    for (int c = 0; c < 16; ++c) {
-#pragma omp simd
-      for (int l = 0; l < 16; ++l) acc[c][l] = acc[c][l] * a + b;
-    }
-  float s = 0;
-  for (int c = 0; c < 16; ++c)
-    for (int l = 0; l < 16; ++l) s += acc[c][l];
-  return s;
+// The FMA loops' target for a kernel target: the hand-written loop is AVX-512 (Highway's avx3).
+std::string fma_target_for(const std::string& kernel_target) {
+  return kernel_target == kAvx512IntrinsicsTarget ? "avx3" : kernel_target;
 }
 
-double measure_peak_gflops(int threads, bool single = false) {
+// FMA chains (bench/fma_peak.h) on `threads` threads of the target.
+double measure_peak_gflops(int threads, bool single, const std::string& target = {}) {
   const long iters = 2000000;
   const auto t0 = std::chrono::steady_clock::now();
   tbb::parallel_for(0, threads, [&](int) {
-    if (single) benchmark::DoNotOptimize(fma_chains_f32(iters));
-    else benchmark::DoNotOptimize(fma_chains(iters));
+    double s = 0;
+    bench::fma_gflops_one_thread(iters, single, target, &s);
   });
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return (single ? 512.0 : 256.0) * iters * threads / s * 1e-9;
+  return bench::fma_flops_per_iteration(single, target) * iters * threads / s * 1e-9;
 }
 
-/// Best of three runs on both cores, measured once per process (double or single precision).
-double peak_gflops(bool single = false) {
-  static const double peak[2] = {[] {
-                                   double best = 0;
-                                   for (int rep = 0; rep < 3; ++rep) best = std::max(best, measure_peak_gflops(2));
-                                   return best;
-                                 }(),
-                                 [] {
-                                   double best = 0;
-                                   for (int rep = 0; rep < 3; ++rep) best = std::max(best, measure_peak_gflops(2, true));
-                                   return best;
-                                 }()};
-  return peak[single ? 1 : 0];
+/// Best of three runs on both cores, measured once per process, per precision and target.
+double peak_gflops(bool single, const std::string& target = {}) {
+  static std::map<std::pair<bool, std::string>, double> peaks;
+  const auto key = std::make_pair(single, bench::fma_target(target));
+  const auto it = peaks.find(key);
+  if (it != peaks.end()) return it->second;
+  double best = 0;
+  for (int rep = 0; rep < 3; ++rep) best = std::max(best, measure_peak_gflops(2, single, target));
+  return peaks[key] = best;
 }
 
-// Arg(threads), Arg(0 = double, 1 = single precision).
+// Arg(threads), Arg(0 = double, 1 = single precision), Arg(target: index into bench_targets(), 0 = the
+// dispatched one).
 void BM_FmaPeak(benchmark::State& state) {
+  const std::string target = fma_target_for(bench_targets().at(state.range(2)));
   double g = 0;
-  for (auto _ : state) g = measure_peak_gflops(static_cast<int>(state.range(0)), state.range(1) != 0);
+  for (auto _ : state) g = measure_peak_gflops(static_cast<int>(state.range(0)), state.range(1) != 0, target);
+  state.SetLabel(bench::fma_target(target));
   state.counters["GFLOPs"] = g;
 }
-BENCHMARK(BM_FmaPeak)->ArgNames({"threads", "single"})->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
+void fma_peak_args(benchmark::internal::Benchmark* b) {
+  for (int t = 0; t < static_cast<int>(bench_targets().size()); ++t) {
+    if (bench_targets()[t] == kAvx512IntrinsicsTarget) continue;  // its peak is avx3's
+    for (int single : {0, 1})
+      for (int threads : {1, 2}) b->Args({threads, single, t});
+  }
+}
+BENCHMARK(BM_FmaPeak)->ArgNames({"threads", "single", "target"})->Apply(fma_peak_args)
     ->Unit(benchmark::kMillisecond)->Iterations(3);
 
 std::string rect_json(double z, int per_side) {
@@ -148,14 +144,16 @@ double kernel_flops(const Problem& P) {
   return 30.0 * (P.boundaries.inner.segments().size() + P.boundaries.outer.segments().size()) + 150.0;
 }
 
-// Arg(boundary points), Arg(KernelPath: 0 = Fastest (single-precision segment sums), 1 = Double).
+// Arg(boundary points), Arg(KernelPath: 0 = Fastest (single-precision segment sums), 1 = Double),
+// Arg(target: index into bench_targets(), 0 = the dispatched one).
 // Each iteration evaluates every support vertex at 8 times in one parallel_for, so the fork/join of the
 // thread pool (about 5 µs) is not part of the kernel's time.
 void BM_FieldKernel(benchmark::State& state) {
   const auto P = cylinder(64, 80, static_cast<int>(state.range(0)), 1e-7);
   const DeformationField f(P->boundaries.inner, P->boundaries.outer, P->boundaries.params, P->motion,
                            MotionField::from_motion(P->motion));
-  const FieldKernel kernel(f, state.range(1) == 0 ? KernelPath::Fastest : KernelPath::Double);
+  const std::string target = bench_targets().at(state.range(2));
+  const FieldKernel kernel(f, state.range(1) == 0 ? KernelPath::Fastest : KernelPath::Double, target);
   const auto support = P->regions.vertices(Region::Support);
   const int batches = static_cast<int>(support.size()) / kLanes;
   constexpr int kTimes = 8;
@@ -181,18 +179,93 @@ void BM_FieldKernel(benchmark::State& state) {
     });
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  const bool single = kernel.code() == KernelCode::Avx512Single;
+  const bool single = kernel.code() == KernelCode::Avx512Single || kernel.code() == KernelCode::SimdSingle;
   const double evals = static_cast<double>(batches) * kLanes * kTimes * state.iterations();
   const double gflops = evals * kernel_flops(*P) * 1e-9;
-  state.SetLabel(kernel_code_name(kernel.code()));
+  const std::string peak_target = fma_target_for(target);
+  state.SetLabel(kernel.code_name() + " (peak: " + bench::fma_target(peak_target) + ")");
   state.counters["evals/s"] = benchmark::Counter(evals, benchmark::Counter::kIsRate);
   state.counters["GFLOPs"] = benchmark::Counter(gflops, benchmark::Counter::kIsRate);
   // The fraction of the peak of the precision the segment loop runs in (the conservative yardstick).
-  state.counters["peak_GFLOPs"] = peak_gflops(single);
-  state.counters["frac_of_peak"] = gflops / seconds / peak_gflops(single);
+  // The peak of the same target, measured in this process.
+  state.counters["peak_GFLOPs"] = peak_gflops(single, peak_target);
+  state.counters["frac_of_peak"] = gflops / seconds / peak_gflops(single, peak_target);
 }
-BENCHMARK(BM_FieldKernel)->ArgNames({"points", "double"})->ArgsProduct({{8, 17, 23, 32}, {0, 1}})
+// The dispatched target at every size; every other target at 23 points (the Table 1 cylinder stand-in).
+void field_kernel_args(benchmark::internal::Benchmark* b) {
+  for (int points : {8, 17, 23, 32})
+    for (int dbl : {0, 1}) b->Args({points, dbl, 0});
+  for (int t = 1; t < static_cast<int>(bench_targets().size()); ++t)
+    for (int dbl : {0, 1}) b->Args({23, dbl, t});
+}
+BENCHMARK(BM_FieldKernel)->ArgNames({"points", "double", "target"})->Apply(field_kernel_args)
     ->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// The same on one thread, timed by the thread's CPU time, against the one-thread FMA peak timed the
+// same way (both measured in this process, per target): on a shared, loaded machine the wall-clock rates
+// above move with the load, these much less. Arg(points), Arg(double), Arg(target) as above.
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+double peak_gflops_one_thread_cpu(bool single, const std::string& target) {
+  static std::map<std::pair<bool, std::string>, double> peaks;
+  const auto key = std::make_pair(single, bench::fma_target(target));
+  const auto it = peaks.find(key);
+  if (it != peaks.end()) return it->second;
+  const long iters = 2000000;
+  double best = 0;
+  for (int rep = 0; rep < 5; ++rep) {
+    double wall = 0, cpu = 0;
+    bench::fma_gflops_one_thread(iters, single, target, &wall, &cpu);
+    best = std::max(best, bench::fma_flops_per_iteration(single, target) * iters / cpu * 1e-9);
+  }
+  return peaks[key] = best;
+}
+
+void BM_FieldKernelOneThread(benchmark::State& state) {
+  const auto P = cylinder(64, 80, static_cast<int>(state.range(0)), 1e-7);
+  const DeformationField f(P->boundaries.inner, P->boundaries.outer, P->boundaries.params, P->motion,
+                           MotionField::from_motion(P->motion));
+  const std::string target = bench_targets().at(state.range(2));
+  const FieldKernel kernel(f, state.range(1) == 0 ? KernelPath::Fastest : KernelPath::Double, target);
+  const auto support = P->regions.vertices(Region::Support);
+  const int batches = std::min(256, static_cast<int>(support.size()) / kLanes);
+  std::vector<LanePoints> points(batches);
+  for (int b = 0; b < batches; ++b)
+    for (int l = 0; l < kLanes; ++l) {
+      const int v = support[b * kLanes + l];
+      points[b].x[l] = P->rest.V(v, 0), points[b].y[l] = P->rest.V(v, 1), points[b].z[l] = P->rest.V(v, 2);
+    }
+  LaneArray t;
+  LanePoints v;
+  for (int l = 0; l < kLanes; ++l) t[l] = 0.5;
+  double cpu = 0;
+  for (auto _ : state) {
+    const double c0 = thread_cpu_seconds();
+    for (int b = 0; b < batches; ++b) {
+      kernel.velocity(points[b], t, v);
+      benchmark::DoNotOptimize(v);
+    }
+    cpu += thread_cpu_seconds() - c0;
+  }
+  const bool single = kernel.code() == KernelCode::Avx512Single || kernel.code() == KernelCode::SimdSingle;
+  const double evals = static_cast<double>(batches) * kLanes * state.iterations();
+  const std::string peak_target = fma_target_for(target);
+  const double peak = peak_gflops_one_thread_cpu(single, peak_target);
+  state.SetLabel(kernel.code_name() + " (peak: " + bench::fma_target(peak_target) + ")");
+  state.counters["evals_per_cpu_s"] = evals / cpu;
+  state.counters["peak_GFLOPs_cpu"] = peak;
+  state.counters["frac_of_peak_cpu"] = evals * kernel_flops(*P) * 1e-9 / cpu / peak;
+}
+void field_kernel_one_thread_args(benchmark::internal::Benchmark* b) {
+  for (int t = 0; t < static_cast<int>(bench_targets().size()); ++t)
+    for (int dbl : {0, 1}) b->Args({23, dbl, t});
+}
+BENCHMARK(BM_FieldKernelOneThread)->ArgNames({"points", "double", "target"})->Apply(field_kernel_one_thread_args)
+    ->Unit(benchmark::kMicrosecond);
 
 // Accuracy gate: every support vertex against its RK4 path line (vfsd_reference_error's defaults).
 bool accurate(const Problem& P, const DeformResult& r, double* worst_out) {

@@ -46,7 +46,7 @@ void VfsdDeformer::integrate_support(const SupportPathLines& lines) {
   const bool batched = settings_.vectorized && is.method == Integrator::Dopri5 && FieldKernel::supports(field);
   std::optional<FieldKernel> kernel;
   if (batched) kernel.emplace(field, settings_.kernel);
-  kernel_code_ = batched ? kernel_code_name(kernel->code()) : "scalar";
+  kernel_code_ = batched ? kernel->code_name() : "scalar";
   auto work = [&](const tbb::blocked_range<int>& range) {
     if (batched) {
       integrate_path_lines(*kernel, is, P.rest.V, support, range.begin(), range.end(), lines.positions, lines.stats,

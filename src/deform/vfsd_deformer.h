@@ -20,8 +20,9 @@ struct VfsdSettings {
   /// Integrate DOPRI5 path lines kLanes at a time through the vectorised FieldKernel (translation and
   /// rotation fields); false, RK4 and the quadratic twist use the scalar DeformationField path.
   bool vectorized = true;
-  /// Code of the vectorised kernel: Fastest sums the segment distances in single precision on AVX-512
-  /// CPUs where that keeps the accuracy (FieldKernel), Double and Portable stay in double precision.
+  /// Code of the vectorised kernel: Fastest sums the segment distances in single precision on the
+  /// dispatched SIMD target where that keeps the accuracy (FieldKernel), Double and Portable stay in
+  /// double precision.
   KernelPath kernel = KernelPath::Fastest;
 };
 
@@ -35,7 +36,8 @@ class VfsdDeformer final : public Deformer {
   DeformResult deform(double amount) override;
   /// The pre-flight report of the last deform().
   const PreflightReport& last_preflight() const { return front_.last_preflight(); }
-  /// {"kernel", "avx512-single" | "avx512-double" | "portable" | "scalar"}: the code the last deform() ran
+  /// {"kernel", "<target>-single" | "<target>-double" | "portable" | "scalar"}: the code the last deform() ran
+  /// (FieldKernel::code_name(); target: the dispatched SIMD target, e.g. avx3 = AVX-512, avx2)
   /// ("scalar": DeformationField per vertex, for RK4, the quadratic twist or vectorized = false); empty
   /// before the first deform() and after an identity motion (nothing is integrated).
   std::vector<std::pair<std::string, std::string>> backend_info() const override;

@@ -2,8 +2,13 @@
 vfsd_library(vfsd_field
   SOURCES segment_distance.cpp polygon_distance.cpp blend.cpp rigid_motion.cpp motion_fields.cpp
           blended_velocity.cpp deformation_field.cpp field_kernel.cpp segment_lanes_avx512.cpp
-  PUBLIC_DEPS vfsd_core Eigen3::Eigen)
+          segment_lanes_simd.cpp simd_target.cpp
+  PUBLIC_DEPS vfsd_core Eigen3::Eigen
+  PRIVATE_DEPS hwy::hwy)
 # The kernel's lane loops vectorise only when sqrt need not set errno and comparisons may be
 # if-converted (the project reads neither errno nor FP exception flags); `omp simd` marks the lane loops
 # (no OpenMP runtime is involved).
 set_source_files_properties(field_kernel.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-fopenmp-simd")
+# Highway compiles segment_lanes_simd.cpp once per SIMD target (issue 21); the same flags let its
+# double finish loop vectorise.
+set_source_files_properties(segment_lanes_simd.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -10,6 +10,8 @@
 
 #include "core/errors.h"
 #include "field/segment_lanes_avx512.h"
+#include "field/segment_lanes_simd.h"
+#include "field/simd_target.h"
 
 // Each lane loop below is written so GCC vectorises it; the hot functions are cloned for AVX-512,
 // AVX2 and baseline x86-64 and dispatched at load time (ifunc), so no -march flag is needed.
@@ -227,8 +229,10 @@ struct KernelContext {
   KernelCode code;
   bool rotation;
   double cx, cy, cz, ax, ay, az, angle, ox, oy, oz;
-  detail::SegmentRecords<double> dinner, douter;  // used when code is Avx512Double
-  detail::SegmentRecords<float> finner, fouter;   // used when code is Avx512Single
+  detail::SegmentRecords<double> dinner, douter;  // used by the double SIMD codes
+  detail::SegmentRecords<float> finner, fouter;   // used by the single SIMD codes
+  detail::PairDistanceFn<double> pair_double;     // the double SIMD code (Highway or AVX-512 intrinsics)
+  detail::PairDistanceFn<float> pair_single;      // the single SIMD code
 };
 
 }  // namespace
@@ -247,16 +251,20 @@ struct KernelState {
 };
 }  // namespace detail
 
-const char* kernel_code_name(KernelCode code) {
-  switch (code) {
-    case KernelCode::Portable: return "portable";
-    case KernelCode::Avx512Double: return "avx512-double";
-    case KernelCode::Avx512Single: return "avx512-single";
-  }
-  return "?";
+namespace {
+void avx512_intrinsics_double(const detail::SegmentRecords<double>& a, const detail::PointLanes& pa,
+                              detail::PolygonLanes& da, const detail::SegmentRecords<double>& b,
+                              const detail::PointLanes& pb, detail::PolygonLanes& db) {
+  detail::polygon_pair_distance2_avx512(a, pa, da, b, pb, db);
 }
+void avx512_intrinsics_single(const detail::SegmentRecords<float>& a, const detail::PointLanes& pa,
+                              detail::PolygonLanes& da, const detail::SegmentRecords<float>& b,
+                              const detail::PointLanes& pb, detail::PolygonLanes& db) {
+  detail::polygon_pair_distance2_avx512(a, pa, da, b, pb, db);
+}
+}  // namespace
 
-FieldKernel::FieldKernel(const DeformationField& field, KernelPath path) {
+FieldKernel::FieldKernel(const DeformationField& field, KernelPath path, std::string_view simd_target) {
   VFSD_CHECK(supports(field), "field kernel: the quadratic twist field is evaluated by the scalar path");
   auto state = std::make_shared<detail::KernelState>();
   state->inner = pack(field.inner());
@@ -265,11 +273,38 @@ FieldKernel::FieldKernel(const DeformationField& field, KernelPath path) {
   const Segments &in = state->inner, &out = state->outer;
   const int k = field.inner().k();
   VFSD_CHECK(field.outer().k() == k, "field kernel: inner and outer polygons must share k");
-  if (k == 2 && path != KernelPath::Portable && detail::avx512_available()) {
+  detail::PairDistanceFn<double> pair_double = nullptr;
+  detail::PairDistanceFn<float> pair_single = nullptr;
+  if (k == 2 && path != KernelPath::Portable) {
     const double extent = std::max({in.extent, out.extent, 1e-300});
     static_assert(kLanes == detail::kPairLanes, "the explicit loops take kPairLanes points per call");
-    const bool single_ok = std::min(state->params.t_inner, state->params.t_outer) >= kSingleMinThreshold * extent;
-    code_ = path == KernelPath::Fastest && single_ok ? KernelCode::Avx512Single : KernelCode::Avx512Double;
+    const bool single = path == KernelPath::Fastest &&
+                        std::min(state->params.t_inner, state->params.t_outer) >= kSingleMinThreshold * extent;
+    std::string target;
+    if (simd_target == kAvx512IntrinsicsTarget) {
+      VFSD_CHECK(detail::avx512_available(), "field kernel: SIMD target '", simd_target,
+                 "' needs AVX-512F/DQ, which this CPU lacks");
+      pair_double = &avx512_intrinsics_double;
+      pair_single = &avx512_intrinsics_single;
+      code_ = single ? KernelCode::Avx512Single : KernelCode::Avx512Double;
+      target = std::string(kAvx512IntrinsicsTarget);
+    } else {
+      const detail::SimdSegmentLoop loop = detail::simd_segment_loop(simd_target);
+      pair_double = loop.dbl;
+      pair_single = loop.single;
+      code_ = single ? KernelCode::SimdSingle : KernelCode::SimdDouble;
+      target = simd_target_name(loop.target);
+      // The hand-written float loop gives the same bits as Highway's AVX-512 one and was 7 % faster
+      // (63.4M against 58.9M evaluations/s per thread at 23 points, thread CPU time, issue 21: Highway's
+      // sums go through memory before the double finish); in double the two were equal, so Highway's
+      // runs. A named target (tests, benchmarks) is always Highway's.
+      if (simd_target.empty() && single && loop.target == simd_target_bit("avx3") && detail::avx512_available()) {
+        pair_single = &avx512_intrinsics_single;
+        code_ = KernelCode::Avx512Single;
+        target = std::string(kAvx512IntrinsicsTarget);
+      }
+    }
+    code_name_ = target + (single ? "-single" : "-double");
   }
   const RigidMotion& m = field.motion();
   const MotionField& f = field.field();
@@ -282,7 +317,7 @@ FieldKernel::FieldKernel(const DeformationField& field, KernelPath path) {
                                  out.tol2.data(), in.n, out.n, k, code_, rotation, f.centre.x(), f.centre.y(),
                                  f.centre.z(), f.direction.x(), f.direction.y(), f.direction.z(), m.angle,
                                  m.offset.x(), m.offset.y(), m.offset.z(), double_view(in), double_view(out),
-                                 single_view(in), single_view(out)};
+                                 single_view(in), single_view(out), pair_double, pair_single};
   state_ = std::move(state);
 }
 
@@ -315,10 +350,10 @@ void distances_lanes(const KernelContext& c, const LanePoints& p, const LaneArra
   if (c.code != KernelCode::Portable) {
     detail::PolygonLanes oi{di.d, di.gx, di.gy, di.gz}, oo{dd.d, dd.gx, dd.gy, dd.gz};
     const detail::PointLanes pq{qx, qy, qz}, pp{px, py, pz};
-    if (c.code == KernelCode::Avx512Single) {
-      detail::polygon_pair_distance2_avx512(c.finner, pq, oi, c.fouter, pp, oo);
+    if (c.code == KernelCode::SimdSingle || c.code == KernelCode::Avx512Single) {
+      c.pair_single(c.finner, pq, oi, c.fouter, pp, oo);
     } else {
-      detail::polygon_pair_distance2_avx512(c.dinner, pq, oi, c.douter, pp, oo);
+      c.pair_double(c.dinner, pq, oi, c.douter, pp, oo);
     }
   } else if (c.k == 2) {
     polygon_distance_lanes<2>(c.ipx, c.ipy, c.ipz, c.isx, c.isy, c.isz, c.iil, c.itol, c.ni, 2, qx, qy, qz, di);

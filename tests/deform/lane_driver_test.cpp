@@ -47,7 +47,7 @@ TEST(LaneDriver, MatchesScalarDeformerWithinTolerance) {
       // integrator_test). Single-precision segment sums perturb v by about 1e-6 relative: the median path
       // line moves by up to about 0.1·atol (measured 0.018·atol), and since both results are within their
       // global error of the exact flow, the worst differs by at most twice that (measured 138·atol).
-      const bool single = code == "avx512-single";
+      const bool single = code.size() > 7 && code.compare(code.size() - 7, 7, "-single") == 0;
       const double median_tol = single ? 0.1 : 1e-3, max_tol = single ? 300.0 : 150.0;
       EXPECT_LT(diff.back(), max_tol * P->integration.atol) << motion << " " << code;
       EXPECT_LT(diff[diff.size() / 2], median_tol * P->integration.atol) << motion << " " << code;

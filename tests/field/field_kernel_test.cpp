@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
+#include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -46,10 +49,14 @@ TEST(FieldKernel, SincosMatchesTheLibrary) {
 // (about 1e-7 of its extent) and of sums of up to 50 terms: δ within 1e-6 and v within 2e-6 of the
 // field's largest speed over the samples (measured 1.2e-7 and 2.4e-7; relative to |v| itself the
 // difference reaches 9e-5 where v nearly cancels).
-void expect_parity_on(const DeformationField& f, KernelPath path) {
-  const FieldKernel kernel(f, path);
-  SCOPED_TRACE(kernel_code_name(kernel.code()));
-  const bool single = kernel.code() == KernelCode::Avx512Single;
+bool is_single(const FieldKernel& k) {
+  return k.code() == KernelCode::SimdSingle || k.code() == KernelCode::Avx512Single;
+}
+
+void expect_parity_on(const DeformationField& f, KernelPath path, std::string_view target = {}) {
+  const FieldKernel kernel(f, path, target);
+  SCOPED_TRACE(kernel.code_name());
+  const bool single = is_single(kernel);
   const double delta_tol = single ? 1e-6 : 1e-13, velocity_tol = single ? 2e-6 : 1e-11;
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-1.2, 1.2), z(0.0, 4.0), t01(0.0, 1.0);
@@ -77,14 +84,27 @@ void expect_parity_on(const DeformationField& f, KernelPath path) {
   }
   EXPECT_LT(worst_delta, delta_tol);
   EXPECT_LT(worst, velocity_tol);
-  std::printf("  %s: worst |Δv| %.3g (of %s), worst |Δδ| %.3g\n", kernel_code_name(kernel.code()), worst,
+  std::printf("  %s: worst |Δv| %.3g (of %s), worst |Δδ| %.3g\n", kernel.code_name().c_str(), worst,
               single ? "max |v|" : "|v|", worst_delta);
 }
 
-// Both code paths: on an AVX-512 machine Fastest is the explicit-SIMD loop, so each is checked here.
+// The SIMD targets to check: every compiled Highway target this CPU runs (the dispatch test of issue
+// 21: each must give the scalar field's result within the bound of its precision) and the hand-written
+// AVX-512 loop where the CPU has AVX-512.
+std::vector<std::string> targets_here() {
+  std::vector<std::string> t = field_kernel_simd_targets();
+#if defined(__x86_64__)
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) t.emplace_back(kAvx512IntrinsicsTarget);
+#endif
+  return t;
+}
+
+// Every code path: both precisions on every SIMD target, and the portable loop.
 void expect_parity(const DeformationField& f) {
-  expect_parity_on(f, KernelPath::Fastest);
-  expect_parity_on(f, KernelPath::Double);
+  for (const std::string& target : targets_here()) {
+    expect_parity_on(f, KernelPath::Fastest, target);
+    expect_parity_on(f, KernelPath::Double, target);
+  }
   expect_parity_on(f, KernelPath::Portable);
 }
 
@@ -112,8 +132,12 @@ TEST(FieldKernel, PointsOnThePolygonGiveFiniteRigidVelocity) {
   // discard those lanes' sums (d = 0, ∇d = 0): rigid motion on the inner polygon, none on the outer one.
   const auto m = RigidMotion::rotation(Eigen::Vector3d::UnitX(), 1.0, Eigen::Vector3d(0, 0, 2));
   const DeformationField f = make_field(m, 2);
-  for (KernelPath path : {KernelPath::Fastest, KernelPath::Double, KernelPath::Portable}) {
-    const FieldKernel kernel(f, path);
+  std::vector<std::pair<KernelPath, std::string>> codes{{KernelPath::Portable, ""}};
+  for (const std::string& target : targets_here())
+    for (KernelPath path : {KernelPath::Fastest, KernelPath::Double}) codes.emplace_back(path, target);
+  for (const auto& [path, target] : codes) {
+    const FieldKernel kernel(f, path, target);
+    SCOPED_TRACE(kernel.code_name());
     for (const bool inner : {true, false}) {
       const PolygonDistance& poly = inner ? f.inner() : f.outer();
       LanePoints p, v;
@@ -138,21 +162,54 @@ TEST(FieldKernel, CodeChoice) {
   const auto m = RigidMotion::rotation(Eigen::Vector3d::UnitX(), 1.0, Eigen::Vector3d(0, 0, 2));
   const FieldKernel portable(make_field(m, 2), KernelPath::Portable), k3(make_field(m, 3));
   EXPECT_EQ(portable.code(), KernelCode::Portable);
+  EXPECT_EQ(portable.code_name(), "portable");
   EXPECT_EQ(k3.code(), KernelCode::Portable);
-#if defined(__x86_64__)
-  // On a CPU with AVX-512 the explicit loops must be the ones in use (the speed targets rely on them).
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) {
-    EXPECT_EQ(FieldKernel(make_field(m, 2)).code(), KernelCode::Avx512Single);
-    EXPECT_EQ(FieldKernel(make_field(m, 2), KernelPath::Double).code(), KernelCode::Avx512Double);
-    // Thresholds below 1e-3 of the polygon's extent (≈ 2 here): float would not resolve them; double it is.
-    const DeformationField thin(PolygonDistance(ring(3.4, 8), 2), PolygonDistance(ring(0.6, 8), 2),
-                                BlendParams{1e-3, 0.12, 2.0, 1.0}, m, MotionField::from_motion(m));
-    EXPECT_EQ(FieldKernel(thin).code(), KernelCode::Avx512Double);
-    return;
+  // k = 2 runs the SIMD loop of the best target this CPU runs, in float where the thresholds allow.
+  const std::vector<std::string> targets = field_kernel_simd_targets();
+  ASSERT_FALSE(targets.empty());
+  const FieldKernel fastest(make_field(m, 2)), dbl(make_field(m, 2), KernelPath::Double);
+  if (targets.front() == "avx3") {
+    // On AVX-512 the hand-written float loop runs (measurably faster than Highway's, same bits).
+    EXPECT_EQ(fastest.code(), KernelCode::Avx512Single);
+    EXPECT_EQ(fastest.code_name(), std::string(kAvx512IntrinsicsTarget) + "-single");
+  } else {
+    EXPECT_EQ(fastest.code(), KernelCode::SimdSingle);
+    EXPECT_EQ(fastest.code_name(), targets.front() + "-single");
   }
+  EXPECT_EQ(dbl.code(), KernelCode::SimdDouble);
+  EXPECT_EQ(dbl.code_name(), targets.front() + "-double");
+  // Thresholds below 1e-3 of the polygon's extent (≈ 2 here): float would not resolve them; double it is.
+  const DeformationField thin(PolygonDistance(ring(3.4, 8), 2), PolygonDistance(ring(0.6, 8), 2),
+                              BlendParams{1e-3, 0.12, 2.0, 1.0}, m, MotionField::from_motion(m));
+  EXPECT_EQ(FieldKernel(thin).code(), KernelCode::SimdDouble);
+  // A named target is that target; one that is not compiled or not supported is a one-line error.
+  EXPECT_EQ(FieldKernel(make_field(m, 2), KernelPath::Fastest, targets.back()).code_name(), targets.back() + "-single");
+  EXPECT_THROW(FieldKernel(make_field(m, 2), KernelPath::Fastest, "no-such-target"), InvalidInput);
+#if defined(__x86_64__)
+  // Highway's portable fallback (SCALAR or EMU128) is compiled into every x86-64 build.
+  EXPECT_TRUE(targets.back() == "scalar" || targets.back() == "emu128") << targets.back();
 #endif
-  // Visible in the test log: on this CPU every "Fastest"/"Double" check above ran the portable code.
-  GTEST_SKIP() << "no AVX-512 here: the explicit loops are not exercised on this machine";
+}
+
+// VFSD_SIMD_TARGET caps the dispatch (emulating a smaller CPU); unknown names are rejected by name.
+TEST(FieldKernel, EnvironmentCapsTheTarget) {
+  const auto m = RigidMotion::rotation(Eigen::Vector3d::UnitX(), 1.0, Eigen::Vector3d(0, 0, 2));
+  const std::vector<std::string> targets = field_kernel_simd_targets();
+  struct Restore {
+    ~Restore() { unsetenv("VFSD_SIMD_TARGET"); }
+  } restore;
+  for (const std::string& t : targets) {
+    setenv("VFSD_SIMD_TARGET", t.c_str(), 1);
+    EXPECT_EQ(FieldKernel(make_field(m, 2), KernelPath::Double).code_name(), t + "-double");
+    if (t != "avx3") EXPECT_EQ(FieldKernel(make_field(m, 2)).code_name(), t + "-single");
+  }
+  setenv("VFSD_SIMD_TARGET", "avx9000", 1);
+  try {
+    FieldKernel k(make_field(m, 2));
+    ADD_FAILURE() << "an unknown VFSD_SIMD_TARGET was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("avx9000"), std::string::npos) << e.what();
+  }
 }
 
 TEST(FieldKernel, QuadraticTwistIsLeftToTheScalarPath) {
