@@ -264,6 +264,12 @@ void avx512_intrinsics_single(const detail::SegmentRecords<float>& a, const deta
 }
 }  // namespace
 
+std::vector<std::string> field_kernel_simd_targets() {
+  std::vector<int64_t> bits;
+  for (const auto& l : detail::simd_segment_loops()) bits.push_back(l.target);
+  return simd_supported_names(bits);
+}
+
 FieldKernel::FieldKernel(const DeformationField& field, KernelPath path, std::string_view simd_target) {
   VFSD_CHECK(supports(field), "field kernel: the quadratic twist field is evaluated by the scalar path");
   auto state = std::make_shared<detail::KernelState>();
@@ -294,13 +300,15 @@ FieldKernel::FieldKernel(const DeformationField& field, KernelPath path, std::st
       pair_single = loop.single;
       code_ = single ? KernelCode::SimdSingle : KernelCode::SimdDouble;
       target = simd_target_name(loop.target);
-      // The hand-written float loop gives the same bits as Highway's AVX-512 one and was 7 % faster
-      // (63.4M against 58.9M evaluations/s per thread at 23 points, thread CPU time, issue 21: Highway's
-      // sums go through memory before the double finish); in double the two were equal, so Highway's
-      // runs. A named target (tests, benchmarks) is always Highway's.
-      if (simd_target.empty() && single && loop.target == simd_target_bit("avx3") && detail::avx512_available()) {
+      // On AVX-512 the hand-written loops run: they give the same bits as Highway's avx3 loops and were
+      // faster in every same-run comparison (23 points, one thread, thread CPU time, issue 21): float
+      // 63.4M against 58.9M and 66.7M against 62.1M evaluations/s, double 39.6M against 37.0–37.7M
+      // (Highway's sums go through memory before the double finish). A named target (tests,
+      // benchmarks) is always Highway's.
+      if (simd_target.empty() && loop.target == simd_target_bit("avx3") && detail::avx512_available()) {
         pair_single = &avx512_intrinsics_single;
-        code_ = KernelCode::Avx512Single;
+        pair_double = &avx512_intrinsics_double;
+        code_ = single ? KernelCode::Avx512Single : KernelCode::Avx512Double;
         target = std::string(kAvx512IntrinsicsTarget);
       }
     }

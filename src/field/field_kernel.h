@@ -1,7 +1,7 @@
 #pragma once
 /// \file field_kernel.h
 /// The velocity of DeformationField evaluated for kLanes path lines at once: segments packed once per
-/// problem with their constants (arrays for the portable loop, records for the AVX-512 loops), the k = 2 distance and
+/// problem with their constants (arrays for the portable loop, records for the SIMD loops), the k = 2 distance and
 /// its gradient without a square root per segment (d = (Σ|r_j|⁻²)^(−1/2), ∇d = d³ Σ r_j/|r_j|⁴), a
 /// vectorisable sincos for the moving inner polygon, and the closed-form translation/rotation fields.
 /// Lanes are independent: a lane's result does not depend on the other lanes, so results do not depend

@@ -67,6 +67,8 @@ HWY_INLINE void add_segment(D d, const hn::TFromD<D>* HWY_RESTRICT r, V X, V Y, 
   const V r2 = hn::MulAdd(rz, rz, hn::MulAdd(ry, ry, hn::Mul(rx, rx)));
   off = hn::And(off, hn::Gt(r2, hn::Set(d, r[kTol2])));
   // 1/r², unmasked: on the curve it may be inf and the sums NaN; finish() discards those points.
+  // A 12-bit reciprocal with one Newton step instead was slower on AVX2 (0.51 against 0.55 of the
+  // AVX-512 float loop's evaluations/s per thread, issue 21), as on AVX-512 (issue 8).
   const V inv = hn::Div(hn::Set(d, T(1)), r2);
   const V inv2 = hn::Mul(inv, inv);
   s2 = hn::Add(s2, inv);
@@ -157,6 +159,15 @@ HWY_INLINE void finish(const Sums<T>& s, PolygonLanes& out, double scale) {
   }
 }
 
+// x86 targets below AVX-512 have 16 vector registers: four chains of 5 sums and 3 coordinates spill
+// there (GCC 12 kept the shared broadcasts in registers and spilled them, 91 stack accesses in a
+// 181-instruction loop on AVX2), so they run two chains.
+#if HWY_ARCH_X86 && (HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_SSE4 || HWY_TARGET == HWY_SSSE3)
+constexpr bool kFewRegisters = true;
+#else
+constexpr bool kFewRegisters = false;
+#endif
+
 template <class T>
 void pair_distance(const SegmentRecords<T>& a, const PointLanes& pa, PolygonLanes& da, const SegmentRecords<T>& b,
                    const PointLanes& pb, PolygonLanes& db) {
@@ -166,8 +177,8 @@ void pair_distance(const SegmentRecords<T>& a, const PointLanes& pa, PolygonLane
   relative(pb, b, cb);
   Sums<T> sa, sb;
   const size_t n = hn::Lanes(d);
-  if (n >= static_cast<size_t>(kPairLanes)) {
-    one_vector(d, 0, a, ca, sa, b, cb, sb);
+  if (n >= static_cast<size_t>(kPairLanes) || kFewRegisters) {
+    for (size_t at = 0; at < static_cast<size_t>(kPairLanes); at += n) one_vector(d, at, a, ca, sa, b, cb, sb);
   } else {
     for (size_t at = 0; at < static_cast<size_t>(kPairLanes); at += 2 * n) two_vectors(d, at, a, ca, sa, b, cb, sb);
   }
@@ -185,7 +196,6 @@ HWY_AFTER_NAMESPACE();
 
 #include <algorithm>
 
-#include "field/field_kernel.h"
 #include "field/simd_target.h"
 
 namespace vfsd::detail {
@@ -219,14 +229,5 @@ SimdSegmentLoop simd_segment_loop(std::string_view name) {
 
 }  // namespace vfsd::detail
 
-namespace vfsd {
-
-std::vector<std::string> field_kernel_simd_targets() {
-  std::vector<int64_t> bits;
-  for (const auto& l : detail::simd_segment_loops()) bits.push_back(l.target);
-  return simd_supported_names(bits);
-}
-
-}  // namespace vfsd
 
 #endif  // HWY_ONCE

@@ -168,20 +168,23 @@ TEST(FieldKernel, CodeChoice) {
   const std::vector<std::string> targets = field_kernel_simd_targets();
   ASSERT_FALSE(targets.empty());
   const FieldKernel fastest(make_field(m, 2)), dbl(make_field(m, 2), KernelPath::Double);
-  if (targets.front() == "avx3") {
-    // On AVX-512 the hand-written float loop runs (measurably faster than Highway's, same bits).
-    EXPECT_EQ(fastest.code(), KernelCode::Avx512Single);
-    EXPECT_EQ(fastest.code_name(), std::string(kAvx512IntrinsicsTarget) + "-single");
-  } else {
-    EXPECT_EQ(fastest.code(), KernelCode::SimdSingle);
-    EXPECT_EQ(fastest.code_name(), targets.front() + "-single");
-  }
-  EXPECT_EQ(dbl.code(), KernelCode::SimdDouble);
-  EXPECT_EQ(dbl.code_name(), targets.front() + "-double");
   // Thresholds below 1e-3 of the polygon's extent (≈ 2 here): float would not resolve them; double it is.
   const DeformationField thin(PolygonDistance(ring(3.4, 8), 2), PolygonDistance(ring(0.6, 8), 2),
                               BlendParams{1e-3, 0.12, 2.0, 1.0}, m, MotionField::from_motion(m));
-  EXPECT_EQ(FieldKernel(thin).code(), KernelCode::SimdDouble);
+  if (targets.front() == "avx3") {
+    // On AVX-512 the hand-written loops run (measurably faster than Highway's, same bits).
+    EXPECT_EQ(fastest.code(), KernelCode::Avx512Single);
+    EXPECT_EQ(fastest.code_name(), std::string(kAvx512IntrinsicsTarget) + "-single");
+    EXPECT_EQ(dbl.code(), KernelCode::Avx512Double);
+    EXPECT_EQ(dbl.code_name(), std::string(kAvx512IntrinsicsTarget) + "-double");
+    EXPECT_EQ(FieldKernel(thin).code(), KernelCode::Avx512Double);
+  } else {
+    EXPECT_EQ(fastest.code(), KernelCode::SimdSingle);
+    EXPECT_EQ(fastest.code_name(), targets.front() + "-single");
+    EXPECT_EQ(dbl.code(), KernelCode::SimdDouble);
+    EXPECT_EQ(dbl.code_name(), targets.front() + "-double");
+    EXPECT_EQ(FieldKernel(thin).code(), KernelCode::SimdDouble);
+  }
   // A named target is that target; one that is not compiled or not supported is a one-line error.
   EXPECT_EQ(FieldKernel(make_field(m, 2), KernelPath::Fastest, targets.back()).code_name(), targets.back() + "-single");
   EXPECT_THROW(FieldKernel(make_field(m, 2), KernelPath::Fastest, "no-such-target"), InvalidInput);
@@ -200,8 +203,9 @@ TEST(FieldKernel, EnvironmentCapsTheTarget) {
   } restore;
   for (const std::string& t : targets) {
     setenv("VFSD_SIMD_TARGET", t.c_str(), 1);
-    EXPECT_EQ(FieldKernel(make_field(m, 2), KernelPath::Double).code_name(), t + "-double");
-    if (t != "avx3") EXPECT_EQ(FieldKernel(make_field(m, 2)).code_name(), t + "-single");
+    const std::string expected = t == "avx3" ? std::string(kAvx512IntrinsicsTarget) : t;
+    EXPECT_EQ(FieldKernel(make_field(m, 2), KernelPath::Double).code_name(), expected + "-double");
+    EXPECT_EQ(FieldKernel(make_field(m, 2)).code_name(), expected + "-single");
   }
   setenv("VFSD_SIMD_TARGET", "avx9000", 1);
   try {
