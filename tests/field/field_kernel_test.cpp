@@ -101,6 +101,12 @@ std::vector<std::string> targets_here() {
 
 // Every code path: both precisions on every SIMD target, and the portable loop.
 void expect_parity(const DeformationField& f) {
+  if (f.inner().k() != 2) {
+    // Only k = 2 has SIMD loops: every path runs the portable code (CodeChoice checks that).
+    expect_parity_on(f, KernelPath::Fastest);
+    expect_parity_on(f, KernelPath::Portable);
+    return;
+  }
   for (const std::string& target : targets_here()) {
     expect_parity_on(f, KernelPath::Fastest, target);
     expect_parity_on(f, KernelPath::Double, target);
