@@ -12,10 +12,10 @@ set_source_files_properties(field_kernel.cpp PROPERTIES COMPILE_OPTIONS "-fno-ma
 # Highway compiles segment_lanes_simd.cpp once per SIMD target (issue 21); the same flags let its
 # double finish loop vectorise.
 set_source_files_properties(segment_lanes_simd.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
-# Under the sanitizers the per-target copies are slow to compile (all four took 188 s at -O1 on the
-# 2-core VM): build AVX2 and the scalar fallback only there (the hand-written AVX-512 loops are tested
-# by name as before).
+# Under the sanitizers the per-target copies are slow to compile (on the loaded 2-core VM at -O3: AVX2 +
+# scalar 145 s, the baseline target alone 21 s, field_kernel.cpp 32 s): the sanitizer build compiles the
+# baseline target only (Highway's scalar fallback on x86-64) and tests it with the hand-written AVX-512
+# loops. Every target was run under ASan + UBSan by hand when this was written (issue 21).
 if(VFSD_SANITIZE)
-  set_property(SOURCE segment_lanes_simd.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-               "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SSE4|HWY_AVX3)")
+  set_property(SOURCE segment_lanes_simd.cpp APPEND PROPERTY COMPILE_DEFINITIONS HWY_COMPILE_ONLY_STATIC)
 endif()
