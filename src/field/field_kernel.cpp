@@ -304,8 +304,10 @@ FieldKernel::FieldKernel(const DeformationField& field, KernelPath path, std::st
       // faster in every same-run comparison (23 points, one thread, thread CPU time, issue 21): float
       // 63.4M against 58.9M and 66.7M against 62.1M evaluations/s, double 39.6M against 37.0–37.7M
       // (Highway's sums go through memory before the double finish). A named target (tests,
-      // benchmarks) is always Highway's.
-      if (simd_target.empty() && loop.target == simd_target_bit("avx3") && detail::avx512_available()) {
+      // benchmarks) is always Highway's. The CPU and the VFSD_SIMD_TARGET cap decide, not which targets
+      // Highway compiled (sanitizer builds compile its baseline target only, see CMakeLists.txt).
+      const bool avx512_allowed = (simd_allowed_targets() & simd_target_bit("avx3")) != 0;
+      if (simd_target.empty() && avx512_allowed && detail::avx512_available()) {
         pair_single = &avx512_intrinsics_single;
         pair_double = &avx512_intrinsics_double;
         code_ = single ? KernelCode::Avx512Single : KernelCode::Avx512Double;

@@ -91,6 +91,14 @@ void expect_parity_on(const DeformationField& f, KernelPath path, std::string_vi
 // The SIMD targets to check: every compiled Highway target this CPU runs (the dispatch test of issue
 // 21: each must give the scalar field's result within the bound of its precision) and the hand-written
 // AVX-512 loop where the CPU has AVX-512.
+bool avx512_cpu() {
+#if defined(__x86_64__)
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+#else
+  return false;
+#endif
+}
+
 std::vector<std::string> targets_here() {
   std::vector<std::string> t = field_kernel_simd_targets();
 #if defined(__x86_64__)
@@ -165,6 +173,7 @@ TEST(FieldKernel, PointsOnThePolygonGiveFiniteRigidVelocity) {
 }
 
 TEST(FieldKernel, CodeChoice) {
+  if (std::getenv("VFSD_SIMD_TARGET")) GTEST_SKIP() << "VFSD_SIMD_TARGET is set: the default choice is not checked";
   const auto m = RigidMotion::rotation(Eigen::Vector3d::UnitX(), 1.0, Eigen::Vector3d(0, 0, 2));
   const FieldKernel portable(make_field(m, 2), KernelPath::Portable), k3(make_field(m, 3));
   EXPECT_EQ(portable.code(), KernelCode::Portable);
@@ -177,7 +186,7 @@ TEST(FieldKernel, CodeChoice) {
   // Thresholds below 1e-3 of the polygon's extent (≈ 2 here): float would not resolve them; double it is.
   const DeformationField thin(PolygonDistance(ring(3.4, 8), 2), PolygonDistance(ring(0.6, 8), 2),
                               BlendParams{1e-3, 0.12, 2.0, 1.0}, m, MotionField::from_motion(m));
-  if (targets.front() == "avx3") {
+  if (avx512_cpu()) {
     // On AVX-512 the hand-written loops run (measurably faster than Highway's, same bits).
     EXPECT_EQ(fastest.code(), KernelCode::Avx512Single);
     EXPECT_EQ(fastest.code_name(), std::string(kAvx512IntrinsicsTarget) + "-single");
@@ -205,11 +214,17 @@ TEST(FieldKernel, EnvironmentCapsTheTarget) {
   const auto m = RigidMotion::rotation(Eigen::Vector3d::UnitX(), 1.0, Eigen::Vector3d(0, 0, 2));
   const std::vector<std::string> targets = field_kernel_simd_targets();
   struct Restore {
-    ~Restore() { unsetenv("VFSD_SIMD_TARGET"); }
+    const char* env = std::getenv("VFSD_SIMD_TARGET");
+    std::string saved = env ? env : "";
+    bool had = env != nullptr;
+    ~Restore() {
+      if (had) setenv("VFSD_SIMD_TARGET", saved.c_str(), 1);
+      else unsetenv("VFSD_SIMD_TARGET");
+    }
   } restore;
   for (const std::string& t : targets) {
     setenv("VFSD_SIMD_TARGET", t.c_str(), 1);
-    const std::string expected = t == "avx3" ? std::string(kAvx512IntrinsicsTarget) : t;
+    const std::string expected = t == "avx3" && avx512_cpu() ? std::string(kAvx512IntrinsicsTarget) : t;
     EXPECT_EQ(FieldKernel(make_field(m, 2), KernelPath::Double).code_name(), expected + "-double");
     EXPECT_EQ(FieldKernel(make_field(m, 2)).code_name(), expected + "-single");
   }
