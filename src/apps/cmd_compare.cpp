@@ -30,6 +30,7 @@ struct CompareOptions {
   std::vector<double> amounts = {0.25, 0.5, 1.0};
   std::vector<std::string> metrics = default_metric_names();
   int threads = 0;
+  int steps = 0;
   std::string output;
   bool resume = false;
 };
@@ -115,6 +116,9 @@ Command add_compare_command(CLI::App& root) {
       ->delimiter(',')
       ->capture_default_str();
   app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app->add_option("--steps", opt->steps, "kelvinlet: sub-steps per unit amount (0 = its default)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app->add_option("--output,-o", opt->output, "output folder (created if missing)")->required();
   app->add_flag("--resume", opt->resume, "keep the cells DIR already holds and run the rest");
   return {app, [opt] {
@@ -123,6 +127,7 @@ Command add_compare_command(CLI::App& root) {
             require_known_metrics(opt->metrics, "--metrics");
             MethodOptions mo;
             mo.threads = opt->threads;
+            mo.steps = opt->steps;
             // Unknown names are bad usage (exit 2), before any work.
             for (const auto& m : opt->methods) make_deformer(m, mo);
             VFSD_CHECK(std::filesystem::is_regular_file(opt->scenario), opt->scenario, ": no such scenario file");

@@ -24,6 +24,7 @@ struct DeformOptions {
   std::string precision = "float";
   double amount = 1.0;
   int threads = 0;
+  int steps = 0;
   std::string output;
   std::string report;
   bool quiet = false;
@@ -48,6 +49,9 @@ Command add_deform_command(CLI::App& root) {
   app->add_option("--precision", opt->precision, "glsl backend: float or double (needs fp64)")->capture_default_str();
   app->add_option("--amount,-a", opt->amount, "amount λ of the motion (1 = full)")->capture_default_str();
   app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app->add_option("--steps", opt->steps, "kelvinlet: sub-steps per unit amount (0 = its default)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app->add_option("--output,-o", opt->output, "deformed mesh (.off .ply .obj .stl), written atomically");
   app->add_option("--report,-r", opt->report, "report JSON (docs/design.md, Report (JSON) keys), written atomically");
   app->add_flag("--quiet,-q", opt->quiet, "print nothing on success");
@@ -74,6 +78,7 @@ Command add_deform_command(CLI::App& root) {
             mo.threads = opt->threads;
             mo.backend = opt->backend;
             mo.precision = opt->precision;
+            mo.steps = opt->steps;
             auto deformer = make_deformer(opt->method, mo);
             DeformResult result;
             try {

@@ -9,6 +9,6 @@ endif()
 
 vfsd_library(vfsd_baselines
   SOURCES constraint_split.cpp laplacian_operators.cpp polyharmonic_deformer.cpp lse_deformer.cpp cgal_arap.cpp
-          rigid_handle_deformer.cpp
+          rigid_handle_deformer.cpp kelvinlet.cpp kelvinlet_deformer.cpp
   PUBLIC_DEPS vfsd_deform
   PRIVATE_DEPS CGAL::CGAL CGAL::Eigen3_support)

@@ -6,6 +6,7 @@
 #include "deform/vfsd_deformer.h"
 #ifdef VFSD_HAVE_BASELINES
 #include "baselines/cgal_arap.h"
+#include "baselines/kelvinlet_deformer.h"
 #include "baselines/lse_deformer.h"
 #include "baselines/polyharmonic_deformer.h"
 #include "baselines/rigid_handle_deformer.h"
@@ -78,6 +79,16 @@ std::vector<MethodInfo> build_registry() {
       {arap_method_name(ArapVariant::SpokesAndRims), {}, SurfaceSolve,
        "ARAP with the spokes-and-rims energy, CGAL SPOKES_AND_RIMS (Chao et al. 2010)", {},
        with_settings<CgalArapDeformer>(ArapSettings{.variant = ArapVariant::SpokesAndRims})},
+      // A map of all of space, but SurfaceSolve: SpaceDeformation's metrics sample VFSD's own flow
+      // (reference_error, the space-map field distortion), which would not be this method's map.
+      {"kelvinlet", {"kelvinlets"}, SurfaceSolve,
+       "regularized Kelvinlet grab + twist brushes, nu = 0.5, in small steps (de Goes & James 2017)",
+       {"threads", "steps"},
+       [](const MethodOptions& o) -> std::unique_ptr<Deformer> {
+         KelvinletSettings s{.threads = o.threads};
+         if (o.steps != 0) s.steps = o.steps;
+         return std::make_unique<KelvinletDeformer>(s);
+       }},
       {"rigid-handle", {}, SurfaceSolve, "the floor: H ∪ I move rigidly, every other vertex stays at rest", {},
        with_settings<RigidHandleDeformer>(RigidHandleSettings{})},
   };
@@ -109,7 +120,7 @@ const char* method_kind_name(MethodKind kind) {
 }
 
 const std::vector<std::string>& method_option_names() {
-  static const std::vector<std::string> names = {"threads", "backend", "preflight", "precision"};
+  static const std::vector<std::string> names = {"threads", "backend", "preflight", "precision", "steps"};
   return names;
 }
 

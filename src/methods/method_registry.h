@@ -31,10 +31,11 @@ struct MethodOptions {
   std::string backend = "cpu";      ///< vfsd: "cpu" or "glsl" (when built with the GPU module). Default "cpu".
   bool preflight = true;            ///< vfsd: refuse motions during which the tubes touch. Default true.
   std::string precision = "float";  ///< vfsd glsl backend: "float" or "double" (needs fp64). Default "float".
+  int steps = 0;                    ///< kelvinlet: sub-steps per unit amount (0 = the method's default, 32).
 };
 
 /// The names of the MethodOptions fields, as MethodInfo::options spells them:
-/// {"threads", "backend", "preflight", "precision"}.
+/// {"threads", "backend", "preflight", "precision", "steps"}.
 const std::vector<std::string>& method_option_names();
 
 /// One registered method.

@@ -140,7 +140,7 @@ TEST(MethodRegistry, KindsSeparateTheSpaceDeformationFromTheSurfaceSolves) {
 
 TEST(MethodRegistry, OptionsNameOnlyRealMethodOptionsFields) {
   const std::vector<std::string>& real = method_option_names();
-  EXPECT_EQ(real, (std::vector<std::string>{"threads", "backend", "preflight", "precision"}));
+  EXPECT_EQ(real, (std::vector<std::string>{"threads", "backend", "preflight", "precision", "steps"}));
   for (const MethodInfo& info : method_registry()) {
     std::set<std::string> seen;
     for (const auto& o : info.options) {
@@ -148,7 +148,7 @@ TEST(MethodRegistry, OptionsNameOnlyRealMethodOptionsFields) {
       EXPECT_TRUE(seen.insert(o).second) << info.name << ": '" << o << "' twice";
     }
   }
-  EXPECT_EQ(find_method("vfsd")->options, real);
+  EXPECT_EQ(find_method("vfsd")->options, (std::vector<std::string>{"threads", "backend", "preflight", "precision"}));
 }
 
 // Every surface solve leaves O ∪ Fx exactly in place and puts H ∪ I exactly on T(x): the shared
