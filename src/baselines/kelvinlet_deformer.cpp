@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -58,8 +59,24 @@ void KelvinletDeformer::prepare(std::shared_ptr<const Problem> problem) {
   const double radius = std::sqrt(sum2 / static_cast<double>(inner.points().size()));
   VFSD_CHECK(std::isfinite(radius) && radius > 1e-12 * std::max(problem->bbox_diagonal, 1e-300), name,
              ": the inner polygon has RMS radius ", radius, " about its barycentre: no brush radius");
-  eps1_ = settings_.radius_scale * radius;
-  eps2_ = settings_.scales == 2 ? std::max(problem->boundaries.outer.true_distance(centre_), 2.0 * eps1_) : 0.0;
+  if (settings_.mode == KelvinletMode::Brush) {
+    eps1_ = settings_.radius_scale * radius;
+    eps2_ = settings_.scales == 2 ? std::max(problem->boundaries.outer.true_distance(centre_), 2.0 * eps1_) : 0.0;
+  } else {
+    const auto mean_segment = [](const PolygonDistance& poly) {
+      double sum = 0.0;
+      for (const Segment& s : poly.segments()) sum += s.s.norm();
+      return sum / static_cast<double>(poly.segments().size());
+    };
+    eps1_ = settings_.radius_scale * mean_segment(inner);
+    eps2_ = settings_.radius_scale * mean_segment(problem->boundaries.outer);
+    VFSD_CHECK(eps1_ > 0.0 && eps2_ > 0.0, name, ": a boundary polygon has zero mean segment length");
+    anchor_rest_ = inner.points();
+    inner_anchors_ = static_cast<int>(anchor_rest_.size());
+    for (const auto& q : problem->boundaries.outer.points()) anchor_rest_.push_back(q);
+    anchor_eps_.assign(anchor_rest_.size(), eps2_);
+    std::fill(anchor_eps_.begin(), anchor_eps_.begin() + inner_anchors_, eps1_);
+  }
   problem_ = std::move(problem);
   setup_ms_ = watch.elapsed_ms();
 }
@@ -69,6 +86,11 @@ std::vector<KelvinletDeformer::Step> KelvinletDeformer::steps_for(double amount)
   const int count = amount == 0.0 ? 0 : std::max(1, static_cast<int>(std::ceil(settings_.steps * std::abs(amount))));
   const RigidMotion& motion = problem_->motion;
   std::vector<Step> steps(count);
+  if (settings_.mode == KelvinletMode::Anchored) {
+    for (int k = 0; k < count; ++k)
+      steps[k] = anchored_step(motion.scaled(amount * k / count), motion.scaled(amount * (k + 1) / count));
+    return steps;
+  }
   Eigen::Vector3d from = centre_;
   for (int k = 0; k < count; ++k) {
     const double t0 = amount * k / count, t1 = amount * (k + 1) / count;
@@ -82,8 +104,47 @@ std::vector<KelvinletDeformer::Step> KelvinletDeformer::steps_for(double amount)
   return steps;
 }
 
+KelvinletDeformer::Step KelvinletDeformer::anchored_step(const RigidMotion& from, const RigidMotion& to) const {
+  const KelvinletMaterial m{a_, b_};
+  const int n = static_cast<int>(anchor_rest_.size());
+  Step s;
+  s.anchors.resize(n);
+  Eigen::VectorXd target = Eigen::VectorXd::Zero(3 * n);
+  for (int i = 0; i < n; ++i) {
+    const bool inner = i < inner_anchors_;
+    s.anchors[i] = inner ? from.apply(anchor_rest_[i]) : anchor_rest_[i];
+    if (inner) target.segment<3>(3 * i) = to.apply(anchor_rest_[i]) - s.anchors[i];
+  }
+  // K_ij = the grab kernel of anchor j (its ε) at anchor i: column by column with unit forces.
+  Eigen::MatrixXd K(3 * n, 3 * n);
+  for (int j = 0; j < n; ++j)
+    for (int c = 0; c < 3; ++c)
+      for (int i = 0; i < n; ++i)
+        K.block<3, 1>(3 * i, 3 * j + c) =
+            kelvinlet_grab(s.anchors[i] - s.anchors[j], Eigen::Vector3d::Unit(c), anchor_eps_[j], m);
+  const Eigen::VectorXd f = K.partialPivLu().solve(target);
+  const double scale = target.norm();
+  if (scale > 0.0) {
+    const double residual = (K * f - target).norm() / scale;
+    if (!(std::isfinite(residual) && residual < 1e-8))
+      VFSD_THROW(SolverFailure, method(), ": the anchor force system is singular (relative residual ", residual, ", ",
+                 n, " anchors)");
+  }
+  s.forces.resize(n);
+  for (int i = 0; i < n; ++i) s.forces[i] = f.segment<3>(3 * i);
+  return s;
+}
+
 Eigen::Vector3d KelvinletDeformer::advance(Eigen::Vector3d p, const std::vector<Step>& steps) const {
   const KelvinletMaterial m{a_, b_};
+  if (settings_.mode == KelvinletMode::Anchored) {
+    for (const Step& s : steps) {
+      Eigen::Vector3d u = Eigen::Vector3d::Zero();
+      for (std::size_t j = 0; j < s.anchors.size(); ++j) u += kelvinlet_grab(p - s.anchors[j], s.forces[j], anchor_eps_[j], m);
+      p += u;
+    }
+    return p;
+  }
   for (const Step& s : steps) {
     const Eigen::Vector3d r = p - s.centre;
     const Eigen::Vector3d grab = grab_brush(r, s.delta, eps1_, eps2_, m);
@@ -155,12 +216,18 @@ std::vector<std::pair<std::string, std::string>> KelvinletDeformer::backend_info
     std::snprintf(buf, sizeof buf, "%.6g", x);
     return std::string(buf);
   };
-  return {{"kelvinlet_eps1", num(eps1_)},
-          {"kelvinlet_eps2", num(eps2_)},
-          {"kelvinlet_steps", std::to_string(last_steps_)},
-          {"kelvinlet_twist", settings_.exact_twist ? "sphere_rotation" : "displacement"},
-          {"kelvinlet_gap_inner", num(gap_inner_)},
-          {"kelvinlet_drift_outer", num(drift_outer_)}};
+  std::vector<std::pair<std::string, std::string>> info = {
+      {"kelvinlet_mode", settings_.mode == KelvinletMode::Anchored ? "anchored" : "brush"},
+      {"kelvinlet_eps1", num(eps1_)},
+      {"kelvinlet_eps2", num(eps2_)},
+      {"kelvinlet_steps", std::to_string(last_steps_)},
+      {"kelvinlet_gap_inner", num(gap_inner_)},
+      {"kelvinlet_drift_outer", num(drift_outer_)}};
+  if (settings_.mode == KelvinletMode::Brush)
+    info.emplace_back("kelvinlet_twist", settings_.exact_twist ? "sphere_rotation" : "displacement");
+  else
+    info.emplace_back("kelvinlet_anchors", std::to_string(anchor_rest_.size()));
+  return info;
 }
 
 }  // namespace vfsd

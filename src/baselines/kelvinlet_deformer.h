@@ -1,10 +1,17 @@
 #pragma once
 /// \file kelvinlet_deformer.h
-/// The sculpting-brush peer (`kelvinlet`): the problem's handle motion applied by the regularized
-/// Kelvinlet grab and twist brushes of de Goes & James 2017 (baselines/kelvinlet.h), ν = ½ so every brush
-/// is divergence-free, in several small steps (docs/baselines.md §1(d)).
+/// The sculpting-brush peers (`kelvinlet`, `kelvinlet-brush`): the problem's handle motion applied by the
+/// regularized Kelvinlets of de Goes & James 2017 (baselines/kelvinlet.h), ν = ½ so every brush is
+/// divergence-free, in several small steps (docs/baselines.md §1(d)). Two modes:
 ///
-/// The brush sits at the inner polygon's barycentre c and moves with the handle. Step k of N covers the
+/// KelvinletMode::Anchored (`kelvinlet`, the default): one grab Kelvinlet at every point of the inner
+/// polygon (moving with the handle) and of the outer polygon (fixed), with ε = radius_scale × that
+/// polygon's mean segment length; at each step the forces are solved (one dense 3m×3m system, m polygon
+/// points) so that the inner points move by T_{t_{k+1}} ∘ T_{t_k}⁻¹ and the outer points stay. A sum of ν = ½
+/// Kelvinlets is still divergence-free, and both boundaries are met at their points.
+///
+/// KelvinletMode::Brush (`kelvinlet-brush`, the sculpting tool as users drive it): one grab + twist brush
+/// at the inner polygon's barycentre c. The brush sits at the inner polygon's barycentre c and moves with the handle. Step k of N covers the
 /// amounts t_k = λk/N → t_{k+1}: its centre is T_{t_k}(c), the grab moves the centre by
 /// Δ_k = T_{t_{k+1}}(c) − T_{t_k}(c) and the twist turns it by ω_k = (t_{k+1} − t_k) θ â (rotations; zero for
 /// translations), so the brush is re-evaluated at the current handle state each step. Radii from the
@@ -31,11 +38,16 @@
 
 namespace vfsd {
 
+enum class KelvinletMode { Anchored, Brush };
+
 struct KelvinletSettings {
+  KelvinletMode mode = KelvinletMode::Anchored;  ///< see the file comment. Default Anchored.
   int steps = 32;              ///< sub-steps per unit amount: ⌈steps·|λ|⌉ steps (at least 1). Default 32.
   double poisson_ratio = 0.5;  ///< ν ∈ [0, 0.5]; ½ makes every brush divergence-free. Default 0.5.
-  int scales = 2;              ///< 1: single-scale brushes; 2: bi-scale u_ε1 − u_ε2. Default 2.
-  double radius_scale = 1.0;   ///< ε1 = radius_scale × inner polygon RMS radius, > 0. Default 1.
+  /// Brush: ε1 = radius_scale × inner polygon RMS radius; Anchored: ε = radius_scale × the polygon's mean
+  /// segment length. > 0. Default 1.
+  double radius_scale = 1.0;
+  int scales = 2;              ///< Brush: 1 single-scale, 2 bi-scale u_ε1 − u_ε2. Default 2.
   /// The twist part of a step moves each point on its sphere about the centre by the angle s(|r|)|ω|
   /// (the twist field's exact flow, which keeps |r|); false adds the displacement s ω × r as the paper's
   /// brush does, which inflates by √(1 + s²|ω|²|r|²) per step. Default true.
@@ -49,7 +61,9 @@ struct KelvinletSettings {
 class KelvinletDeformer final : public Deformer {
  public:
   explicit KelvinletDeformer(KelvinletSettings settings = {});
-  std::string method() const override { return "kelvinlet"; }
+  std::string method() const override {
+    return settings_.mode == KelvinletMode::Anchored ? "kelvinlet" : "kelvinlet-brush";
+  }
   /// Collects the regions and the brush geometry (centre, ε1, ε2). Timed in setup_ms().
   /// \throw InvalidInput (naming the method) for a null problem, a label count other than the vertex
   ///        count or a degenerate inner polygon (zero radius).
@@ -71,8 +85,10 @@ class KelvinletDeformer final : public Deformer {
 
  private:
   struct Step {
-    Eigen::Vector3d centre, delta, omega;
+    Eigen::Vector3d centre, delta, omega;  // Brush
+    std::vector<Eigen::Vector3d> anchors, forces;  // Anchored (ε per anchor in anchor_eps_)
   };
+  Step anchored_step(const RigidMotion& from, const RigidMotion& to) const;
   std::vector<Step> steps_for(double amount) const;
   Eigen::Vector3d advance(Eigen::Vector3d p, const std::vector<Step>& steps) const;
 
@@ -82,7 +98,11 @@ class KelvinletDeformer final : public Deformer {
   Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
   double eps1_ = 0.0, eps2_ = 0.0;
   double a_ = 0.0, b_ = 0.0;  // KelvinletMaterial
+  std::vector<Eigen::Vector3d> anchor_rest_;  // inner polygon points, then outer
+  std::vector<double> anchor_eps_;
+  int inner_anchors_ = 0;
   int last_steps_ = 0;
+  double anchor_residual_ = 0.0;  // largest relative residual of the last deform()'s force solves
   double gap_inner_ = 0.0, drift_outer_ = 0.0;
 };
 

@@ -44,6 +44,17 @@ MethodInfo::Factory with_settings(Settings settings) {
   return [settings](const MethodOptions&) -> std::unique_ptr<Deformer> { return std::make_unique<D>(settings); };
 }
 
+#ifdef VFSD_HAVE_BASELINES
+/// kelvinlet / kelvinlet-brush: threads and steps (0 = the settings' default) from the options.
+MethodInfo::Factory make_kelvinlet(KelvinletMode mode) {
+  return [mode](const MethodOptions& o) -> std::unique_ptr<Deformer> {
+    KelvinletSettings s{.mode = mode, .threads = o.threads};
+    if (o.steps != 0) s.steps = o.steps;
+    return std::make_unique<KelvinletDeformer>(s);
+  };
+}
+#endif
+
 std::vector<MethodInfo> build_registry() {
   using enum MethodKind;
   // One entry per method, in `vfsd compare` order. A new method: its header and source, its test, one entry.
@@ -82,13 +93,12 @@ std::vector<MethodInfo> build_registry() {
       // A map of all of space, but SurfaceSolve: SpaceDeformation's metrics sample VFSD's own flow
       // (reference_error, the space-map field distortion), which would not be this method's map.
       {"kelvinlet", {"kelvinlets"}, SurfaceSolve,
-       "regularized Kelvinlet grab + twist brushes, nu = 0.5, in small steps (de Goes & James 2017)",
-       {"threads", "steps"},
-       [](const MethodOptions& o) -> std::unique_ptr<Deformer> {
-         KelvinletSettings s{.threads = o.threads};
-         if (o.steps != 0) s.steps = o.steps;
-         return std::make_unique<KelvinletDeformer>(s);
-       }},
+       "regularized Kelvinlets (de Goes & James 2017), nu = 0.5, at the boundary polygons' points, forces "
+       "solved per small step so both boundaries are met",
+       {"threads", "steps"}, make_kelvinlet(KelvinletMode::Anchored)},
+      {"kelvinlet-brush", {}, SurfaceSolve,
+       "one regularized Kelvinlet grab + twist brush (nu = 0.5, bi-scale) at the inner polygon, in small steps",
+       {"threads", "steps"}, make_kelvinlet(KelvinletMode::Brush)},
       {"rigid-handle", {}, SurfaceSolve, "the floor: H ∪ I move rigidly, every other vertex stays at rest", {},
        with_settings<RigidHandleDeformer>(RigidHandleSettings{})},
   };

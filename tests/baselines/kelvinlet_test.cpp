@@ -151,13 +151,33 @@ TEST(KelvinletDeformer, BrushCentreFollowsTheHandleMotionExactly) {
   for (const char* motion : {R"({"type":"rotate","axis":[1,0,0],"angle_deg":90})",
                              R"({"type":"translate","offset":[0.3,0.2,0.5]})"}) {
     const auto p = test::cylinder_problem({.motion = motion});
-    KelvinletDeformer d;
+    KelvinletDeformer d({.mode = KelvinletMode::Brush});
     d.prepare(p);
     for (double amount : {0.3, 1.0}) {
       const Eigen::Vector3d c = d.centre();
       const Eigen::Vector3d expected = p->motion.scaled(amount).apply(c);
       EXPECT_LE((d.brush_map(c, amount) - expected).norm(), 1e-12 * p->bbox_diagonal) << motion << " " << amount;
     }
+  }
+}
+
+// Anchored: every inner polygon point ends on T_λ, every outer one at rest (the force solves meet them).
+TEST(KelvinletDeformer, AnchoredMeetsBothBoundaryPolygons) {
+  for (const char* motion : {R"({"type":"rotate","axis":[1,0,0],"angle_deg":90})", R"({"type":"twist","angle_deg":90})",
+                             R"({"type":"translate","offset":[0.3,0.2,0.5]})"}) {
+    const auto p = test::cylinder_problem({.motion = motion});
+    KelvinletDeformer d;
+    EXPECT_EQ(d.method(), "kelvinlet");
+    d.prepare(p);
+    const RigidMotion m = p->motion.scaled(0.8);
+    for (const auto& q : p->boundaries.inner.points())
+      EXPECT_LE((d.brush_map(q, 0.8) - m.apply(q)).norm(), 1e-9 * p->bbox_diagonal) << motion;
+    for (const auto& q : p->boundaries.outer.points())
+      EXPECT_LE((d.brush_map(q, 0.8) - q).norm(), 1e-9 * p->bbox_diagonal) << motion;
+    // Between the points the seams are small but not zero (the brush is a sum of smooth bumps).
+    d.deform(0.8);
+    EXPECT_LT(d.gap_inner(), 0.05) << motion;
+    EXPECT_LT(d.drift_outer(), 0.05) << motion;
   }
 }
 
@@ -168,7 +188,7 @@ TEST(KelvinletDeformer, SmallAmountIsVolumePreservingToFirstOrder) {
   const double amount = 1e-3;
   double worst_half = 0.0, worst_compressible = 0.0;
   for (double nu : {0.5, 0.2}) {
-    KelvinletDeformer d({.poisson_ratio = nu});
+    KelvinletDeformer d({.mode = KelvinletMode::Brush, .poisson_ratio = nu});
     d.prepare(p);
     const Field map = [&](const Eigen::Vector3d& x) { return d.brush_map(x, amount); };
     for (int v = 0; v < p->rest.num_vertices(); v += 7) {
@@ -184,8 +204,8 @@ TEST(KelvinletDeformer, SmallAmountIsVolumePreservingToFirstOrder) {
 
 TEST(KelvinletDeformer, ContractStepsAndSeamsAreReported) {
   const auto p = test::cylinder_problem();
-  KelvinletDeformer d({.steps = 8});
-  EXPECT_EQ(d.method(), "kelvinlet");
+  KelvinletDeformer d({.mode = KelvinletMode::Brush, .steps = 8});
+  EXPECT_EQ(d.method(), "kelvinlet-brush");
   d.prepare(p);
   EXPECT_GT(d.epsilon1(), 0.0);
   EXPECT_GT(d.epsilon2(), d.epsilon1());
@@ -210,7 +230,7 @@ TEST(KelvinletDeformer, ContractStepsAndSeamsAreReported) {
   EXPECT_TRUE(steps_reported);
   // More steps converge: 64 and 128 steps agree better than 8 and 128.
   const auto brush_at = [&](int steps) {
-    KelvinletDeformer k({.steps = steps});
+    KelvinletDeformer k({.mode = KelvinletMode::Brush, .steps = steps});
     k.prepare(p);
     return k.deform(1.0).positions;
   };

@@ -45,7 +45,7 @@ TEST(MethodRegistry, NamesAreTheMethodsOfThisBuildInCompareOrder) {
   expected.push_back("vfsd-glsl");
 #endif
 #ifdef VFSD_HAVE_BASELINES
-  for (const char* n : {"membrane", "thin-plate", "minimal-variation", "lse", "arap", "sr-arap", "spokes-rims", "kelvinlet",
+  for (const char* n : {"membrane", "thin-plate", "minimal-variation", "lse", "arap", "sr-arap", "spokes-rims", "kelvinlet", "kelvinlet-brush",
                         "rigid-handle"})
     expected.push_back(n);
 #endif
@@ -130,7 +130,7 @@ TEST(MethodRegistry, KindsSeparateTheSpaceDeformationFromTheSurfaceSolves) {
   EXPECT_STREQ(method_kind_name(MethodKind::SpaceDeformation), "space_deformation");
   EXPECT_STREQ(method_kind_name(MethodKind::SurfaceSolve), "surface_solve");
 #ifdef VFSD_HAVE_BASELINES
-  for (const char* n : {"membrane", "thin-plate", "minimal-variation", "lse", "arap", "sr-arap", "spokes-rims", "kelvinlet",
+  for (const char* n : {"membrane", "thin-plate", "minimal-variation", "lse", "arap", "sr-arap", "spokes-rims", "kelvinlet", "kelvinlet-brush",
                         "rigid-handle"}) {
     EXPECT_EQ(method_kind(n), MethodKind::SurfaceSolve) << n;
     EXPECT_FALSE(is_space_deformation(n)) << n;
@@ -172,7 +172,7 @@ TEST(MethodRegistry, EverySurfaceSolveHonoursTheConstraints) {
     }
   }
 #ifdef VFSD_HAVE_BASELINES
-  EXPECT_EQ(solves, 9);
+  EXPECT_EQ(solves, 10);
 #else
   EXPECT_EQ(solves, 0);
 #endif
