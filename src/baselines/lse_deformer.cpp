@@ -15,7 +15,7 @@ struct LseDeformer::Impl {
   ConstraintSplit split;
   SparseMatrix N;        // A_fᵀ A_c: 3|S| × 3#V (columns of free vertices are empty)
   SparseMatrix normal;   // A_fᵀ A_f
-  Eigen::SimplicialLDLT<SparseMatrix> ldlt;
+  SparseCholesky ldlt;
   Eigen::VectorXd last_x, last_b;
 };
 
@@ -78,19 +78,14 @@ Eigen::MatrixXd lse_row_block(const Mesh& mesh, int i, const std::vector<int>& v
 /// A_f, A_c from their triplets, the normal equations A_fᵀA_f (factorised) and A_fᵀA_c.
 void factorise(const std::vector<Eigen::Triplet<double>>& tf, const std::vector<Eigen::Triplet<double>>& tc,
                int rows, int nf, int n, SparseMatrix& normal, SparseMatrix& N,
-               Eigen::SimplicialLDLT<SparseMatrix>& ldlt) {
+               SparseCholesky& ldlt) {
   SparseMatrix Af(3 * rows, 3 * nf), Ac(3 * rows, 3 * n);
   Af.setFromTriplets(tf.begin(), tf.end());
   Ac.setFromTriplets(tc.begin(), tc.end());
   const SparseMatrix Aft = Af.transpose();
   normal = (Aft * Af).pruned();
   N = (Aft * Ac).pruned();
-  ldlt.compute(normal);
-  if (ldlt.info() != Eigen::Success)
-    VFSD_THROW(SolverFailure, "lse: LDLT factorisation of the normal equations (", 3 * nf, "×", 3 * nf, ", ",
-               normal.nonZeros(), " non-zeros) failed with Eigen info ", static_cast<int>(ldlt.info()));
-  if ((ldlt.vectorD().array() <= 0.0).any())
-    VFSD_THROW(SolverFailure, "lse: the normal equations (", 3 * nf, " unknowns) are not positive definite");
+  ldlt.compute(normal, "lse: the normal equations");
 }
 
 }  // namespace
@@ -142,6 +137,7 @@ void LseDeformer::prepare(std::shared_ptr<const Problem> problem) {
           }
       ++r;
     }
+    impl->ldlt = SparseCholesky(settings_.solver, /*ldlt=*/true);
     factorise(tf, tc, r, nf, n, impl->normal, impl->N, impl->ldlt);
   }
   impl_ = std::move(impl);
@@ -163,7 +159,6 @@ DeformResult LseDeformer::deform(double amount) {
     for (int v = 0; v < n; ++v) xc.segment<3>(3 * v) = result.positions.row(v).transpose();
     Eigen::VectorXd b = -(m.N * xc);
     Eigen::VectorXd x = m.ldlt.solve(b);
-    if (m.ldlt.info() != Eigen::Success) VFSD_THROW(SolverFailure, "lse: back-substitution failed");
     for (int i = 0; i < nf; ++i) result.positions.row(m.split.free[i]) = x.segment<3>(3 * i).transpose();
     m.last_x = std::move(x);
     m.last_b = std::move(b);
@@ -178,6 +173,11 @@ double LseDeformer::last_residual() const {
   const double bn = impl_->last_b.norm();
   if (bn == 0.0) return 0.0;
   return (impl_->normal * impl_->last_x - impl_->last_b).norm() / bn;
+}
+
+std::vector<std::pair<std::string, std::string>> LseDeformer::backend_info() const {
+  if (!impl_ || impl_->ldlt.solver_name().empty()) return {};
+  return {{"sparse_solver", impl_->ldlt.solver_name()}};
 }
 
 }  // namespace vfsd

@@ -9,6 +9,7 @@
 
 #include <memory>
 
+#include "baselines/sparse_cholesky.h"
 #include "deform/deformer.h"
 
 namespace vfsd {
@@ -16,6 +17,9 @@ namespace vfsd {
 struct LseSettings {
   bool cotangent_weights = false;  ///< δ and L with cotangent instead of uniform weights (paper: uniform). Default false.
   bool compute_normals = true;     ///< recompute vertex normals of the deformed mesh. Default true.
+  /// The factorisation of A_fᵀA_f: CHOLMOD supernodal when built with it (Auto, default), else
+  /// SimplicialLDLT (positive pivots checked).
+  SparseCholeskyChoice solver = SparseCholeskyChoice::Auto;
   void validate() const {}
 };
 
@@ -31,6 +35,8 @@ class LseDeformer final : public Deformer {
   DeformResult deform(double amount) override;
   /// Relative residual of the normal equations ‖A_fᵀA_f x_f − b‖/‖b‖ of the last deform().
   double last_residual() const;
+  /// {"sparse_solver", the factorisation that ran (SparseCholesky::solver_name())} after prepare().
+  std::vector<std::pair<std::string, std::string>> backend_info() const override;
 
  private:
   struct Impl;

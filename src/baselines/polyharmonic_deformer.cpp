@@ -35,7 +35,7 @@ struct PolyharmonicDeformer::Impl {
   std::shared_ptr<const Problem> problem;
   ConstraintSplit split;
   SparseMatrix Kff, KfH;
-  Eigen::SimplicialLLT<SparseMatrix> chol;
+  SparseCholesky chol;
   Eigen::MatrixXd basis;   // |S|×4
   Eigen::MatrixXd XH;      // |H∪I|×3 rest positions
   // last frame, for last_residual()
@@ -95,18 +95,17 @@ void PolyharmonicDeformer::prepare(std::shared_ptr<const Problem> problem) {
     const int nf = static_cast<int>(s.free.size());
     impl->Kff = select_block(K, s.free_index, nf, s.free_index, nf);
     impl->KfH = select_block(K, s.free_index, nf, rigid_index, static_cast<int>(s.rigid.size()));
-    impl->chol.compute(impl->Kff);
-    if (impl->chol.info() != Eigen::Success)
-      VFSD_THROW(SolverFailure, name, ": Cholesky factorisation of K_ff (", nf, "×", nf, ", ", impl->Kff.nonZeros(),
-                 " non-zeros) failed with Eigen info ", static_cast<int>(impl->chol.info()),
-                 " (the support system is not positive definite)");
+    impl->chol = SparseCholesky(settings_.solver);
+    impl->chol.compute(impl->Kff, name + ": K_ff");
     Eigen::MatrixXd XH1(impl->XH.rows(), 4);
     XH1.leftCols(3) = impl->XH;
     XH1.col(3).setOnes();
     const Eigen::MatrixXd rhs = -(impl->KfH * XH1);
-    impl->basis = impl->chol.solve(rhs);
-    if (impl->chol.info() != Eigen::Success || !impl->basis.allFinite())
-      VFSD_THROW(SolverFailure, name, ": the basis solve failed (", nf, " free vertices)");
+    try {
+      impl->basis = impl->chol.solve(rhs);
+    } catch (const SolverFailure& e) {
+      VFSD_THROW(SolverFailure, name, ": the basis solve failed (", nf, " free vertices): ", e.what());
+    }
   }
   impl_ = std::move(impl);
   setup_ms_ = watch.elapsed_ms();
@@ -137,7 +136,6 @@ DeformResult PolyharmonicDeformer::deform(double amount) {
       df = m.basis * C;
     } else {
       df = m.chol.solve(-(m.KfH * dH));
-      if (m.chol.info() != Eigen::Success) VFSD_THROW(SolverFailure, name, ": back-substitution failed");
     }
     for (int i = 0; i < nf; ++i) {
       const int v = m.split.free[i];
@@ -157,6 +155,11 @@ double PolyharmonicDeformer::last_residual() const {
   const double bn = b.norm();
   if (bn == 0.0) return 0.0;
   return (impl_->Kff * impl_->last_df - b).norm() / bn;
+}
+
+std::vector<std::pair<std::string, std::string>> PolyharmonicDeformer::backend_info() const {
+  if (!impl_ || impl_->chol.solver_name().empty()) return {};
+  return {{"sparse_solver", impl_->chol.solver_name()}};
 }
 
 }  // namespace vfsd

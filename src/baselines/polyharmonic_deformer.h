@@ -9,6 +9,7 @@
 
 #include <memory>
 
+#include "baselines/sparse_cholesky.h"
 #include "deform/deformer.h"
 
 namespace vfsd {
@@ -17,6 +18,8 @@ struct PolyharmonicSettings {
   int order = 2;                ///< k ∈ {1, 2, 3}: membrane, thin plate, minimal variation. Default 2.
   bool use_basis = true;        ///< per frame: basis product (true, default) or 3 back-substitutions (false)
   bool compute_normals = true;  ///< recompute vertex normals of the deformed mesh. Default true.
+  /// The factorisation of K_ff: CHOLMOD supernodal when built with it (Auto, default), else SimplicialLLT.
+  SparseCholeskyChoice solver = SparseCholeskyChoice::Auto;
   /// \throw InvalidInput naming the field for an order outside [1, 3].
   void validate() const;
 };
@@ -38,6 +41,8 @@ class PolyharmonicDeformer final : public Deformer {
   /// Relative residual ‖K_ff d_f + K_fH d_H‖ / ‖K_fH d_H‖ of the last deform() (0 when there was
   /// nothing to solve: empty support or a zero right-hand side). Computed on demand.
   double last_residual() const;
+  /// {"sparse_solver", the factorisation that ran (SparseCholesky::solver_name())} after prepare().
+  std::vector<std::pair<std::string, std::string>> backend_info() const override;
 
  private:
   struct Impl;
