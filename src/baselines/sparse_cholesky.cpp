@@ -14,9 +14,19 @@ namespace vfsd {
 
 using SparseMatrixD = Eigen::SparseMatrix<double>;
 
+#ifdef VFSD_HAVE_CHOLMOD
+namespace {
+/// Eigen's CholmodDecomposition, telling which factorisation CHOLMOD chose.
+class Cholmod : public Eigen::CholmodDecomposition<SparseMatrixD> {
+ public:
+  bool supernodal() const { return m_cholmodFactor != nullptr && m_cholmodFactor->is_super; }
+};
+}  // namespace
+#endif
+
 struct SparseCholesky::Impl {
 #ifdef VFSD_HAVE_CHOLMOD
-  std::optional<Eigen::CholmodSupernodalLLT<SparseMatrixD>> cholmod;
+  std::optional<Cholmod> cholmod;
 #endif
   std::optional<Eigen::SimplicialLLT<SparseMatrixD>> llt;
   std::optional<Eigen::SimplicialLDLT<SparseMatrixD>> ldlt;
@@ -46,14 +56,21 @@ void SparseCholesky::compute(const SparseMatrixD& A, const std::string& what) {
 #ifdef VFSD_HAVE_CHOLMOD
   if (choice_ != SparseCholeskyChoice::Simplicial) {
     auto& c = impl_->cholmod.emplace();
+    // Auto: CHOLMOD's own rule (supernodal when flops / nnz(L) ≥ Common->supernodal_switch, default 40),
+    // so a sparse factor (the membrane's) stays simplicial, where supernodes do not pay.
+    c.setMode(choice_ == SparseCholeskyChoice::Cholmod ? Eigen::CholmodSupernodalLLt : Eigen::CholmodAuto);
+    // A simplicial factor as LLᵀ, so a non-positive pivot fails as in the supernodal case (CHOLMOD's
+    // LDLᵀ accepts negative pivots, and the baselines' systems must be positive definite).
+    c.cholmod().final_asis = 0;
+    c.cholmod().final_ll = 1;
     c.cholmod().print = 0;  // a non-positive-definite pivot is our error to report, not a line on stdout
     c.compute(A);
     if (c.info() == Eigen::Success) {
-      name_ = "cholmod-supernodal";
+      name_ = c.supernodal() ? "cholmod-supernodal" : "cholmod-simplicial";
       return;
     }
     impl_->cholmod.reset();
-    cholmod_failure = detail::concat("; CHOLMOD supernodal failed first (Eigen info ", static_cast<int>(c.info()), ")");
+    cholmod_failure = detail::concat("; CHOLMOD failed first (Eigen info ", static_cast<int>(c.info()), ")");
     if (choice_ == SparseCholeskyChoice::Cholmod)
       VFSD_THROW(SolverFailure, what, ": CHOLMOD supernodal Cholesky of ", A.rows(), "×", A.cols(), " (", A.nonZeros(),
                  " non-zeros) failed: not positive definite");

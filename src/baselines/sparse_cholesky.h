@@ -1,7 +1,7 @@
 #pragma once
 /// \file sparse_cholesky.h
-/// The sparse Cholesky factorisation of the linear baselines (docs/baselines.md §1(b)): CHOLMOD's
-/// supernodal LLᵀ (SuiteSparse, on the system BLAS: OpenBLAS when installed) when this build has it,
+/// The sparse Cholesky factorisation of the linear baselines (docs/baselines.md §1(b)): CHOLMOD
+/// (SuiteSparse, supernodal on the system BLAS, OpenBLAS when installed) when this build has it,
 /// Eigen's simplicial LLᵀ or LDLᵀ as the fallback, and the name of the one that ran for the report
 /// (backend_info.sparse_solver). CHOLMOD's headers stay in sparse_cholesky.cpp.
 
@@ -13,8 +13,10 @@
 namespace vfsd {
 
 enum class SparseCholeskyChoice {
-  Auto,        ///< CHOLMOD supernodal when built with it, else simplicial (the default)
-  Cholmod,     ///< CHOLMOD supernodal; InvalidInput when this build lacks it
+  /// CHOLMOD when built with it, choosing supernodal or simplicial by its own flop-per-nonzero rule
+  /// (supernodes pay only for a dense enough factor); else Eigen's simplicial. The default.
+  Auto,
+  Cholmod,     ///< CHOLMOD supernodal, always; InvalidInput when this build lacks it
   Simplicial,  ///< Eigen's SimplicialLLT / SimplicialLDLT
 };
 
@@ -36,8 +38,8 @@ class SparseCholesky {
   void compute(const Eigen::SparseMatrix<double>& A, const std::string& what);
   /// A⁻¹ B. \pre compute() succeeded. \throw SolverFailure naming the solver on failure.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
-  /// "cholmod-supernodal", "eigen-simplicial-llt" or "eigen-simplicial-ldlt" (of the last compute()),
-  /// "" before.
+  /// "cholmod-supernodal", "cholmod-simplicial", "eigen-simplicial-llt" or "eigen-simplicial-ldlt" (of the
+  /// last compute()), "" before.
   const std::string& solver_name() const { return name_; }
 
  private:

@@ -42,8 +42,10 @@ TEST(SparseCholesky, EveryChoiceSolvesTheSystem) {
     EXPECT_LE((A * X - B).norm(), 1e-10 * B.norm()) << c.solver_name();
     if (choice == SparseCholeskyChoice::Simplicial)
       EXPECT_EQ(c.solver_name(), ldlt ? "eigen-simplicial-ldlt" : "eigen-simplicial-llt");
-    else if (cholmod_available())
+    else if (choice == SparseCholeskyChoice::Cholmod)
       EXPECT_EQ(c.solver_name(), "cholmod-supernodal");
+    else if (cholmod_available())
+      EXPECT_EQ(c.solver_name().rfind("cholmod-", 0), 0u) << c.solver_name();
   }
 }
 
@@ -79,7 +81,7 @@ TEST(SparseCholesky, BaselinesAgreeAcrossSolversAndReportThem) {
   simplicial.prepare(p);
   automatic.prepare(p);
   EXPECT_EQ(solver_of(simplicial), "eigen-simplicial-llt");
-  EXPECT_EQ(solver_of(automatic), cholmod_available() ? "cholmod-supernodal" : "eigen-simplicial-llt");
+  EXPECT_EQ(solver_of(automatic).rfind(cholmod_available() ? "cholmod-" : "eigen-simplicial-llt", 0), 0u);
   EXPECT_LE((simplicial.deform(1.0).positions - automatic.deform(1.0).positions).cwiseAbs().maxCoeff(),
             1e-9 * p->bbox_diagonal);
   LseDeformer lse_s({.solver = SparseCholeskyChoice::Simplicial});
@@ -87,7 +89,7 @@ TEST(SparseCholesky, BaselinesAgreeAcrossSolversAndReportThem) {
   lse_s.prepare(p);
   lse_a.prepare(p);
   EXPECT_EQ(solver_of(lse_s), "eigen-simplicial-ldlt");
-  EXPECT_EQ(solver_of(lse_a), cholmod_available() ? "cholmod-supernodal" : "eigen-simplicial-ldlt");
+  EXPECT_EQ(solver_of(lse_a).rfind(cholmod_available() ? "cholmod-" : "eigen-simplicial-ldlt", 0), 0u);
   EXPECT_LE((lse_s.deform(1.0).positions - lse_a.deform(1.0).positions).cwiseAbs().maxCoeff(),
             1e-9 * p->bbox_diagonal);
   EXPECT_LE(lse_a.last_residual(), 1e-9);
