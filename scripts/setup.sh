@@ -8,7 +8,7 @@ PACKAGES=(
   build-essential cmake pkg-config
   libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev libboost-dev
   libopenvdb-dev libboost-iostreams-dev libtbb-dev libblosc-dev
-  libsuitesparse-dev
+  libsuitesparse-dev libopenblas0-pthread
   libosmesa6-dev libegl-dev libgl-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libpng-dev

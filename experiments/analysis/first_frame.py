@@ -2,11 +2,13 @@
 """Time from new boundaries to the first frame, and per further frame, per method and mesh size.
 
 Reads the cells.csv of `vfsd compare` / `vfsd experiment` folders whose scenarios differ in size
-(experiments/scaling.json, or `vfsd compare` per size with --amounts A1,A2): per scenario x method,
-  first frame   = setup_ms + deform + normals of the first amount (amount index 0): new boundaries,
-                  prepare() (factorisation / field set-up) and one frame,
-  further frame = deform + normals of the later amounts (their median): the boundaries are kept.
-Medians over repetitions come from the CSV (deform_ms_median, normals_ms_median).
+(experiments/scaling.json, or `vfsd compare` per size with --amounts A1,A2): per size x method,
+  first frame   = setup_ms + one frame + normals: new boundaries, prepare() (factorisation / field
+                  set-up) and the first frame after it;
+  further frame = frame + normals with the boundaries kept.
+With two or more amounts (compare, one repetition each), the first frame is the first amount's and the
+further frame the median of the later amounts'. With one amount and repetitions (scaling.json), the
+first frame is the slowest repetition (deform_ms_max, the cold one) and the further frame the median.
 
 Usage: /usr/bin/python3 experiments/analysis/first_frame.py DIR... -o OUT_PREFIX
 Writes OUT_PREFIX.md (a table, methods x sizes) and OUT_PREFIX.png (log-log, both times vs vertices).
@@ -47,13 +49,14 @@ def collect(rows):
     out = {}
     for key, rs in groups.items():
         rs.sort(key=lambda r: float(r["amount"]))
-        frame = [number(r, "deform_ms_median") + (number(r, "normals_ms_median") or 0.0) for r in rs]
+        normals = [number(r, "normals_ms_median") or 0.0 for r in rs]
+        frame = [number(r, "deform_ms_median") + n for r, n in zip(rs, normals)]
         setup = number(rs[0], "setup_ms")
-        out[key] = {
-            "setup": setup,
-            "first": setup + frame[0],
-            "further": statistics.median(frame[1:]) if len(frame) > 1 else None,
-        }
+        if len(rs) > 1:
+            first, further = setup + frame[0], statistics.median(frame[1:])
+        else:
+            first, further = setup + number(rs[0], "deform_ms_max") + normals[0], frame[0]
+        out[key] = {"setup": setup, "first": first, "further": further}
     return out
 
 
