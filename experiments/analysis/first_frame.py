@@ -11,6 +11,7 @@ further frame the median of the later amounts'. With one amount and repetitions 
 first frame is the slowest repetition (deform_ms_max, the cold one) and the further frame the median.
 
 Usage: /usr/bin/python3 experiments/analysis/first_frame.py DIR... -o OUT_PREFIX
+(a size x method found in a later DIR replaces the earlier DIRs' cells: reruns can be appended).
 Writes OUT_PREFIX.md (a table, methods x sizes) and OUT_PREFIX.png (log-log, both times vs vertices).
 """
 import argparse
@@ -22,14 +23,19 @@ import sys
 
 
 def read_cells(dirs):
-    rows = []
+    """The ok rows of every DIR/cells.csv; a (vertices, method) in a later DIR replaces an earlier one's."""
+    by_key = {}
     for d in dirs:
         path = os.path.join(d, "cells.csv")
         if not os.path.isfile(path):
             sys.exit(f"first_frame.py: {path}: no such file")
         with open(path, newline="") as f:
-            rows += [r for r in csv.DictReader(f) if r.get("status") == "ok"]
-    return rows
+            here = {}
+            for r in csv.DictReader(f):
+                if r.get("status") == "ok":
+                    here.setdefault((r["vertices"], r["method"]), []).append(r)
+        by_key.update(here)
+    return [r for rs in by_key.values() for r in rs]
 
 
 def number(row, key):
