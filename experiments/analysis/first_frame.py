@@ -93,14 +93,16 @@ def plot(data, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     methods = sorted({m for _, m in data}, key=lambda m: (m != "vfsd", m))
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(12.5, 4.8), sharey=True)
+    palette = plt.get_cmap("tab20").colors
+    colour = {m: palette[i % len(palette)] for i, m in enumerate(x for x in methods if x != "vfsd")}
     for ax, which, title in ((axes[0], "first", "new boundaries → first frame"),
                              (axes[1], "further", "each further frame")):
         for m in methods:
             pts = sorted((v, d[which]) for (v, mm), d in data.items() if mm == m and d[which] is not None)
             if not pts:
                 continue
-            style = dict(linewidth=2.5, color="black") if m == "vfsd" else dict(linewidth=1.2)
+            style = dict(linewidth=2.5, color="black") if m == "vfsd" else dict(linewidth=1.2, color=colour[m])
             ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", label=m, **style)
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -108,7 +110,7 @@ def plot(data, path):
         ax.set_title(title)
         ax.grid(True, which="both", alpha=0.3)
     axes[0].set_ylabel("ms")
-    axes[1].legend(fontsize=8, loc="upper left")
+    axes[1].legend(fontsize=8, loc="center left", bbox_to_anchor=(1.02, 0.5))
     fig.tight_layout()
     fig.savefig(path + ".tmp.png", dpi=120)
     os.replace(path + ".tmp.png", path)
