@@ -105,6 +105,21 @@ TEST(Cli, BadOutputExtensionAndUnknownMethodExitTwo) {
   EXPECT_THAT(r.out, HasSubstr("nosuch"));
 }
 
+TEST(Cli, StepsReachTheKelvinletAndBadStepsExitTwo) {
+  const std::string s = scenario_dir() + "box_bend90.json";
+  const fs::path report = temp_dir() / "kelvinlet.json";
+  CliRun r = run_vfsd("deform " + s + " --method kelvinlet --steps 4 -q --metrics regions --report " + report.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(report);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_THAT(ss.str(), HasSubstr(R"("kelvinlet_steps": "4")"));
+  r = run_vfsd("deform " + s + " --method kelvinlet --steps 200000");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("steps"));
+  EXPECT_EQ(run_vfsd("deform " + s + " --steps -1").code, 2);
+}
+
 TEST(Cli, RegionsCsvHasOneRowPerVertex) {
   const fs::path csv = temp_dir() / "labels.csv";
   const CliRun r = run_vfsd("regions " + write("regions.json", cylinder(3.4, 0.6)).string() + " -o " + csv.string());
