@@ -5,7 +5,11 @@
 #include <optional>
 
 #ifdef VFSD_HAVE_CHOLMOD
+#include <dlfcn.h>
+
 #include <Eigen/CholmodSupport>
+#include <cstdlib>
+#include <mutex>
 #endif
 
 #include "core/errors.h"
@@ -16,6 +20,19 @@ using SparseMatrixD = Eigen::SparseMatrix<double>;
 
 #ifdef VFSD_HAVE_CHOLMOD
 namespace {
+/// OpenBLAS (when it is the system BLAS) runs single-threaded unless OPENBLAS_NUM_THREADS says otherwise:
+/// the baselines are single-threaded, and OpenBLAS's spinning threads made one LSE solve take 0.04–6.4 s
+/// on the oversubscribed 2-core machine (docs/baselines.md §0 item 4). Looked up at run time, so
+/// reference BLAS (no such symbol) works as well.
+void default_blas_threads() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (std::getenv("OPENBLAS_NUM_THREADS") != nullptr) return;
+    using SetThreads = void (*)(int);
+    if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(1);
+  });
+}
+
 /// Eigen's CholmodDecomposition, telling which factorisation CHOLMOD chose.
 class Cholmod : public Eigen::CholmodDecomposition<SparseMatrixD> {
  public:
@@ -55,6 +72,7 @@ void SparseCholesky::compute(const SparseMatrixD& A, const std::string& what) {
   std::string cholmod_failure;
 #ifdef VFSD_HAVE_CHOLMOD
   if (choice_ != SparseCholeskyChoice::Simplicial) {
+    default_blas_threads();
     auto& c = impl_->cholmod.emplace();
     // Auto: CHOLMOD's own rule (supernodal when flops / nnz(L) ≥ Common->supernodal_switch, default 40),
     // so a sparse factor (the membrane's) stays simplicial, where supernodes do not pay.
