@@ -6,6 +6,7 @@
 #include "deform/vfsd_deformer.h"
 #ifdef VFSD_HAVE_BASELINES
 #include "baselines/cgal_arap.h"
+#include "baselines/kelvinlet_deformer.h"
 #include "baselines/lse_deformer.h"
 #include "baselines/polyharmonic_deformer.h"
 #include "baselines/rigid_handle_deformer.h"
@@ -43,6 +44,17 @@ MethodInfo::Factory with_settings(Settings settings) {
   return [settings](const MethodOptions&) -> std::unique_ptr<Deformer> { return std::make_unique<D>(settings); };
 }
 
+#ifdef VFSD_HAVE_BASELINES
+/// kelvinlet / kelvinlet-brush: threads and steps (0 = the settings' default) from the options.
+MethodInfo::Factory make_kelvinlet(KelvinletMode mode) {
+  return [mode](const MethodOptions& o) -> std::unique_ptr<Deformer> {
+    KelvinletSettings s{.mode = mode, .threads = o.threads};
+    if (o.steps != 0) s.steps = o.steps;
+    return std::make_unique<KelvinletDeformer>(s);
+  };
+}
+#endif
+
 std::vector<MethodInfo> build_registry() {
   using enum MethodKind;
   // One entry per method, in `vfsd compare` order. A new method: its header and source, its test, one entry.
@@ -78,6 +90,15 @@ std::vector<MethodInfo> build_registry() {
       {arap_method_name(ArapVariant::SpokesAndRims), {}, SurfaceSolve,
        "ARAP with the spokes-and-rims energy, CGAL SPOKES_AND_RIMS (Chao et al. 2010)", {},
        with_settings<CgalArapDeformer>(ArapSettings{.variant = ArapVariant::SpokesAndRims})},
+      // A map of all of space, but SurfaceSolve: SpaceDeformation's metrics sample VFSD's own flow
+      // (reference_error, the space-map field distortion), which would not be this method's map.
+      {"kelvinlet", {"kelvinlets"}, SurfaceSolve,
+       "regularized Kelvinlets (de Goes & James 2017), nu = 0.5, at the boundary polygons' points, forces "
+       "solved per small step so both boundaries are met",
+       {"threads", "steps"}, make_kelvinlet(KelvinletMode::Anchored)},
+      {"kelvinlet-brush", {}, SurfaceSolve,
+       "one regularized Kelvinlet grab + twist brush (nu = 0.5, bi-scale) at the inner polygon, in small steps",
+       {"threads", "steps"}, make_kelvinlet(KelvinletMode::Brush)},
       {"rigid-handle", {}, SurfaceSolve, "the floor: H ∪ I move rigidly, every other vertex stays at rest", {},
        with_settings<RigidHandleDeformer>(RigidHandleSettings{})},
   };
@@ -109,7 +130,7 @@ const char* method_kind_name(MethodKind kind) {
 }
 
 const std::vector<std::string>& method_option_names() {
-  static const std::vector<std::string> names = {"threads", "backend", "preflight", "precision"};
+  static const std::vector<std::string> names = {"threads", "backend", "preflight", "precision", "steps"};
   return names;
 }
 

@@ -45,7 +45,7 @@ TEST(MethodRegistry, NamesAreTheMethodsOfThisBuildInCompareOrder) {
   expected.push_back("vfsd-glsl");
 #endif
 #ifdef VFSD_HAVE_BASELINES
-  for (const char* n : {"membrane", "thin-plate", "minimal-variation", "lse", "arap", "sr-arap", "spokes-rims",
+  for (const char* n : {"membrane", "thin-plate", "minimal-variation", "lse", "arap", "sr-arap", "spokes-rims", "kelvinlet", "kelvinlet-brush",
                         "rigid-handle"})
     expected.push_back(n);
 #endif
@@ -130,7 +130,7 @@ TEST(MethodRegistry, KindsSeparateTheSpaceDeformationFromTheSurfaceSolves) {
   EXPECT_STREQ(method_kind_name(MethodKind::SpaceDeformation), "space_deformation");
   EXPECT_STREQ(method_kind_name(MethodKind::SurfaceSolve), "surface_solve");
 #ifdef VFSD_HAVE_BASELINES
-  for (const char* n : {"membrane", "thin-plate", "minimal-variation", "lse", "arap", "sr-arap", "spokes-rims",
+  for (const char* n : {"membrane", "thin-plate", "minimal-variation", "lse", "arap", "sr-arap", "spokes-rims", "kelvinlet", "kelvinlet-brush",
                         "rigid-handle"}) {
     EXPECT_EQ(method_kind(n), MethodKind::SurfaceSolve) << n;
     EXPECT_FALSE(is_space_deformation(n)) << n;
@@ -140,7 +140,7 @@ TEST(MethodRegistry, KindsSeparateTheSpaceDeformationFromTheSurfaceSolves) {
 
 TEST(MethodRegistry, OptionsNameOnlyRealMethodOptionsFields) {
   const std::vector<std::string>& real = method_option_names();
-  EXPECT_EQ(real, (std::vector<std::string>{"threads", "backend", "preflight", "precision"}));
+  EXPECT_EQ(real, (std::vector<std::string>{"threads", "backend", "preflight", "precision", "steps"}));
   for (const MethodInfo& info : method_registry()) {
     std::set<std::string> seen;
     for (const auto& o : info.options) {
@@ -148,7 +148,7 @@ TEST(MethodRegistry, OptionsNameOnlyRealMethodOptionsFields) {
       EXPECT_TRUE(seen.insert(o).second) << info.name << ": '" << o << "' twice";
     }
   }
-  EXPECT_EQ(find_method("vfsd")->options, real);
+  EXPECT_EQ(find_method("vfsd")->options, (std::vector<std::string>{"threads", "backend", "preflight", "precision"}));
 }
 
 // Every surface solve leaves O ∪ Fx exactly in place and puts H ∪ I exactly on T(x): the shared
@@ -172,7 +172,7 @@ TEST(MethodRegistry, EverySurfaceSolveHonoursTheConstraints) {
     }
   }
 #ifdef VFSD_HAVE_BASELINES
-  EXPECT_EQ(solves, 8);
+  EXPECT_EQ(solves, 10);
 #else
   EXPECT_EQ(solves, 0);
 #endif
