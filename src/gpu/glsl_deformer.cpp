@@ -53,14 +53,22 @@ class ParamsWriter {
 
 template <class T>
 std::vector<unsigned char> build_params(const Problem& P, const RigidMotion& motion, const MotionField& mf,
-                                        int max_seg) {
+                                        const ShaderFrame& frame, int max_seg) {
   ParamsWriter<T> w(max_seg);
+  const double s = frame.scale, s2 = s * s;
+  const bool single = sizeof(T) == sizeof(float);
   const auto put = [&](const PolygonDistance& poly, int base) {
     const auto& segs = poly.segments();
     for (size_t j = 0; j < segs.size(); ++j) {
-      w.seg_p(base + static_cast<int>(j), segs[j].p, segs[j].degenerate ? 0.0 : segs[j].inv_len2);
-      w.seg_s(base + static_cast<int>(j), segs[j].degenerate ? Eigen::Vector3d::Zero().eval() : segs[j].s,
-              segs[j].on_curve_tol);
+      const Segment& g = segs[j];
+      const Eigen::Vector3d p = frame.to_local(g.p);
+      const Eigen::Vector3d sv = g.degenerate ? Eigen::Vector3d::Zero().eval() : (g.s / s).eval();
+      // On the curve: the double tolerance in frame units, widened in float to a few float ulps of the
+      // segment's coordinates (as the CPU float kernel does, field_kernel.cpp).
+      double tol = g.on_curve_tol / s;
+      if (single) tol = std::max(tol, 8.0 * std::numeric_limits<float>::epsilon() * (p.norm() + sv.norm()));
+      w.seg_p(base + static_cast<int>(j), p, g.degenerate ? 0.0 : g.inv_len2 * s2);
+      w.seg_s(base + static_cast<int>(j), sv, tol);
     }
   };
   put(P.boundaries.inner, 0);
@@ -68,14 +76,19 @@ std::vector<unsigned char> build_params(const Problem& P, const RigidMotion& mot
   const BlendParams& bp = P.boundaries.params;
   const IntegratorSettings& is = P.integration;
   const bool translation = motion.kind == RigidMotion::Kind::Translation;
-  w.member(0, mf.centre, 0.0);
-  w.member(1, mf.direction, mf.magnitude);
-  w.member(2, motion.centre, translation ? 0.0 : motion.angle);
-  w.member(3, translation ? motion.offset : motion.axis, 0.0);
-  w.member(4, bp.t_inner, bp.t_outer, bp.w_inner, bp.w_outer);
-  w.member(5, is.atol, is.h_initial, is.h_max, is.h_min);
+  // Magnitudes in frame units: L is a speed (length per unit t), θ has no unit, β = Θ/(4 s_h) is an
+  // inverse length (docs/method.md §4d; the velocity in the frame is v(o + s·x', t)/s).
+  const double magnitude = mf.kind == FieldKind::Translation ? mf.magnitude / s
+                           : mf.kind == FieldKind::Rotation  ? mf.magnitude
+                                                             : mf.magnitude * s;
+  w.member(0, frame.to_local(mf.centre), 0.0);
+  w.member(1, mf.direction, magnitude);
+  w.member(2, frame.to_local(motion.centre), translation ? 0.0 : motion.angle);
+  w.member(3, translation ? (motion.offset / s).eval() : motion.axis, 0.0);
+  w.member(4, bp.t_inner / s, bp.t_outer / s, bp.w_inner, bp.w_outer);
+  w.member(5, is.atol / s, is.h_initial, is.h_max, is.h_min);  // atol is a length; the steps are in t
   const double t_last = 1.0 - 1e-14 * 1.0;  // t1 − 1e−14·span with [t0, t1] = [0, 1]
-  const double tiny = sizeof(T) == sizeof(double) ? 1e-300 : 1e-30;
+  const double tiny = single ? 1e-30 : 1e-300;
   w.member(6, t_last, 1.0 / is.rk4_steps, tiny, 0.0);
   w.ivec4(0, static_cast<int>(P.boundaries.inner.segments().size()),
           static_cast<int>(P.boundaries.outer.segments().size()), P.boundaries.inner.k(), is.max_steps);
@@ -84,6 +97,17 @@ std::vector<unsigned char> build_params(const Problem& P, const RigidMotion& mot
 }
 
 }  // namespace
+
+ShaderFrame ShaderFrame::of(const Boundaries& b) {
+  ShaderFrame f;
+  f.origin = 0.5 * (b.inner.barycenter() + b.outer.barycenter());
+  double extent = 0.0;
+  for (const PolygonDistance* poly : {&b.inner, &b.outer})
+    for (const auto& p : poly->points()) extent = std::max(extent, (p - f.origin).norm());
+  // A power of two, so that scaling is exact and only the shift rounds.
+  f.scale = extent > 0.0 && std::isfinite(extent) ? std::exp2(std::ceil(std::log2(extent))) : 1.0;
+  return f;
+}
 
 struct GlslDeformer::Buffers {
   const GlFunctions* gl = nullptr;
@@ -182,6 +206,7 @@ void GlslDeformer::prepare(std::shared_ptr<const Problem> problem) {
   const Problem& P = front_.problem();
   const std::vector<int>& support = front_.support();
   timing_ = {};
+  frame_ = ShaderFrame::of(P.boundaries);
   max_seg_ = static_cast<int>(
       std::max(P.boundaries.inner.segments().size(), P.boundaries.outer.segments().size()));
   const size_t params_bytes = use_double_ ? ParamsWriter<double>::size_bytes(max_seg_)
@@ -222,7 +247,7 @@ void GlslDeformer::prepare(std::shared_ptr<const Problem> problem) {
   if (ns > 0) {
     std::vector<unsigned char> rest(ns * vec4, 0);
     for (size_t i = 0; i < ns; ++i) {
-      const auto x = P.rest.V.row(support[i]);
+      const Eigen::Vector3d x = frame_.to_local(P.rest.V.row(support[i]).transpose());
       if (use_double_) {
         const double v[4] = {x(0), x(1), x(2), 0.0};
         std::memcpy(rest.data() + i * vec4, v, sizeof v);
@@ -277,8 +302,8 @@ void GlslDeformer::upload_params(const RigidMotion& motion, const MotionField& m
   build_program(field_kind, motion_kind);
   const Buffers& B = *buffers_;
   Stopwatch phase;
-  const std::vector<unsigned char> params = use_double_ ? build_params<double>(P, motion, mf, max_seg_)
-                                                        : build_params<float>(P, motion, mf, max_seg_);
+  const std::vector<unsigned char> params = use_double_ ? build_params<double>(P, motion, mf, frame_, max_seg_)
+                                                        : build_params<float>(P, motion, mf, frame_, max_seg_);
   gl.BindBuffer(GL_UNIFORM_BUFFER, B.params);
   gl.BufferSubData(GL_UNIFORM_BUFFER, 0, static_cast<GLsizeiptr>(params.size()), params.data());
   gl.BindBufferBase(GL_UNIFORM_BUFFER, 0, B.params);
@@ -392,7 +417,7 @@ void GlslDeformer::read_back(const SupportPathLines& lines) {
     const unsigned status = st[4 * i + 3];
     const std::string failure = path_line_status_message(status, {x[3], v, x[0]}, lines.problem.integration);
     if (!failure.empty()) throw IntegrationFailure(failure);
-    lines.positions.row(v) << x[0], x[1], x[2];
+    lines.positions.row(v) = frame_.to_world(Eigen::Vector3d(x[0], x[1], x[2])).transpose();
     lines.stats[i] = PathStats{static_cast<int>(st[4 * i]), static_cast<int>(st[4 * i + 1]),
                                static_cast<int>(st[4 * i + 2])};
     lines.violation[i] = path_line_band_violation(status) ? 1 : 0;

@@ -20,6 +20,7 @@
 
 #include "deform/deformer.h"
 #include "deform/preflight.h"
+#include "deform/problem.h"
 #include "deform/vfsd_front.h"
 #include "field/motion_fields.h"
 
@@ -43,6 +44,22 @@ struct GlslSettings {
 
   /// \throw InvalidInput naming the field.
   void validate() const;
+};
+
+/// The coordinates the shader works in: x' = (x − origin)/scale, with the origin halfway between the
+/// two polygons' barycentres and the scale the power of two at or above their extent. The CPU float
+/// kernel moves each polygon to its own origin and extent for the same reason (field_kernel.cpp):
+/// float resolves about 6e-8 of a coordinate's magnitude, so absolute coordinates of a shape far
+/// from the origin (CGAL's dragon sits near z ≈ −937) would lose the digits that the distances to
+/// the polygons need. Here the positions themselves live in float, so the whole problem (polygons,
+/// centres, thresholds, offsets, atol, support positions) moves to one frame near both polygons; the
+/// velocity becomes v(o + s·x', t)/s, which leaves the step sizes in t unchanged (docs/method.md §4h).
+struct ShaderFrame {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  double scale = 1.0;
+  static ShaderFrame of(const Boundaries& boundaries);
+  Eigen::Vector3d to_local(const Eigen::Vector3d& x) const { return (x - origin) / scale; }
+  Eigen::Vector3d to_world(const Eigen::Vector3d& x) const { return origin + scale * x; }
 };
 
 /// The time split of the last deform(), in milliseconds (wall clock; GL work is finished with glFinish).
@@ -85,6 +102,8 @@ class GlslDeformer final : public Deformer {
   int last_chunks() const { return chunks_; }
   int last_dispatches() const { return dispatches_; }
   const PreflightReport& last_preflight() const { return front_.last_preflight(); }
+  /// The shader's coordinate frame for the prepared problem.
+  const ShaderFrame& frame() const { return frame_; }
   /// The GL context (tests use it to build programs directly).
   GlContext& context() { return *context_; }
 
@@ -116,6 +135,7 @@ class GlslDeformer final : public Deformer {
   int program_key_ = -1;
   std::unique_ptr<Buffers> buffers_;
   int max_seg_ = 0;
+  ShaderFrame frame_;
   GlslTiming timing_;
   int chunks_ = 0;
   int dispatches_ = 0;

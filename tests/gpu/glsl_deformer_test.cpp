@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
 
 #include "core/errors.h"
@@ -130,6 +131,73 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, GlslParity,
                          [](const auto& info) {
                            return std::string(kCases[std::get<0>(info.param)].name) + "_" + std::get<1>(info.param);
                          });
+
+// The problem moved by `offset`: mesh, polygons and the motion's centre (the regions do not change).
+std::shared_ptr<Problem> translated(const Problem& P, const Eigen::Vector3d& offset) {
+  auto Q = std::make_shared<Problem>(P);
+  Q->rest.V.rowwise() += offset.transpose();
+  const auto shift = [&](const PolygonDistance& poly) {
+    std::vector<Eigen::Vector3d> pts = poly.points();
+    for (auto& p : pts) p += offset;
+    return PolygonDistance(pts, poly.k());
+  };
+  Q->boundaries.inner = shift(P.boundaries.inner);
+  Q->boundaries.outer = shift(P.boundaries.outer);
+  Q->motion.centre += offset;
+  return Q;
+}
+
+// Issue 20: the same scenes 1,000 bounding-box diagonals from the origin (along (1,1,1)/√3) hold the
+// near-origin float bound of GlslParity, 1e-4 × diagonal: the shader works in a frame near the polygons
+// (ShaderFrame), so absolute coordinates of ~1000 diagonals cost no digits. In absolute coordinates,
+// float positions alone would carry a rounding of 1000 × 6e-8 = 6e-5 diagonals, and the distances to
+// the polygons, formed from differences of such coordinates, lose that much again in every evaluation.
+class GlslFarFromOrigin : public ::testing::TestWithParam<int> {};
+
+TEST_P(GlslFarFromOrigin, HoldsTheNearOriginFloatBound) {
+  REQUIRE_GL();
+  const ParityCase& c = kCases[GetParam()];
+  const auto near = c.problem();
+  const Eigen::Vector3d offset = 1000.0 * near->bbox_diagonal * Eigen::Vector3d::Ones().normalized();
+  const auto far = translated(*near, offset);
+  GlslSettings s;  // float
+  const Parity p = compare(far, s);
+  const double tol = 1e-4 * p.diag;
+  std::printf("[far] %s float at %.3g from the origin: max |x_gpu - x_cpu| = %.3e (%.3e x bbox diagonal; bound %.0e)\n",
+              c.name, offset.norm(), p.max_diff, p.max_diff / p.diag, tol / p.diag);
+  EXPECT_LT(p.max_diff, tol) << c.name;
+  EXPECT_EQ(p.gpu.integration->band_violations, 0);
+  EXPECT_NEAR(p.gpu.integration->steps_mean, p.cpu.integration->steps_mean, 0.5);
+  // The CPU reference itself moves with the shape (double precision throughout).
+  VfsdDeformer cpu_near({.kernel = KernelPath::Double});
+  cpu_near.prepare(near);
+  const Positions moved = cpu_near.deform(1.0).positions.rowwise() + offset.transpose();
+  EXPECT_LT((moved - p.cpu.positions).rowwise().norm().maxCoeff(), 1e-9 * p.diag);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, GlslFarFromOrigin, ::testing::Range(0, static_cast<int>(std::size(kCases))),
+                         [](const auto& info) { return std::string(kCases[info.param].name); });
+
+TEST(GlslDeformerTest, FrameSitsAtThePolygonsInPowersOfTwo) {
+  REQUIRE_GL();
+  const auto near = test::cylinder_problem();
+  const Eigen::Vector3d offset(0.0, 0.0, -937.0);
+  const auto far = translated(*near, offset);
+  GlslDeformer gpu;
+  gpu.prepare(far);
+  const ShaderFrame& f = gpu.frame();
+  const Eigen::Vector3d mid =
+      0.5 * (far->boundaries.inner.barycenter() + far->boundaries.outer.barycenter());
+  EXPECT_LT((f.origin - mid).norm(), 1e-9);
+  EXPECT_EQ(std::exp2(std::round(std::log2(f.scale))), f.scale);
+  double extent = 0.0;
+  for (const auto* poly : {&far->boundaries.inner, &far->boundaries.outer})
+    for (const auto& q : poly->points()) extent = std::max(extent, (q - mid).norm());
+  EXPECT_GE(f.scale, extent);
+  EXPECT_LT(f.scale, 2.0 * extent);
+  const Eigen::Vector3d x = far->rest.V.row(0).transpose();
+  EXPECT_LT((f.to_world(f.to_local(x)) - x).norm(), 1e-12 * x.norm());
+}
 
 TEST(GlContextFactory, UnknownNameListsTheValidOnes) {
   try {

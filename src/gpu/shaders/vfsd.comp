@@ -7,6 +7,8 @@
 //   MOTION_KIND  0 translation | 1 rotation                       (how the inner polygon moves with t)
 //   WG_SIZE      work-group size in x
 //   INTEGRATOR   0 DOPRI5 | 1 classic RK4 (one variant each keeps the JIT-compiled code small)
+// Every length (positions, polygons, centres, offsets, thresholds, atol) is in the host's ShaderFrame:
+// x' = (x − o)/s near both polygons (glsl_deformer.h), so float keeps its digits far from the origin.
 #if VFSD_DOUBLE
 #define REAL double
 #define VEC3 dvec3
@@ -23,7 +25,7 @@ layout(local_size_x = WG_SIZE) in;
 
 // Segment j of the inner polygon is seg_p[j], seg_s[j]; of the outer polygon seg_p[MAX_SEG + j].
 // seg_p.xyz = P, seg_p.w = 1/|Q−P|² (0 when degenerate: then seg_s.xyz = 0 and the segment is the point P);
-// seg_s.xyz = Q − P, seg_s.w = on-curve tolerance 16ε(|P|+|Q|).
+// seg_s.xyz = Q − P, seg_s.w = on-curve tolerance 16ε(|P|+|Q|) (in float at least 8 float ulps).
 layout(std140, binding = 0) uniform Params {
   VEC4 seg_p[2 * MAX_SEG];
   VEC4 seg_s[2 * MAX_SEG];
