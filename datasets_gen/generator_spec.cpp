@@ -79,7 +79,7 @@ GeneratorSpec parse_generator_spec(const std::string& text, const std::filesyste
   if (j.is_object() && j.contains("name") && j["name"].is_string())
     c.where = "spec '" + j["name"].get<std::string>() + "' (" + c.where + ")";
   only_keys(c, j, "", {"name", "figure", "description", "mesh", "inner", "outer", "threshold_factor", "max_ratio",
-                       "min_ratio", "refine", "max_seed_distance", "knob", "joint", "joint_offset", "motion",
+                       "min_ratio", "refine", "refine_to_vertices", "max_seed_distance", "knob", "joint", "joint_offset", "motion",
                        "integration"});
   GeneratorSpec s;
   s.source = source;
@@ -102,6 +102,12 @@ GeneratorSpec parse_generator_spec(const std::string& text, const std::filesyste
   if (j.contains("refine")) {
     if (!j["refine"].is_boolean()) c.fail("refine", "must be true or false");
     s.refine = j["refine"];
+  }
+  if (j.contains("refine_to_vertices")) {
+    if (!j["refine_to_vertices"].is_number_integer() || j["refine_to_vertices"].get<long long>() < 1 ||
+        j["refine_to_vertices"].get<long long>() > 20000000)
+      c.fail("refine_to_vertices", "must be an integer in [1, 20000000]");
+    s.refine_to_vertices = j["refine_to_vertices"].get<int>();
   }
   if (j.contains("max_seed_distance")) s.max_seed_distance = number(c, j["max_seed_distance"], "max_seed_distance");
   if (j.contains("knob")) s.knob = vec3(c, j["knob"], "knob");

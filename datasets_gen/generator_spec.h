@@ -9,6 +9,8 @@
 ///                "weight": 1.0 },
 ///     "outer": { same },
 ///     "threshold_factor": 1.5, "max_ratio": 0.15, "min_ratio": 0.04, "refine": true,
+///     "refine_to_vertices": N                    (optional: split every long edge first, shape kept,
+///                                                 until the mesh has N vertices; refine_to_size.h),
 ///     "max_seed_distance": 0.05                  (× bbox diagonal),
 ///     "knob": [..] (optional; default: farthest handle-side vertex from the inner loop along its normal),
 ///     "joint": {"between": f} | {"inner_centroid": true} | [x, y, z]  (default inner_centroid;
@@ -45,6 +47,7 @@ struct GeneratorSpec {
   double max_ratio = 0.15;
   double min_ratio = 0.04;
   bool refine = true;
+  int refine_to_vertices = 0;  ///< 0: the mesh as given; else refine_to_size's target (before placement)
   double max_seed_distance = 0.05;
   std::optional<Eigen::Vector3d> knob;
   JointMode joint_mode = JointMode::InnerCentroid;

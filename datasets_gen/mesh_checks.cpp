@@ -5,10 +5,12 @@
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/boost/graph/Euler_operations.h>
 #include <CGAL/subdivision_method_3.h>
 
 #include <Eigen/Geometry>
 #include <iterator>
+#include <queue>
 
 #include "core/errors.h"
 #include "datasets_gen/cgal_convert.h"
@@ -101,6 +103,39 @@ Mesh split_long_edges_near(const Mesh& mesh, const std::vector<char>& near, doub
     if (near[a.idx()] || near[b.idx()]) edges.push_back(e);
   }
   PMP::split_long_edges(edges, max_length, *sm);
+  return cgal::from_surface_mesh(*sm);
+}
+
+Mesh split_longest_edges(const Mesh& mesh, int target_vertices) {
+  VFSD_CHECK(target_vertices >= 1, "split_longest_edges: target_vertices must be >= 1, got ", target_vertices);
+  auto sm = cgal::to_surface_mesh(mesh);
+  VFSD_CHECK(sm.has_value(), "split_longest_edges: the mesh is not manifold");
+  using Edge = SurfaceMesh::Edge_index;
+  using Halfedge = SurfaceMesh::Halfedge_index;
+  const auto length2 = [&](Edge e) {
+    const Halfedge h = sm->halfedge(e);
+    return CGAL::squared_distance(sm->point(sm->source(h)), sm->point(sm->target(h)));
+  };
+  // Longest first; an entry is stale when its edge has been split since (its length changed).
+  std::priority_queue<std::pair<double, std::uint32_t>> queue;
+  const auto push = [&](Edge e) { queue.emplace(length2(e), static_cast<std::uint32_t>(e.idx())); };
+  for (Edge e : sm->edges()) push(e);
+  while (static_cast<int>(sm->number_of_vertices()) < target_vertices && !queue.empty()) {
+    const auto [l2, idx] = queue.top();
+    queue.pop();
+    const Edge e(idx);
+    if (l2 != length2(e) || l2 <= 0.0) continue;
+    const Halfedge h = sm->halfedge(e);  // u → v
+    const auto u = sm->point(sm->source(h)), v = sm->point(sm->target(h));
+    const Halfedge hnew = CGAL::Euler::split_edge(h, *sm);  // u → m, followed by h: m → v
+    sm->point(sm->target(hnew)) = CGAL::midpoint(u, v);
+    push(sm->edge(hnew));
+    push(sm->edge(h));
+    // Triangulate the two faces that became quads: connect m to the opposite corner.
+    if (!sm->is_border(hnew)) push(sm->edge(CGAL::Euler::split_face(hnew, sm->next(h), *sm)));
+    const Halfedge oh = sm->opposite(h), ohnew = sm->opposite(hnew);  // v → m, m → u
+    if (!sm->is_border(oh)) push(sm->edge(CGAL::Euler::split_face(oh, sm->next(ohnew), *sm)));
+  }
   return cgal::from_surface_mesh(*sm);
 }
 

@@ -43,4 +43,11 @@ Mesh loop_subdivide(const Mesh& mesh, int iterations);
 /// \throw InvalidInput for a non-manifold mesh.
 Mesh split_long_edges_near(const Mesh& mesh, const std::vector<char>& near, double max_length);
 
+/// Longest-edge bisection: splits the currently longest edge at its midpoint (and the one or two
+/// faces beside it into two each) until the mesh has `target_vertices` vertices, exactly (or no edge
+/// of positive length is left). New vertices lie on the old edges, so the surface geometry is
+/// unchanged; old vertices keep their order (new ones appended).
+/// \throw InvalidInput for target_vertices < 1 or a non-manifold mesh.
+Mesh split_longest_edges(const Mesh& mesh, int target_vertices);
+
 }  // namespace vfsd::datasets

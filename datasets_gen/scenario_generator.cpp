@@ -5,6 +5,7 @@
 #include "core/errors.h"
 #include "datasets_gen/boundary_placement.h"
 #include "datasets_gen/mesh_checks.h"
+#include "datasets_gen/refine_to_size.h"
 #include "datasets_gen/slicing.h"
 #include "deform/preflight.h"
 #include "scenario/problem_builder.h"
@@ -87,13 +88,16 @@ Eigen::Vector3d centroid(const std::vector<Eigen::Vector3d>& pts) {
 
 }  // namespace
 
-GeneratedScenario generate_scenario(const GeneratorSpec& spec, const Mesh& rest, const std::string& mesh_field,
+GeneratedScenario generate_scenario(const GeneratorSpec& spec, const Mesh& input, const std::string& mesh_field,
                                     const std::string& refined_mesh_field) {
   const std::string label = spec.label();
   GeneratedScenario g;
   g.name = spec.name;
-  g.rest_vertices = rest.num_vertices();
+  g.rest_vertices = input.num_vertices();
   try {
+    // The mesh at the spec's size first (shape kept), then placement and local refinement on it.
+    const bool sized = spec.refine_to_vertices > 0 && spec.refine_to_vertices > input.num_vertices();
+    const Mesh rest = sized ? refine_to_size(input, spec.refine_to_vertices).mesh : input;
     const double diag = bounding_box_diagonal(rest.V);
     const double max_seed = spec.max_seed_distance * diag;
     Placed in = place(spec.inner, rest, diag, max_seed, label + ": inner boundary");
@@ -104,7 +108,7 @@ GeneratedScenario generate_scenario(const GeneratorSpec& spec, const Mesh& rest,
     choose(spec, spec.outer, out, mesh, adj, label + ": outer boundary");
     if (out.b.refined)  // the inner loop's neighbourhood may have changed too
       in.b.edge_length = local_edge_length(mesh, adj, spec.inner.plane_point, spec.inner.plane_normal, in.curve);
-    g.refined = in.b.refined || out.b.refined;
+    g.refined = in.b.refined || out.b.refined || rest.num_vertices() != input.num_vertices();
 
     if (spec.knob) {
       g.knob = *spec.knob;

@@ -46,3 +46,19 @@ except Exception:
 print("n/a" if v is None else (f"{v:.4g}" if isinstance(v, float) else v))
 PYEOF
 }
+
+# motion_text: the motion of $SCEN in words ("rotated 35 deg about (0, 1, 0)", "translated by (...)").
+motion_text() {
+  "$PY" - "$SCEN" <<'PYEOF'
+import json, sys
+m = json.load(open(sys.argv[1]))["motion"]
+vec = lambda v: "(" + ", ".join(f"{x:g}" for x in v) + ")"
+if m.get("type") in ("rotate", "twist"):
+    word = "rotated" if m["type"] == "rotate" else "twisted"
+    print(f"{word} {m.get('angle_deg', 0):g} deg about {vec(m.get('axis', [0, 0, 1]))}")
+elif m.get("type") == "translate":
+    print(f"translated by {vec(m.get('offset', [0, 0, 0]))}")
+else:
+    print(m.get("type", "moved"))
+PYEOF
+}
