@@ -100,11 +100,22 @@ PYEOF
   fi
   # Table 1: the experiments engine's table when this build has it, else vfsd deform timings.
   if "$VFSD" experiment --help > /dev/null 2>&1 && [ -f "$ROOT/experiments/table1.json" ]; then
-    rm -rf "$WORK/table1"  # vfsd experiment refuses a folder holding another run's records
+    # The paper's shapes (real meshes from datasets/; a missing one is skipped and listed), then the
+    # cylinder stand-ins as the second, synthetic table.
+    rm -rf "$WORK/table1" "$WORK/table1_synthetic"  # vfsd experiment refuses a folder holding another run's records
     if "$VFSD" experiment "$ROOT/experiments/table1.json" -o "$WORK/table1" -q > "$WORK/table1.log" 2>&1 \
        && [ -f "$WORK/table1/table1.md" ]; then
-      { echo "<!-- from: vfsd experiment experiments/table1.json (measured on this machine) -->"; cat "$WORK/table1/table1.md"; } > "$OUT/table1.md"
-      echo "  table1.md (vfsd experiment)"
+      { echo "<!-- from: vfsd experiment experiments/table1.json and table1_synthetic.json (measured on this machine) -->"
+        cat "$WORK/table1/table1.md"
+        if "$VFSD" experiment "$ROOT/experiments/table1_synthetic.json" -o "$WORK/table1_synthetic" -q \
+             > "$WORK/table1_synthetic.log" 2>&1 && [ -f "$WORK/table1_synthetic/table1.md" ]; then
+          echo
+          sed '1s/^# Table 1:/# Table 1, synthetic (cylinder stand-ins):/' "$WORK/table1_synthetic/table1.md"
+        else
+          echo; echo "Synthetic table: vfsd experiment failed (see work/table1_synthetic.log)."
+        fi
+      } > "$OUT/table1.md"
+      echo "  table1.md (vfsd experiment: real and synthetic)"
     else
       echo "figures: vfsd experiment failed (see $WORK/table1.log); Table 1 from vfsd deform" >&2
     fi

@@ -173,12 +173,12 @@ std::string table1_markdown(const ExperimentSpec& spec, const std::vector<json>&
   os << "# Table 1: vertices per second (von Funck, Theisel, Seidel)\n\n";
   os << "Ours: " << describe_machine() << "; median of " << spec.repetitions
      << " repetitions, range in brackets; all mesh vertices counted, as in the paper. "
-        "Paper: 2.6 GHz Opteron CPU and a GeForce 6800GT (GLSL). The last column is the largest distance of "
-        "sampled support vertices from RK4 path lines with many fixed steps, relative to the bounding-box "
-        "diagonal (the issue 8 target is 1e-5).\n\n";
-  os << "| shape | vertices (ours / paper) | boundary points | method | amount | v/s integration | paper | "
-        "v/s integration + normals | paper | max error vs RK4 / diag |\n";
-  os << "|---|---|---|---|---|---|---|---|---|---|\n";
+        "Paper: 2.6 GHz Opteron CPU and a GeForce 6800GT (GLSL). Ratio = ours / paper (median). The last "
+        "column is the largest distance of the support vertices (the count in brackets) from RK4 path lines "
+        "with many fixed steps, relative to the bounding-box diagonal (the issue 8 target is 1e-5).\n\n";
+  os << "| shape | vertices (ours / paper) | boundary points | method | amount | v/s integration | paper | ratio | "
+        "v/s integration + normals | paper | ratio | max error vs RK4 / diag |\n";
+  os << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<std::string> skipped;
   for (const auto& sc : spec.scenarios)
     for (const auto& m : spec.methods) {
@@ -191,13 +191,20 @@ std::string table1_markdown(const ExperimentSpec& spec, const std::vector<json>&
           const auto it = sc.paper.find(k);
           return it == sc.paper.end() ? std::string("–") : thousands(it->second);
         };
+        auto ratio = [&](const char* k, double ours) {
+          const auto it = sc.paper.find(k);
+          if (it == sc.paper.end() || !(it->second > 0) || !std::isfinite(ours)) return std::string("–");
+          char buf[32];
+          std::snprintf(buf, sizeof buf, "%.1f×", ours / it->second);
+          return std::string(buf);
+        };
         os << "| " << sc.label << " | " << thousands(V) << " / " << paper("vertices") << " | "
            << (r["cell"].contains("boundary_points") ? std::to_string(r["cell"]["boundary_points"].get<int>()) : "–")
            << " | " << m.name << " | " << r["cell"]["amount"].get<double>() << " | ";
         if (!ok(r)) {
           std::string e = r["error"].is_string() ? r["error"].get<std::string>().substr(0, 120) : "failed";
           std::replace(e.begin(), e.end(), '|', '/');
-          os << "failed: " << e << " | " << paper("integration_vps") << " | | " << paper("normals_vps") << " | |\n";
+          os << "failed: " << e << " | " << paper("integration_vps") << " | | | " << paper("normals_vps") << " | | |\n";
           continue;
         }
         const double dmed = num(r, "timing.deform_ms.median");
@@ -211,9 +218,10 @@ std::string table1_markdown(const ExperimentSpec& spec, const std::vector<json>&
           tmin = std::min(tmin, t), tmax = std::max(tmax, t);
         }
         os << thousands(V * 1000 / dmed) << " [" << thousands(V * 1000 / dmax) << "–" << thousands(V * 1000 / dmin)
-           << "] | " << paper("integration_vps") << " | " << thousands(V * 1000 / (dmed + nmed)) << " ["
-           << thousands(V * 1000 / tmax) << "–" << thousands(V * 1000 / tmin) << "] | " << paper("normals_vps")
-           << " | " << reference_error_cell(r) << " |\n";
+           << "] | " << paper("integration_vps") << " | " << ratio("integration_vps", V * 1000 / dmed) << " | "
+           << thousands(V * 1000 / (dmed + nmed)) << " [" << thousands(V * 1000 / tmax) << "–"
+           << thousands(V * 1000 / tmin) << "] | " << paper("normals_vps") << " | "
+           << ratio("normals_vps", V * 1000 / (dmed + nmed)) << " | " << reference_error_cell(r) << " |\n";
       }
       if (!any) skipped.push_back(sc.label + " × " + m.name);
     }

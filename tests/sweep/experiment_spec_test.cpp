@@ -126,7 +126,7 @@ TEST(ExperimentSpec, NotJsonAndMissingFile) {
 }
 
 TEST(ExperimentSpec, RepositoryExperimentsParse) {
-  for (const char* f : {"comparison.json", "table1.json", "scaling.json"}) {
+  for (const char* f : {"comparison.json", "table1.json", "table1_synthetic.json", "table1_speed.json", "scaling.json"}) {
     const auto p = std::filesystem::path(VFSD_SOURCE_DIR) / "experiments" / f;
     if (!std::filesystem::exists(p)) continue;
     EXPECT_NO_THROW(load_experiment(p)) << p;
