@@ -9,11 +9,11 @@
 # fig5_comparison.png.
 scene fig5_comb_bend substitute_fig2_cylinder_bust.json
 deform fig5
-gap_caption="new self-intersections: $(metric "$WORK/fig5.json" self_intersections_new)"
+gap_caption="new SI $(metric "$WORK/fig5.json" self_intersections_new)"
 rest_mesh=$("$PY" -c 'import json, os, sys; m = json.load(open(sys.argv[1]))["mesh"]; print("" if m.startswith("builtin:") else os.path.join(os.path.dirname(sys.argv[1]), m))' "$SCEN")
 if [ -n "$rest_mesh" ] && [ -f "$rest_mesh" ] && gaps=$("$PY" "$ROOT/paper_figures/tooth_gap.py" "$rest_mesh" "$WORK/fig5.off"); then
   set -- $gaps
-  gap_caption="min gap between teeth $2 (rest $1, $3 teeth), $gap_caption"
+  gap_caption="min tooth gap $2 (rest $1), $gap_caption"
   echo "fig5: VFSD min tooth gap $2 (rest $1)" >> "$WORK/fig5_gap.txt"
 fi
 render fig5_rest.png --color labels --title "Fig. 5: comb at rest$SUBST" --caption "to be $(motion_text)"

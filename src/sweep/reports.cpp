@@ -195,7 +195,7 @@ std::string table1_markdown(const ExperimentSpec& spec, const std::vector<json>&
           const auto it = sc.paper.find(k);
           if (it == sc.paper.end() || !(it->second > 0) || !std::isfinite(ours)) return std::string("–");
           char buf[32];
-          std::snprintf(buf, sizeof buf, "%.1f×", ours / it->second);
+          std::snprintf(buf, sizeof buf, "%.2g×", ours / it->second);
           return std::string(buf);
         };
         os << "| " << sc.label << " | " << thousands(V) << " / " << paper("vertices") << " | "

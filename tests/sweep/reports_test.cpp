@@ -47,9 +47,9 @@ TEST(Reports, Table1PrintsVerticesPerSecondNextToThePaper) {
   const std::vector<json> records = {record("box", "vfsd", 100000, {10.0, 20.0, 8.0}, {2.0, 2.0, 2.0})};
   const std::string md = table1_markdown(spec, records);
   EXPECT_THAT(md,
-              HasSubstr("| box | 100,000 / 47,296 | 23 | vfsd | 1 | 10,000,000 [5,000,000–12,500,000] | 788,267 | 12.7× |"));
+              HasSubstr("| box | 100,000 / 47,296 | 23 | vfsd | 1 | 10,000,000 [5,000,000–12,500,000] | 788,267 | 13× |"));
   // Integration + normals: 100,000 / (10 + 2) ms; range over the per-repetition sums 10, 22, 12.
-  EXPECT_THAT(md, HasSubstr("| 8,333,333 [4,545,455–10,000,000] | 647,890 | 12.9× |"));
+  EXPECT_THAT(md, HasSubstr("| 8,333,333 [4,545,455–10,000,000] | 647,890 | 13× |"));
   EXPECT_THAT(md, HasSubstr("3.1e-06 (42 vertices)"));
   // Cells without a record are listed, not silently dropped.
   EXPECT_THAT(md, HasSubstr("No record"));
