@@ -35,7 +35,7 @@ fig4_scene() {  # NAME SUBSTITUTE LABEL VIEW UP [FIT]  (FIT: moving = zoom on th
     $(for m in vfsd $methods; do [ -f "$OUT/fig4_${label}_row_${m}.png" ] && echo "$OUT/fig4_${label}_row_${m}.png"; done | awk '!seen[$0]++')
 }
 fig4_scene fig4_box_bend substitute_box_bend90.json box 1,0.35,-0.25 0,0,1
-fig4_scene table1_dragon substitute_dragon_cylinder.json dragon -0.4,-0.3,-1 0,1,0
+fig4_scene table1_dragon substitute_dragon_cylinder.json dragon 1,0.2,-0.4 0,1,0
 fig4_scene table1_leg1 substitute_leg_cylinder.json leg1 1,0.2,0.3 0,1,0 moving
 fig4_scene table1_leg2 substitute_leg2_cylinder.json leg2 0.3,0.2,1 0,1,0 moving
 fig4_scene table1_finger substitute_finger_cylinder.json finger -0.4,-0.3,-1 0,1,0 moving

@@ -55,7 +55,7 @@ for n in 1 2 3 4 5 6 7 8; do
     # No baselines in this build: VFSD only.
     fig4_only_vfsd() {
       for s in "fig4_box_bend substitute_box_bend90.json box 1,0.35,-0.25 0,0,1" \
-               "table1_dragon substitute_dragon_cylinder.json dragon -0.4,-0.3,-1 0,1,0" \
+               "table1_dragon substitute_dragon_cylinder.json dragon 1,0.2,-0.4 0,1,0" \
                "table1_leg1 substitute_leg_cylinder.json leg1 1,0.2,0.3 0,1,0" \
                "table1_leg2 substitute_leg2_cylinder.json leg2 0.3,0.2,1 0,1,0" \
                "table1_finger substitute_finger_cylinder.json finger -0.4,-0.3,-1 0,1,0"; do
