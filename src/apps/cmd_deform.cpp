@@ -1,5 +1,6 @@
 // vfsd deform SCENARIO [--method M] [--amount λ] [--threads N] [-o OUT.(off|ply|obj|stl)] [--report R.json]
-//             [--metrics a,b] [--field-distortion] [--space-map]
+//             [--metrics a,b] [--field-distortion] [--space-map] [--stop-at-contact] [--no-contact-check]
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -12,6 +13,7 @@
 #include "mesh/io.h"
 #include "methods/method_registry.h"
 #include "metrics/metric_registry.h"
+#include "metrics/static_contact.h"
 #include "scenario/problem_builder.h"
 
 namespace vfsd::app {
@@ -29,6 +31,8 @@ struct DeformOptions {
   bool quiet = false;
   std::vector<std::string> metrics = default_metric_names();
   bool field_distortion = false;
+  bool stop_at_contact = false;
+  bool no_contact_check = false;
   MetricOptions metric_options;
 };
 
@@ -58,6 +62,11 @@ Command add_deform_command(CLI::App& root) {
                 "also compute the OpenVDB field distortion (harmonic extension for every method; seconds)");
   app->add_flag("--space-map", opt->metric_options.vfsd_space_map,
                 "with --field-distortion and a VFSD method: sample the field's own flow (see metric.h caveat)");
+  app->add_flag("--stop-at-contact", opt->stop_at_contact,
+                "where the moving part would touch the static part, deform to just before the first contact "
+                "(report key contact.stopped_at_contact) instead of refusing the motion");
+  app->add_flag("--no-contact-check", opt->no_contact_check,
+                "skip the search for contacts between the moving and the static part along the motion");
   return {app, [opt] {
             if (!opt->output.empty() && !is_supported_mesh_extension(opt->output))
               VFSD_THROW(InvalidInput, "--output '", opt->output, "': unknown mesh extension (use .off .ply .obj .stl)");
@@ -76,10 +85,32 @@ Command add_deform_command(CLI::App& root) {
             mo.precision = opt->precision;
             auto deformer = make_deformer(opt->method, mo);
             DeformResult result;
+            double amount = opt->amount;
+            nlohmann::json contact = nullptr;
             try {
               deformer->prepare(problem);
-              result = deformer->deform(opt->amount);
-            } catch (const InvalidInput& e) {  // e.g. the pre-flight refusal: name the scenario too
+              // Contacts between the moving and the static part along λ ∈ [0, amount] (docs/method.md §6.14):
+              // refused like the tube pre-flight, or stopped just before the first one.
+              if (!opt->no_contact_check && amount != 0.0) {
+                const ContactSettings& cs = opt->metric_options.contact;
+                const StaticContactChecker checker(problem->rest, problem->regions);
+                const ContactSearch search = search_first_contact(
+                    checker, [&](double a) { return deformer->deform(a).positions; }, amount, cs);
+                contact = contact_json(checker, search);
+                contact["requested_amount"] = opt->amount;
+                contact["stopped_at_contact"] = false;
+                contact["margin"] = cs.margin;
+                if (search.contact) {
+                  const double stop = std::max(0.0, search.lambda_safe / amount - cs.margin) * amount;
+                  if (!opt->stop_at_contact)
+                    VFSD_THROW(InvalidInput, describe_contact(checker, search),
+                               "; --stop-at-contact deforms to amount ", stop);
+                  amount = stop;
+                  contact["stopped_at_contact"] = true;
+                }
+              }
+              result = deformer->deform(amount);
+            } catch (const InvalidInput& e) {  // e.g. the pre-flight or contact refusal: name the scenario too
               VFSD_THROW(InvalidInput, opt->scenario, ": ", e.what());
             }
             // The one failure policy (deformation_report.h), as in compare and experiments.
@@ -88,8 +119,9 @@ Command add_deform_command(CLI::App& root) {
               std::cerr << "vfsd deform: " << opt->scenario << ": " << failure << "; nothing written\n";
               return static_cast<int>(kWorkFailed);
             }
-            const nlohmann::json report =
-                measured_report(*problem, *deformer, opt->amount, result, metrics, opt->metric_options);
+            nlohmann::json report = measured_report(*problem, *deformer, amount, result, metrics, opt->metric_options,
+                                                    [&](double a) { return deformer->deform(a).positions; });
+            report["contact"] = contact;
             // Final check before anything is written (issue 9): no NaN/Inf reaches a file.
             require_finite_json(report, opt->report.empty() ? opt->scenario + ": report" : opt->report);
             if (!opt->output.empty()) write_mesh(opt->output, Mesh{result.positions, problem->rest.F});

@@ -1,5 +1,6 @@
 // vfsd metrics REST DEFORMED [--scenario S] [--json OUT.json] [--vdb DIR] [--voxel-size H]
-//                            [--export-intersections F.ply] [--metrics a,b] [--no-field]
+//                            [--export-intersections F.ply] [--metrics a,b] [--no-field] [--amount λ] [--method M]
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -8,6 +9,8 @@
 #include "core/errors.h"
 #include "sweep/deformation_report.h"
 #include "mesh/io.h"
+#include "methods/method_registry.h"
+#include "metrics/fold_attribution.h"
 #include "metrics/metric_registry.h"
 #include "scenario/problem_builder.h"
 
@@ -17,12 +20,16 @@ namespace {
 struct MetricsOptions {
   std::string rest, deformed, scenario, json, vdb, export_ply;
   double voxel_size = 0.0;
+  double amount = 1.0;
+  std::string method;
   bool quiet = false;
   bool no_field = false;
   /// Every default metric and the field distortion (the point of measuring a pair of files).
   std::vector<std::string> metrics = [] {
     auto names = default_metric_names();
     names.push_back("field_distortion");
+    names.push_back("static_contact");
+    names.push_back("attribution");
     return names;
   }();
 };
@@ -41,11 +48,18 @@ Command add_metrics_command(CLI::App& root) {
   app->add_option("--voxel-size", opt->voxel_size, "field voxel size in mesh units (default: bbox diagonal / 100)")
       ->check(CLI::NonNegativeNumber);
   app->add_option("--export-intersections", opt->export_ply,
-                  "write a PLY of the deformed mesh with intersecting faces coloured (new red, at rest orange)");
+                  "write a PLY of the deformed mesh with intersecting faces coloured: without --scenario new red, at "
+                  "rest orange; with it by cause (collision red, discretisation blue, rest-adjacent orange, other "
+                  "magenta, at rest only yellow)");
   app->add_option("--metrics", opt->metrics, "comma-separated metrics (registry names)")
       ->delimiter(',')
       ->capture_default_str();
   app->add_flag("--no-field", opt->no_field, "skip the OpenVDB field distortion");
+  app->add_option("--amount,-a", opt->amount,
+                  "with --scenario: the amount the deformed mesh was made with (the flow for the chord deviation)")
+      ->capture_default_str();
+  app->add_option("--method,-m", opt->method,
+                  "the method that made the deformed mesh: a space deformation (vfsd) gets chord deviations");
   app->add_flag("--quiet,-q", opt->quiet, "print nothing on success");
   return {app, [opt] {
             if (!opt->export_ply.empty())
@@ -75,6 +89,16 @@ Command add_metrics_command(CLI::App& root) {
             in.rest = &rest;
             in.deformed = &deformed.V;
             in.regions = problem ? &problem->regions : nullptr;
+            VFSD_CHECK(std::isfinite(opt->amount), "--amount: must be finite, got ", opt->amount);
+            if (!opt->method.empty()) {
+              const MethodInfo* info = find_method(opt->method);
+              VFSD_CHECK(info != nullptr, "--method: unknown method '", opt->method, "'");
+              in.space_deformation = info->kind == MethodKind::SpaceDeformation;
+            }
+            if (problem) {
+              in.problem = problem.get();
+              in.amount = opt->amount;
+            }
             const nlohmann::json j = compute_metrics(metrics, in, options);
             nlohmann::json doc = {{"rest", opt->rest},
                                   {"deformed", opt->deformed},
@@ -89,7 +113,20 @@ Command add_metrics_command(CLI::App& root) {
               keep.keep_pairs = true;
               const SelfIntersectionMetrics si = evaluate_self_intersections(rest, deformed.V, keep);
               if (si.available) {
-                const ColoredMesh cm = intersection_highlight_mesh(rest.F, deformed.V, si);
+                ColoredMesh cm;
+                if (problem) {  // by cause (fold_attribution.h)
+                  AttributionInput ai;
+                  ai.rest = &rest;
+                  ai.deformed = &deformed.V;
+                  ai.regions = in.regions;
+                  ai.problem = in.problem;
+                  ai.amount = in.amount;
+                  ai.space_deformation = in.space_deformation;
+                  cm = attribution_highlight_mesh(rest.F, deformed.V, attribute_folds(si, ai, options.attribution),
+                                                  si.rest_pair_list);
+                } else {
+                  cm = intersection_highlight_mesh(rest.F, deformed.V, si);
+                }
                 write_colored_ply(opt->export_ply, cm.mesh, cm.vertex_colors);
                 exported = true;
               }

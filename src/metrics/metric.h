@@ -17,7 +17,9 @@
 #include "deform/regions.h"
 #include "mesh/mesh.h"
 #include "metrics/field_distortion.h"
+#include "metrics/fold_attribution.h"
 #include "metrics/self_intersections.h"
+#include "metrics/static_contact.h"
 
 namespace vfsd {
 
@@ -32,6 +34,9 @@ struct MetricInput {
   /// The method defines a map of all of space (VFSD; MethodKind::SpaceDeformation): its flow can be
   /// sampled (field distortion with MetricOptions::vfsd_space_map) and compared with RK4 (reference_error).
   bool space_deformation = false;
+  /// The method's deformed positions at any other amount (e.g. Deformer::deform): the static_contact
+  /// metric samples the motion with it. Empty without a method (`vfsd metrics` of two files).
+  PositionsAt positions_at;
 
   /// 1 for every face of rest->F with a support vertex; empty without regions.
   std::vector<unsigned char> support_faces() const;
@@ -48,6 +53,10 @@ struct MetricOptions {
   /// stays uniform across methods. Caveat: VFSD moves the handle vertices by the closed-form motion,
   /// while its flow inside the handle's part of the volume (b < 1 there) is not that motion.
   bool vfsd_space_map = false;
+  /// The first-contact search of the static_contact metric (defaults in static_contact.h).
+  ContactSettings contact;
+  /// The causes of the attribution metric (defaults in fold_attribution.h).
+  AttributionSettings attribution;
   /// \throw InvalidInput naming the field (delegates to the nested settings).
   void validate() const;
 };

@@ -18,11 +18,14 @@ Metric field_distortion_metric();
 Metric region_checks_metric();
 Metric reference_error_metric();
 Metric hausdorff_metric();
+Metric static_contact_metric();
+Metric attribution_metric();
 
 const std::vector<Metric>& metric_registry() {
   static const std::vector<Metric> table = {
       volume_metric(),        self_intersections_metric(), surface_distortion_metric(), field_distortion_metric(),
-      region_checks_metric(), reference_error_metric(),    hausdorff_metric(),
+      region_checks_metric(), reference_error_metric(),    hausdorff_metric(),          static_contact_metric(),
+      attribution_metric(),
   };
   return table;
 }
@@ -130,6 +133,8 @@ std::vector<unsigned char> MetricInput::support_faces() const {
 void MetricOptions::validate() const {
   intersections.validate();
   field.validate();
+  contact.validate();
+  attribution.validate();
 }
 
 namespace metric_format {

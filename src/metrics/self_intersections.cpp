@@ -65,6 +65,7 @@ SelfIntersectionMetrics evaluate_self_intersections(const Mesh& rest, const Posi
   }
   out.available = true;
   out.capped = capped_rest || capped_def;
+  if (settings.keep_pairs) out.rest_pair_list = rest_pairs;
   for (const auto& [f, g] : rest_pairs) {
     if (f == g) {
       ++out.rest_degenerate;

@@ -41,6 +41,7 @@ struct SelfIntersectionMetrics {
   bool capped = false;               ///< a count hit max_pairs (counts are lower bounds)
   std::vector<FacePair> deformed_pair_list;  ///< only with keep_pairs: all deformed pairs f < g (f ≠ g)
   std::vector<unsigned char> deformed_pair_is_new;  ///< parallel to deformed_pair_list
+  std::vector<FacePair> rest_pair_list;      ///< only with keep_pairs: all rest pairs f ≤ g (degenerate (f, f) too)
 };
 
 /// Intersecting pairs of one mesh, f < g, sorted; degenerate (f, f) entries included.

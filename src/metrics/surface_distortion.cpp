@@ -118,6 +118,7 @@ SurfaceDistortion evaluate_surface_distortion(const Mesh& rest, const Positions&
       double aligned = 0.0;
       for (int k = 0; k < 3; ++k) aligned += (R[rest.F(f, k)] * u0).dot(u1);
       out.flipped_faces += aligned < 0.0;
+      if (aligned < 0.0) out.flipped_face_list.push_back(f);
       out.flipped_faces_vs_rest += u0.dot(u1) < 0.0;
     }
     const Eigen::Vector2d s = triangle_singular_values(a, b, c, A, B, C);

@@ -33,6 +33,7 @@ struct SurfaceDistortion {
   int collapsed_faces = 0;       ///< deformed σ₂ ≤ σ₁/kConformalCap (is_collapsed; conformal ratio capped)
   int flipped_faces = 0;         ///< normal turned > 90° against the locally rigidly aligned rest normal
   int flipped_faces_vs_rest = 0; ///< normal turned > 90° against the unaligned rest normal
+  std::vector<int> flipped_face_list;  ///< the faces counted by flipped_faces, ascending
 };
 
 /// Per-face distortion and fold-overs.

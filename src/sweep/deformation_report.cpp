@@ -46,7 +46,8 @@ json deformation_report(const Problem& problem, const Deformer& deformer, double
 }
 
 json measured_report(const Problem& problem, const Deformer& deformer, double amount, const DeformResult& result,
-                     const std::vector<std::string>& metrics, const MetricOptions& options) {
+                     const std::vector<std::string>& metrics, const MetricOptions& options,
+                     const PositionsAt& positions_at) {
   json r = deformation_report(problem, deformer, amount, result);
   MetricInput in;
   in.rest = &problem.rest;
@@ -54,6 +55,7 @@ json measured_report(const Problem& problem, const Deformer& deformer, double am
   in.regions = &problem.regions;
   in.problem = &problem;
   in.amount = amount;
+  in.positions_at = positions_at;
   // A deformer outside the registry (a user's own) is measured as a surface method.
   const MethodInfo* method = find_method(deformer.method());
   in.space_deformation = method != nullptr && method->kind == MethodKind::SpaceDeformation;
@@ -127,6 +129,20 @@ std::string summarize_report(const json& r) {
     os << "  integr.   steps mean " << s["steps_mean"].get<double>() << ", max " << s["steps_max"] << ", rejected "
        << s["rejected"] << ", evaluations " << s["evaluations"] << ", band violations " << s["band_violations"]
        << "\n";
+  }
+  if (r.contains("contact") && r["contact"].is_object()) {
+    const auto& c = r["contact"];
+    os.unsetf(std::ios::fixed);
+    os.precision(6);
+    if (c.value("stopped_at_contact", false))
+      os << "  contact   stopped at amount " << r["amount"].get<double>() << " of " << c["requested_amount"].get<double>()
+         << ": first contact with the static part at " << c["lambda_star"].get<double>() << " (faces "
+         << c["faces"].dump() << " " << c["regions"].dump() << ")\n";
+    else if (c.value("contact", false))
+      os << "  contact   with the static part from amount " << c["lambda_star"].get<double>() << "\n";
+    else
+      os << "  contact   none with the static part (" << c["evaluations"] << " samples, "
+         << c["deform_ms"].get<double>() + c["check_ms"].get<double>() << " ms)\n";
   }
   if (r.contains("metrics")) os << summarize_metrics(r["metrics"]);
   return os.str();

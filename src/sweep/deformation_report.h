@@ -20,10 +20,11 @@ nlohmann::json deformation_report(const Problem& problem, const Deformer& deform
                                   const DeformResult& result);
 
 /// deformation_report() plus the metrics block of `metrics` (metric_registry.h names), computed with
-/// the problem's regions and, for a space deformation (method_registry.h), its flow.
+/// the problem's regions and, for a space deformation (method_registry.h), its flow. `positions_at`
+/// deforms the same method at other amounts (the static_contact metric samples the motion with it).
 nlohmann::json measured_report(const Problem& problem, const Deformer& deformer, double amount,
                                const DeformResult& result, const std::vector<std::string>& metrics,
-                               const MetricOptions& options = {});
+                               const MetricOptions& options = {}, const PositionsAt& positions_at = {});
 
 /// Why a result of `method` must not be used, or "" when it may (docs/design.md "Failure policy"): a
 /// non-finite position (require_finite_result's message, naming the vertex), or support vertices that ended inside a tube (band violations: the

@@ -546,7 +546,8 @@ class Sweep {
     const Problem& problem = *loaded.problem;
     record["report"] = settings_.make_report
                            ? settings_.make_report(problem, deformer, cell.amount, last, spec_.metrics)
-                           : measured_report(problem, deformer, cell.amount, last, spec_.metrics, metric_options());
+                           : measured_report(problem, deformer, cell.amount, last, spec_.metrics, metric_options(),
+                                             [&deformer](double a) { return deformer.deform(a).positions; });
     const double metrics_ms = msw.elapsed_ms();
     const double V = static_cast<double>(problem.rest.num_vertices());
     const double dmed = median(deform_ms).value_or(0.0), nmed = median(normals_ms).value_or(0.0);

@@ -45,7 +45,8 @@ TEST(MetricRegistry, NamesAreUniqueAndEveryEntryIsComplete) {
   EXPECT_EQ(find_metric("nope"), nullptr);
   // The experiment files' names (docs/design.md) and the order of the CSV columns.
   EXPECT_EQ(metric_names(), (std::vector<std::string>{"volume", "self_intersections", "distortion",
-                                                      "field_distortion", "regions", "reference_error", "hausdorff"}));
+                                                      "field_distortion", "regions", "reference_error", "hausdorff",
+                                                      "static_contact", "attribution"}));
   EXPECT_EQ(default_metric_names(),
             (std::vector<std::string>{"volume", "self_intersections", "distortion", "regions"}));
 }

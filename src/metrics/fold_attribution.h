@@ -1,0 +1,107 @@
+#pragma once
+/// \file fold_attribution.h
+/// Why a deformed mesh folds (docs/method.md §6.14, docs/design.md "attribution_*" keys): every new
+/// self-intersecting face pair and every flipped face is attributed with the regions of its faces,
+/// whether it touches a face already intersecting at rest, its rest distance to each boundary polygon,
+/// the fatness (threshold / loop radius) of the nearer tube and the chord deviation of its edges, and
+/// gets one cause, tested in this order:
+///   rest_adjacent   a face of it shares a vertex with a face that intersects at rest (the rest mesh
+///                   already touches itself there; nothing a deformation method can remove);
+///   collision       a pair of a moving face (a vertex in H ∪ I ∪ S) and a static face (all vertices in
+///                   O ∪ Fx) without a shared vertex: the moving part went through the static part
+///                   (static_contact.h), which the flow of a space deformation does not prevent;
+///   discretisation  (space deformations only) the largest chord deviation of its edges exceeds
+///                   AttributionSettings::chord_epsilon × the rest bounding-box diagonal: the straight edge
+///                   between mapped end points departs from the image of the rest edge under the flow, so
+///                   refining the rest mesh where the flow bends (flow-adaptive refinement) removes it;
+///   other           everything else (for a surface solve: the method's own fold; for a space deformation:
+///                   a fold with well resolved edges).
+/// Chord deviation of edge (a, b): |φ(½(a + b)) − ½(φ(a) + φ(b))| with φ(a), φ(b) the deformed vertices
+/// and φ the method's map of space (make_vfsd_space_map), 0 for edges that move rigidly or not at all.
+
+#include <array>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "deform/problem.h"
+#include "deform/regions.h"
+#include "mesh/mesh.h"
+#include "metrics/self_intersections.h"
+
+namespace vfsd {
+
+struct AttributionSettings {
+  /// Chord deviation (relative to the rest bounding-box diagonal) above which a fold is discretisation.
+  /// Default 1e-3, the refinement's default ε.
+  double chord_epsilon = 1e-3;
+  /// Folds listed one by one in the JSON (attribution_list; the counts cover all). Default 200.
+  int max_listed = 200;
+  /// \throw InvalidInput naming the field for chord_epsilon ≤ 0 or non-finite, max_listed < 0.
+  void validate() const;
+};
+
+enum class FoldCause : unsigned char { RestAdjacent = 0, Collision = 1, Discretisation = 2, Other = 3 };
+inline constexpr int kFoldCauses = 4;
+/// "rest_adjacent", "collision", "discretisation", "other".
+const char* fold_cause_name(FoldCause c);
+
+struct AttributedFold {
+  int f = -1;
+  int g = -1;                          ///< -1 for a flipped face
+  std::string regions_f, regions_g;    ///< "support", "support+outer_band", …; empty without regions
+  bool touches_rest = false;           ///< shares a vertex with a face intersecting at rest
+  bool shares_vertex = false;          ///< the two faces share a vertex (pairs)
+  bool static_pair = false;            ///< one face moving, the other static
+  std::optional<double> dist_inner;    ///< min rest distance of its vertices to the inner polygon
+  std::optional<double> dist_outer;    ///< … to the outer polygon
+  std::optional<double> fatness;       ///< threshold / loop radius of the nearer tube
+  std::optional<double> chord_deviation;  ///< max over its edges / bbox diagonal; empty: not a space deformation
+  FoldCause cause = FoldCause::Other;
+};
+
+struct FoldAttribution {
+  std::vector<AttributedFold> pairs;    ///< one per new pair, in pair order
+  std::vector<AttributedFold> flipped;  ///< one per flipped face, ascending
+  std::array<long long, kFoldCauses> pair_counts{};
+  std::array<long long, kFoldCauses> flipped_counts{};
+  std::map<std::string, long long> pairs_by_regions;  ///< "support|fixed" → count (sorted names)
+  std::string chord_null_reason;  ///< why chord deviations are empty; "" when computed
+};
+
+/// What the attribution reads.
+struct AttributionInput {
+  const Mesh* rest = nullptr;
+  const Positions* deformed = nullptr;
+  const Regions* regions = nullptr;     ///< optional: regions, collisions
+  const Problem* problem = nullptr;     ///< optional: tube distances, fatness, the flow
+  std::optional<double> amount;         ///< with problem and space_deformation: the flow φ_λ
+  bool space_deformation = false;
+  const std::vector<FacePair>* rest_pairs = nullptr;  ///< rest intersecting pairs (degenerate (f, f) too)
+  const std::vector<FacePair>* new_pairs = nullptr;   ///< new pairs f < g
+  const std::vector<int>* flipped_faces = nullptr;    ///< flipped faces
+};
+
+/// \throw InvalidInput for missing lists or settings out of range.
+FoldAttribution attribute_folds(const AttributionInput& in, const AttributionSettings& settings = {});
+
+/// attribute_folds with the lists filled in: the new and rest pairs of `si` (computed with keep_pairs)
+/// and the flipped faces of evaluate_surface_distortion(*in.rest, *in.deformed). The list pointers of
+/// `in` are ignored. \throw InvalidInput when `si` was computed without keep_pairs or is unavailable.
+FoldAttribution attribute_folds(const SelfIntersectionMetrics& si, AttributionInput in,
+                                const AttributionSettings& settings = {});
+
+/// The metric keys: attribution_pairs, attribution_flipped (counts by cause and total),
+/// attribution_pairs_by_regions, attribution_list, attribution_chord_epsilon, attribution_chord_null_reason.
+nlohmann::json attribution_json(const FoldAttribution& a, const AttributionSettings& settings);
+
+/// The deformed mesh split per face (as intersection_highlight_mesh) coloured by cause: collision red
+/// (230,30,30), discretisation blue (40,90,230), rest_adjacent orange (240,160,20), other magenta
+/// (200,40,200) for faces of new pairs and flipped faces (the first cause in that order wins); faces
+/// intersecting at rest only yellow (235,215,110); others light grey (200,200,200).
+ColoredMesh attribution_highlight_mesh(const Faces& F, const Positions& deformed, const FoldAttribution& a,
+                                       const std::vector<FacePair>& rest_pairs);
+
+}  // namespace vfsd
