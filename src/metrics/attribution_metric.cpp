@@ -39,7 +39,8 @@ void compute_attribution(const MetricInput& in, const MetricOptions& o, nlohmann
 
 std::string counts_line(const nlohmann::json& m, const std::string& key, bool with_collision) {
   std::string s = fmt::value(m, key + ".total") + " (rest-adjacent " + fmt::value(m, key + ".rest_adjacent");
-  if (with_collision) s += ", collision " + fmt::value(m, key + ".collision");
+  if (with_collision)
+    s += ", collision " + fmt::value(m, key + ".collision") + ", piecewise " + fmt::value(m, key + ".piecewise");
   return s + ", discretisation " + fmt::value(m, key + ".discretisation") + ", other " + fmt::value(m, key + ".other") +
          ")";
 }
@@ -63,7 +64,7 @@ std::string summarize_attribution(const nlohmann::json& m) {
 Metric attribution_metric() {
   Metric m;
   m.name = "attribution";
-  m.summary = "cause of each new intersecting pair and flipped face (rest-adjacent, collision, discretisation, other)";
+  m.summary = "cause of each new intersecting pair and flipped face (rest-adjacent, collision, piecewise, discretisation, other)";
   m.default_on = false;
   m.keys.assign(std::begin(kKeys), std::end(kKeys));
   m.null_reason_key = "attribution_null_reason";
@@ -74,6 +75,7 @@ Metric attribution_metric() {
       {"pairs_rest_adjacent", "attribution_pairs.rest_adjacent", "pairs: rest-adjacent (max)", MetricColumn::Worst::Max,
        "%.0f"},
       {"pairs_collision", "attribution_pairs.collision", "pairs: collision (max)", MetricColumn::Worst::Max, "%.0f"},
+      {"pairs_piecewise", "attribution_pairs.piecewise", "pairs: piecewise (max)", MetricColumn::Worst::Max, "%.0f"},
       {"pairs_other", "attribution_pairs.other", "pairs: other (max)", MetricColumn::Worst::Max, "%.0f"},
       {"flipped_discretisation", "attribution_flipped.discretisation", "flipped: discretisation (max)",
        MetricColumn::Worst::Max, "%.0f"}};

@@ -24,6 +24,7 @@ const char* fold_cause_name(FoldCause c) {
     case FoldCause::Collision: return "collision";
     case FoldCause::Discretisation: return "discretisation";
     case FoldCause::Other: return "other";
+    case FoldCause::Piecewise: return "piecewise";
   }
   return "other";
 }
@@ -103,10 +104,34 @@ class Attributor {
         }
       if (ok) a.chord_deviation = worst / diag_;
     }
+    if (map_.map && in_.regions && g >= 0 && !a.shares_vertex) {
+      const bool fh = has(f, Region::Handle), gh = has(g, Region::Handle);
+      const bool fs = has(f, Region::Support), gs = has(g, Region::Support);
+      if ((fh && gs) || (gh && fs)) {
+        double gap = 0.0;
+        bool ok = true;
+        for (int h : {fh && gs ? f : -1, gh && fs ? g : -1}) {
+          if (h < 0) continue;
+          for (int k = 0; k < 3; ++k) {
+            const int v = F(h, k);
+            if (in_.regions->labels[v] != Region::Handle) continue;
+            const Eigen::Vector3d x = in_.rest->V.row(v).transpose();
+            try {
+              gap = std::max(gap, (map_(x) - motion_.apply(x)).norm());
+            } catch (const SolverFailure&) {
+              ok = false;
+            }
+          }
+        }
+        if (ok) a.handle_flow_gap = gap / diag_;
+      }
+    }
     if (a.touches_rest)
       a.cause = FoldCause::RestAdjacent;
     else if (a.static_pair)
       a.cause = FoldCause::Collision;
+    else if (a.handle_flow_gap && *a.handle_flow_gap > s_.chord_epsilon)
+      a.cause = FoldCause::Piecewise;
     else if (a.chord_deviation && *a.chord_deviation > s_.chord_epsilon)
       a.cause = FoldCause::Discretisation;
     else
@@ -125,6 +150,11 @@ class Attributor {
         name += region_name(static_cast<Region>(r));
       }
     return name;
+  }
+  bool has(int f, Region r) const {
+    for (int k = 0; k < 3; ++k)
+      if (in_.regions->labels[in_.rest->F(f, k)] == r) return true;
+    return false;
   }
   bool face_moves(int f) const {
     for (int k = 0; k < 3; ++k)
@@ -181,15 +211,17 @@ nlohmann::json fold_json(const AttributedFold& a) {
   j["dist_outer"] = optional_json(a.dist_outer);
   j["fatness"] = optional_json(a.fatness);
   j["chord_deviation"] = optional_json(a.chord_deviation);
+  j["handle_flow_gap"] = optional_json(a.handle_flow_gap);
   j["cause"] = fold_cause_name(a.cause);
   return j;
 }
 
-nlohmann::json counts_json(const std::array<long long, kFoldCauses>& c, bool with_collision) {
+nlohmann::json counts_json(const std::array<long long, kFoldCauses>& c, bool pairs) {
   nlohmann::json j;
   long long total = 0;
   for (int k = 0; k < kFoldCauses; ++k) {
-    if (!with_collision && static_cast<FoldCause>(k) == FoldCause::Collision) continue;
+    const FoldCause cause = static_cast<FoldCause>(k);
+    if (!pairs && (cause == FoldCause::Collision || cause == FoldCause::Piecewise)) continue;
     j[fold_cause_name(static_cast<FoldCause>(k))] = c[k];
     total += c[k];
   }
@@ -262,7 +294,7 @@ nlohmann::json attribution_json(const FoldAttribution& a, const AttributionSetti
 
 ColoredMesh attribution_highlight_mesh(const Faces& F, const Positions& deformed, const FoldAttribution& a,
                                        const std::vector<FacePair>& rest_pairs) {
-  // Rank: 0 clean, 1 at rest only, then other, rest_adjacent, discretisation, collision (higher wins).
+  // Rank: 0 clean, 1 at rest only, then other, rest_adjacent, discretisation, piecewise, collision (higher wins).
   std::vector<unsigned char> rank(static_cast<std::size_t>(F.rows()), 0);
   const auto raise = [&](int f, unsigned char r) {
     if (f >= 0 && f < F.rows()) rank[f] = std::max(rank[f], r);
@@ -273,14 +305,15 @@ ColoredMesh attribution_highlight_mesh(const Faces& F, const Positions& deformed
       case FoldCause::Other: return 2;
       case FoldCause::RestAdjacent: return 3;
       case FoldCause::Discretisation: return 4;
-      case FoldCause::Collision: return 5;
+      case FoldCause::Piecewise: return 5;
+      case FoldCause::Collision: return 6;
     }
     return 2;
   };
   for (const auto* v : {&a.pairs, &a.flipped})
     for (const AttributedFold& x : *v) raise(x.f, rank_of(x.cause)), raise(x.g, rank_of(x.cause));
-  const std::array<unsigned char, 3> palette[6] = {{200, 200, 200}, {235, 215, 110}, {200, 40, 200},
-                                                   {240, 160, 20},  {40, 90, 230},   {230, 30, 30}};
+  const std::array<unsigned char, 3> palette[7] = {{200, 200, 200}, {235, 215, 110}, {200, 40, 200}, {240, 160, 20},
+                                                   {40, 90, 230},   {140, 20, 60},   {230, 30, 30}};
   ColoredMesh out;
   out.mesh.V.resize(3 * F.rows(), 3);
   out.mesh.F.resize(F.rows(), 3);

@@ -10,6 +10,13 @@
 ///   collision       a pair of a moving face (a vertex in H ∪ I ∪ S) and a static face (all vertices in
 ///                   O ∪ Fx) without a shared vertex: the moving part went through the static part
 ///                   (static_contact.h), which the flow of a space deformation does not prevent;
+///   piecewise       (space deformations only) a pair of a face with a handle vertex and a face with a
+///                   support vertex, sharing no vertex, where the flow would carry a handle vertex of it
+///                   elsewhere than the closed-form T_λ by more than chord_epsilon × the diagonal: H moves
+///                   rigidly while S flows (docs/method.md §6.3, b < 1 on the handle side), so T_λ(H) ∪ φ(S)
+///                   is not the image of one diffeomorphism and the support can cross the rigid handle
+///                   even on a perfectly resolved mesh (a real collision of the moving parts; refinement
+///                   does not remove it);
 ///   discretisation  (space deformations only) the largest chord deviation of its edges exceeds
 ///                   AttributionSettings::chord_epsilon × the rest bounding-box diagonal: the straight edge
 ///                   between mapped end points departs from the image of the rest edge under the flow, so
@@ -43,9 +50,9 @@ struct AttributionSettings {
   void validate() const;
 };
 
-enum class FoldCause : unsigned char { RestAdjacent = 0, Collision = 1, Discretisation = 2, Other = 3 };
-inline constexpr int kFoldCauses = 4;
-/// "rest_adjacent", "collision", "discretisation", "other".
+enum class FoldCause : unsigned char { RestAdjacent = 0, Collision = 1, Discretisation = 2, Other = 3, Piecewise = 4 };
+inline constexpr int kFoldCauses = 5;
+/// "rest_adjacent", "collision", "discretisation", "other", "piecewise".
 const char* fold_cause_name(FoldCause c);
 
 struct AttributedFold {
@@ -59,6 +66,9 @@ struct AttributedFold {
   std::optional<double> dist_outer;    ///< … to the outer polygon
   std::optional<double> fatness;       ///< threshold / loop radius of the nearer tube
   std::optional<double> chord_deviation;  ///< max over its edges / bbox diagonal; empty: not a space deformation
+  /// Pairs of a handle face and a support face: max |φ(x) − T_λ(x)| / bbox diagonal over the handle
+  /// vertices x of the pair; empty otherwise or without a flow.
+  std::optional<double> handle_flow_gap;
   FoldCause cause = FoldCause::Other;
 };
 
@@ -93,12 +103,13 @@ FoldAttribution attribute_folds(const AttributionInput& in, const AttributionSet
 FoldAttribution attribute_folds(const SelfIntersectionMetrics& si, AttributionInput in,
                                 const AttributionSettings& settings = {});
 
-/// The metric keys: attribution_pairs, attribution_flipped (counts by cause and total),
+/// The metric keys: attribution_pairs, attribution_flipped (counts by cause and total; flipped faces
+/// have no collision or piecewise cause),
 /// attribution_pairs_by_regions, attribution_list, attribution_chord_epsilon, attribution_chord_null_reason.
 nlohmann::json attribution_json(const FoldAttribution& a, const AttributionSettings& settings);
 
 /// The deformed mesh split per face (as intersection_highlight_mesh) coloured by cause: collision red
-/// (230,30,30), discretisation blue (40,90,230), rest_adjacent orange (240,160,20), other magenta
+/// (230,30,30), piecewise dark red (140,20,60), discretisation blue (40,90,230), rest_adjacent orange (240,160,20), other magenta
 /// (200,40,200) for faces of new pairs and flipped faces (the first cause in that order wins); faces
 /// intersecting at rest only yellow (235,215,110); others light grey (200,200,200).
 ColoredMesh attribution_highlight_mesh(const Faces& F, const Positions& deformed, const FoldAttribution& a,

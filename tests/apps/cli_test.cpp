@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +11,8 @@
 #include <fstream>
 #include <sstream>
 #include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
 
 #include "cli_run.h"
 #include "scenario/paper_cylinder.h"
@@ -69,6 +72,57 @@ TEST(Cli, DeformWritesMeshAndReport) {
   for (const char* key : {"\"scenario\"", "\"method\"", "\"backend\"", "\"amount\"", "\"regions\"", "\"timing_ms\"",
                           "\"integration\"", "\"band_violations\"", "\"metrics\"", "\"volume_change_pct\""})
     EXPECT_THAT(ss.str(), HasSubstr(key));
+}
+
+// The finger bent toward its static neighbour (experiments/scenarios/finger_thumb_contact.json, a
+// builtin two-finger comb; docs/method.md §6.14): refused by default, stopped before the contact with
+// --stop-at-contact.
+TEST(Cli, DeformRefusesAMotionThroughTheStaticPart) {
+  const fs::path mesh = temp_dir() / "finger_refused.off";
+  fs::remove(mesh);
+  const CliRun r = run_vfsd("deform " + scenario_dir() + "finger_thumb_contact.json -q -o " + mesh.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("finger_thumb_contact.json: contact with the static part at amount"));
+  EXPECT_THAT(r.out, HasSubstr("static face"));
+  EXPECT_THAT(r.out, HasSubstr("--stop-at-contact deforms to amount"));
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_FALSE(fs::exists(mesh));
+}
+
+TEST(Cli, StopAtContactDeformsJustBeforeTheFirstContact) {
+  const fs::path report = temp_dir() / "finger_stopped.json";
+  const CliRun r = run_vfsd("deform " + scenario_dir() + "finger_thumb_contact.json -q --stop-at-contact "
+                            "--metrics self_intersections,distortion,static_contact --report " + report.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(report);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const auto& c = j["contact"];
+  ASSERT_TRUE(c.is_object());
+  EXPECT_TRUE(c["contact"].get<bool>());
+  EXPECT_TRUE(c["stopped_at_contact"].get<bool>());
+  EXPECT_DOUBLE_EQ(c["requested_amount"].get<double>(), 1.0);
+  const double amount = j["amount"].get<double>(), star = c["lambda_star"].get<double>();
+  EXPECT_GT(amount, 0.0);
+  EXPECT_LT(amount, star);
+  EXPECT_NEAR(amount, c["lambda_safe"].get<double>() - 0.01, 1e-12);
+  EXPECT_EQ(c["regions"][1], "fixed");
+  // Before the contact: no new intersecting pair at all, and the metric finds no contact up to there.
+  const auto& m = j["metrics"];
+  EXPECT_EQ(m["self_intersections_new"].get<long long>(), 0);
+  EXPECT_EQ(m["contact_pairs_at_amount"].get<long long>(), 0);
+  EXPECT_TRUE(m["contact_lambda"].is_null());
+  // Without the check the full motion goes through the neighbour: new pairs, all moving–static.
+  const fs::path through = temp_dir() / "finger_through.json";
+  const CliRun t = run_vfsd("deform " + scenario_dir() + "finger_thumb_contact.json -q --no-contact-check "
+                            "--metrics self_intersections,distortion,static_contact,attribution --report " +
+                            through.string());
+  ASSERT_EQ(t.code, 0) << t.out;
+  std::ifstream tin(through);
+  const nlohmann::json tj = nlohmann::json::parse(tin);
+  EXPECT_TRUE(tj["contact"].is_null());
+  EXPECT_GT(tj["metrics"]["contact_pairs_at_amount"].get<long long>(), 0);
+  EXPECT_NEAR(tj["metrics"]["contact_lambda"].get<double>(), star, 1e-12);
+  EXPECT_GT(tj["metrics"]["attribution_pairs"]["collision"].get<long long>(), 0);
 }
 
 TEST(Cli, MissingScenarioFileExitsTwoNamingIt) {

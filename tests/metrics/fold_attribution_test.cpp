@@ -92,7 +92,7 @@ TEST(FoldAttribution, EachCauseOnAConstructedCase) {
   EXPECT_EQ(a.pairs[3].cause, FoldCause::Other);
   EXPECT_NEAR(*a.pairs[3].chord_deviation, 0.0, 1e-12);
   EXPECT_EQ(a.pairs[0].regions_f + "|" + a.pairs[0].regions_g, s1 < x1 ? "support|fixed" : "fixed|support");
-  EXPECT_EQ(a.pair_counts, (std::array<long long, kFoldCauses>{1, 1, 1, 1}));
+  EXPECT_EQ(a.pair_counts, (std::array<long long, kFoldCauses>{1, 1, 1, 1, 0}));
   EXPECT_EQ(a.pairs_by_regions.at("fixed|support"), 2);
   EXPECT_EQ(a.pairs_by_regions.at("support|support"), 2);
   ASSERT_EQ(a.flipped.size(), 1u);
@@ -115,6 +115,8 @@ TEST(FoldAttribution, EachCauseOnAConstructedCase) {
   EXPECT_EQ(j["attribution_pairs"]["collision"], 1);
   EXPECT_EQ(j["attribution_flipped"]["discretisation"], 1);
   EXPECT_FALSE(j["attribution_flipped"].contains("collision"));
+  EXPECT_FALSE(j["attribution_flipped"].contains("piecewise"));
+  EXPECT_EQ(j["attribution_pairs"]["piecewise"], 0);
   EXPECT_EQ(j["attribution_list"].size(), 5u);
   EXPECT_EQ(j["attribution_list"][0]["cause"], "collision");
   EXPECT_TRUE(j["attribution_chord_null_reason"].is_null());
@@ -132,8 +134,45 @@ TEST(FoldAttribution, EachCauseOnAConstructedCase) {
   const FoldAttribution s = attribute_folds(in, settings);
   EXPECT_FALSE(s.pairs[2].chord_deviation.has_value());
   EXPECT_EQ(s.pairs[2].cause, FoldCause::Other);
-  EXPECT_EQ(s.pair_counts, (std::array<long long, kFoldCauses>{1, 1, 0, 2}));
+  EXPECT_EQ(s.pair_counts, (std::array<long long, kFoldCauses>{1, 1, 0, 2, 0}));
   EXPECT_FALSE(s.chord_null_reason.empty());
+}
+
+TEST(FoldAttribution, HandleFacesAwayFromTheFlowArePiecewise) {
+  // The cylinder bent by 90°: near the top the flow has b < 1 and lags the rigid T_λ of the handle.
+  const auto p = test::cylinder_problem();
+  const Faces& F = p->rest.F;
+  int h = -1;
+  for (int f = 0; f < p->rest.num_faces() && h < 0; ++f) {
+    bool top = true;
+    for (int k = 0; k < 3; ++k) top &= p->regions.labels[F(f, k)] == Region::Handle && p->rest.V(F(f, k), 2) > 3.9;
+    if (top) h = f;
+  }
+  const int s = face_in(*p, Region::Support);
+  ASSERT_TRUE(h >= 0 && s >= 0);
+  const std::vector<FacePair> none, pairs = {ordered(h, s)};
+  const std::vector<int> flipped;
+  AttributionInput in;
+  in.rest = &p->rest;
+  const Positions deformed = p->rest.V;
+  in.deformed = &deformed;
+  in.regions = &p->regions;
+  in.problem = p.get();
+  in.amount = 1.0;
+  in.space_deformation = true;
+  in.rest_pairs = &none;
+  in.new_pairs = &pairs;
+  in.flipped_faces = &flipped;
+  const FoldAttribution a = attribute_folds(in);
+  ASSERT_EQ(a.pairs.size(), 1u);
+  ASSERT_TRUE(a.pairs[0].handle_flow_gap.has_value());
+  EXPECT_GT(*a.pairs[0].handle_flow_gap, 1e-2);
+  EXPECT_EQ(a.pairs[0].cause, FoldCause::Piecewise);
+  // At amount 0 the flow is T_0 = identity everywhere: no gap, so the pair falls to the chord test.
+  in.amount = 0.0;
+  const FoldAttribution z = attribute_folds(in);
+  EXPECT_NEAR(*z.pairs[0].handle_flow_gap, 0.0, 1e-12);
+  EXPECT_NE(z.pairs[0].cause, FoldCause::Piecewise);
 }
 
 TEST(FoldAttribution, MetricCountsEveryNewPairOfAVertexPushedThroughTheWall) {
