@@ -41,13 +41,13 @@ std::shared_ptr<Problem> two_finger_problem(double angle_deg) {
   return build_problem(parse_scenario(j.str(), ""));
 }
 
-/// H ∪ I ∪ S carried rigidly by T_λ (a rigid finger), O ∪ Fx at rest.
+/// H ∪ I carried rigidly by T_λ, S, O and Fx at rest (the support above the joint would swing the other
+/// way through the outer band if it were carried rigidly too).
 PositionsAt rigid_finger(const Problem& p) {
   return [&p](double a) {
     Positions X = p.rest.V;
     for (int v = 0; v < p.rest.num_vertices(); ++v)
-      if (p.regions.labels[v] != Region::OuterBand && p.regions.labels[v] != Region::Fixed)
-        X.row(v) = p.rigid_target(v, a).transpose();
+      if (p.regions.is_rigid(v)) X.row(v) = p.rigid_target(v, a).transpose();
     return X;
   };
 }
