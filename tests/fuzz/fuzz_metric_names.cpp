@@ -6,8 +6,9 @@
 namespace vfsd::sweep {
 
 const std::vector<std::string>& known_metric_names() {
-  static const std::vector<std::string> names = {"volume",  "self_intersections", "distortion", "field_distortion",
-                                                 "regions", "reference_error",    "hausdorff"};
+  static const std::vector<std::string> names = {"volume",    "self_intersections", "distortion",
+                                                 "field_distortion", "regions", "reference_error",
+                                                 "hausdorff", "static_contact", "attribution"};
   return names;
 }
 
