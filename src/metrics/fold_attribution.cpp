@@ -46,7 +46,7 @@ class Attributor {
       map_ = make_vfsd_space_map(*in.problem, *in.amount);
       motion_ = in.problem->motion.scaled(*in.amount);
     } else if (!in.space_deformation) {
-      chord_null_reason_ = "surface solve: the method defines no map of space";
+      chord_null_reason_ = "no map of space: a surface solve, or no space-deformation method given";
     } else {
       chord_null_reason_ = "no problem or amount given";
     }

@@ -49,8 +49,10 @@ std::string summarize_static_contact(const nlohmann::json& m) {
     line += "first at amount " + fmt::value(m, "contact_lambda") + " (clean up to " +
             fmt::value(m, "contact_lambda_safe") + "): faces " + fmt::value(m, "contact_faces") + " " +
             fmt::value(m, "contact_regions") + " at " + fmt::value(m, "contact_point");
-  else
+  else if (m.contains("contact_evaluations") && m["contact_evaluations"].is_number())
     line += "none along the motion";
+  else
+    line += "motion not searched";
   line += "; new pairs at this amount " + fmt::value(m, "contact_pairs_at_amount") + ", excluded at rest " +
           fmt::value(m, "contact_rest_pairs");
   if (m.contains("contact_evaluations") && m["contact_evaluations"].is_number())
