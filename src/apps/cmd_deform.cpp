@@ -89,6 +89,7 @@ Command add_deform_command(CLI::App& root) {
             nlohmann::json contact = nullptr;
             try {
               deformer->prepare(problem);
+              result = deformer->deform(amount);  // first: the pre-flight refuses for the amount asked
               // Contacts between the moving and the static part along λ ∈ [0, amount] (docs/method.md §6.14):
               // refused like the tube pre-flight, or stopped just before the first one.
               if (!opt->no_contact_check && amount != 0.0) {
@@ -107,9 +108,9 @@ Command add_deform_command(CLI::App& root) {
                                "; --stop-at-contact deforms to amount ", stop);
                   amount = stop;
                   contact["stopped_at_contact"] = true;
+                  result = deformer->deform(amount);
                 }
               }
-              result = deformer->deform(amount);
             } catch (const InvalidInput& e) {  // e.g. the pre-flight or contact refusal: name the scenario too
               VFSD_THROW(InvalidInput, opt->scenario, ": ", e.what());
             }
