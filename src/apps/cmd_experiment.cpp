@@ -1,7 +1,8 @@
 // vfsd experiment EXPERIMENT.json -o DIR [--shard i/n] [--resume] [--threads N] [--report-only]
 // A sweep over (scenario, method, amount) cells: one JSON record and one CSV row per cell as soon as
 // it finishes, summary.md (and table1.md / scaling.md when the file asks) at the end. SIGINT/SIGTERM
-// stop after the running cell is either recorded or discarded; exit code 130/143.
+// stop after the running cell is either recorded or discarded; exit code 130/143. Exit 1 when a cell
+// failed (--allow-failures: 0).
 #include <unistd.h>
 
 #include <algorithm>
@@ -47,6 +48,7 @@ struct ExperimentOptions {
   std::vector<std::string> merge;
   bool allow_debug = false;
   bool quiet = false;
+  bool allow_failures = false;
 };
 
 }  // namespace
@@ -65,6 +67,8 @@ Command add_experiment_command(CLI::App& root) {
       ->expected(1, -1);
   app->add_flag("--allow-debug", opt->allow_debug, "run on a Debug build anyway (timings are then meaningless)");
   app->add_flag("--quiet,-q", opt->quiet, "no progress output");
+  app->add_flag("--allow-failures", opt->allow_failures,
+                "exit 0 even when cells failed (they are recorded with their error either way)");
   return {app, [opt] {
             using namespace vfsd::sweep;
             const ExperimentSpec spec = load_experiment(opt->file);
@@ -126,7 +130,13 @@ Command add_experiment_command(CLI::App& root) {
                         << r.elapsed_s << " s" << (r.interrupted ? "; INTERRUPTED (run again with --resume)" : "")
                         << "\n";
             if (r.interrupted || g_signal != 0) return 128 + (g_signal != 0 ? static_cast<int>(g_signal) : SIGINT);
-            return static_cast<int>(kOk);  // failed cells are results, recorded with their error
+            // Failed cells are recorded with their error; the exit code says so unless --allow-failures.
+            if (r.failed > 0 && !opt->allow_failures) {
+              std::cerr << "vfsd experiment: " << r.failed << " of " << r.ran
+                        << " cells FAILED (their records hold the error; --allow-failures exits 0)\n";
+              return static_cast<int>(kWorkFailed);
+            }
+            return static_cast<int>(kOk);
           }};
 }
 

@@ -109,13 +109,23 @@ ScenarioEntry parse_scenario_entry(const Reader& r, const json& j, const std::st
     e.file = resolve(base, r.string(j, key));
   } else {
     r.object(j, key);
-    r.only_keys(j, key, {"file", "label", "optional", "mesh", "methods", "paper"});
+    r.only_keys(j, key, {"file", "label", "optional", "mesh", "tolerance", "inner_weight", "methods", "paper"});
     e.file = resolve(base, r.string(r.require(j, key, "file"), Reader::join(key, "file")));
     if (j.contains("optional")) e.optional = r.boolean(j["optional"], Reader::join(key, "optional"));
     if (j.contains("label")) e.label = r.string(j["label"], Reader::join(key, "label"));
     if (j.contains("mesh")) {
       std::string m = r.string(j["mesh"], Reader::join(key, "mesh"));
       e.mesh = m.rfind("builtin:", 0) == 0 ? m : resolve(base, m).string();
+    }
+    if (j.contains("tolerance")) {
+      const std::string tk = Reader::join(key, "tolerance");
+      e.tolerance = r.number(j["tolerance"], tk);
+      if (!(*e.tolerance > 0.0)) r.fail(tk, detail::concat("must be > 0, got ", *e.tolerance));
+    }
+    if (j.contains("inner_weight")) {
+      const std::string wk = Reader::join(key, "inner_weight");
+      e.inner_weight = r.number(j["inner_weight"], wk);
+      if (!(*e.inner_weight > 0.0)) r.fail(wk, detail::concat("must be > 0, got ", *e.inner_weight));
     }
     if (j.contains("methods")) {
       const std::string mk = Reader::join(key, "methods");

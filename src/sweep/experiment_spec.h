@@ -13,6 +13,8 @@
 ///                    "label": "dragon",                               (default: the file's stem)
 ///                    "optional": true,                                (missing file: cells skipped, warning)
 ///                    "mesh": "builtin:cylinder?segments=128&rings=160",  (replaces the scenario's mesh)
+///                    "tolerance": 1e-4,                               (replaces integration.tolerance)
+///                    "inner_weight": 2,                               (replaces boundaries.inner.weight)
 ///                    "methods": ["vfsd", "membrane"],                 (subset of the experiment's methods)
 ///                    "paper": { "vertices": 47296, "integration_vps": 788267, "normals_vps": 647890 } } ],
 ///   "methods": [ "vfsd", { "name": "vfsd-glsl", "optional": true } ],  (optional: unknown → skipped)
@@ -42,6 +44,10 @@ struct ScenarioEntry {
   bool optional = false;              ///< a missing file skips its cells with a warning instead of failing
   std::optional<std::string> mesh;    ///< replaces the scenario's "mesh" (builtin spec or path; paths
                                       ///< resolved against the experiment file's folder)
+  /// Replaces the scenario's integration.tolerance (> 0): the same scenario at another DOPRI5 tolerance
+  /// (regression suites run VFSD at two; a 1000× looser one is the perturbation their tests detect).
+  std::optional<double> tolerance;
+  std::optional<double> inner_weight; ///< replaces the scenario's boundaries.inner.weight (> 0)
   std::vector<std::string> methods;   ///< when non-empty: only these of the experiment's methods
   std::map<std::string, double> paper;///< reference figures (e.g. Table 1): vertices, integration_vps, normals_vps
 };

@@ -236,6 +236,8 @@ Loaded load(const ScenarioEntry& entry) {
     Stopwatch sw;
     l.scenario = load_scenario(entry.file);
     if (entry.mesh) l.scenario.mesh = *entry.mesh;
+    if (entry.tolerance) l.scenario.integration.tolerance = *entry.tolerance;
+    if (entry.inner_weight) l.scenario.inner.weight = *entry.inner_weight;
     l.problem = build_problem(l.scenario);
     l.problem_ms = sw.elapsed_ms();
   } catch (const std::exception& e) {

@@ -1,6 +1,8 @@
-# Experiment files, cells and shards, the resumable runner, and a killed `vfsd experiment` run.
+# Experiment files, cells and shards, the resumable runner, a killed `vfsd experiment` run, and the
+# regression suites' golden records and verdicts.
 vfsd_test(vfsd_sweep_test
   SOURCES experiment_spec_test.cpp cells_test.cpp runner_test.cpp interrupt_test.cpp reports_test.cpp
+          regression_test.cpp
   DEPS vfsd_sweep vfsd_problem)
 target_include_directories(vfsd_sweep_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 if(TARGET vfsd)
