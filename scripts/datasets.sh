@@ -8,6 +8,8 @@
 # Builds what is missing first (scripts/setup.sh, scripts/build.sh). Exit 0 only if every scenario
 # generated and deformed with 0 band violations.
 # Env: BUILD_DIR (default build), DATASETS_DIR, DATASETS_SKIP_SCALING=1, DATASETS_SKIP_DEFORM=1,
+#      DATASETS_SPECS="name ..." (only these datasets_gen/specs/NAME.json scenarios; what
+#      scripts/regress.sh asks for: the quick regression suite's few real meshes in ~10 s),
 #      DATASETS_CMAKE_ARGS (extra configure arguments for a first build).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -39,7 +41,16 @@ mkdir -p "$out"
 "$gen" import "$tmp/data/meshes" -o "$out"
 [ "${DATASETS_SKIP_SCALING:-0}" = 1 ] || "$gen" scaling -o "$out"
 rm -f "$out/scenarios/generated.json"
-"$gen" scenarios "$root"/datasets_gen/specs/*.json -o "$out"
+specs=()
+if [ -n "${DATASETS_SPECS:-}" ]; then
+  for n in $DATASETS_SPECS; do
+    [ -f "$root/datasets_gen/specs/$n.json" ] || { echo "datasets: DATASETS_SPECS: no datasets_gen/specs/$n.json" >&2; exit 2; }
+    specs+=("$root/datasets_gen/specs/$n.json")
+  done
+else
+  specs=("$root"/datasets_gen/specs/*.json)
+fi
+"$gen" scenarios "${specs[@]}" -o "$out"
 
 [ "${DATASETS_SKIP_DEFORM:-0}" = 1 ] && exit 0
 mkdir -p "$out/reports" "$out/deformed"

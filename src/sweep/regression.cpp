@@ -136,7 +136,7 @@ std::vector<int> spread_sample(const std::vector<int>& pool, int samples) {
 std::vector<int> fingerprint_indices(int vertices, const std::vector<int>& moving, int samples) {
   std::vector<int> all(static_cast<std::size_t>(std::max(vertices, 0)));
   for (int i = 0; i < vertices; ++i) all[static_cast<std::size_t>(i)] = i;
-  const int half = moving.empty() ? samples : samples / 2;
+  const int half = moving.empty() ? 0 : samples / 2;
   std::vector<int> idx = spread_sample(all, samples - half);
   for (int i : spread_sample(moving, half))
     if (i >= 0 && i < vertices) idx.push_back(i);
@@ -347,20 +347,22 @@ CaseReport check_case(const CaseState& now, const CaseState& golden, const CaseP
       r.checks.push_back(c);
       continue;
     }
-    const std::optional<double> g = golden.values.size() > i ? golden.values[i] : std::nullopt;
-    const std::optional<double> n = now.values.size() > i ? now.values[i] : std::nullopt;
-    if (!g && !n) continue;  // does not apply to this case (e.g. band violations of a surface method)
-    c.golden = fmt(g, count);
-    c.now = fmt(n, count);
+    // Plain doubles with flags (GCC 12 sees optionals copied out of the vectors as maybe-uninitialised).
+    const bool has_g = golden.values.size() > i && golden.values[i].has_value();
+    const bool has_n = now.values.size() > i && now.values[i].has_value();
+    if (!has_g && !has_n) continue;  // does not apply to this case (e.g. band violations of a surface method)
+    const double gv = has_g ? *golden.values[i] : 0.0, nv = has_n ? *now.values[i] : 0.0;
+    c.golden = has_g ? fmt(gv, count) : "null";
+    c.now = has_n ? fmt(nv, count) : "null";
     if (name == "speed") {
       const double limit = fail_on_speed ? *fail_on_speed : 1.0 + rule.tolerance;
       c.tolerance = "×" + fmt(limit) + (fail_on_speed ? "" : " (reported only)");
       c.counts = fail_on_speed.has_value();
-      if (!g || !n || *g <= 0) {
+      if (!has_g || !has_n || gv <= 0) {
         c.verdict = Verdict::Same;
         c.note = "no ratio to compare";
       } else {
-        const double q = n.value_or(0.0) / g.value_or(1.0);
+        const double q = nv / gv;
         if (q > limit) {
           c.verdict = Verdict::Worse;
           c.note = "×" + fmt(q) + " slower than golden";
@@ -373,18 +375,18 @@ CaseReport check_case(const CaseState& now, const CaseState& golden, const CaseP
       continue;
     }
     c.tolerance = "±" + fmt(rule.tolerance, count) + (rule.max ? ", max " + fmt(*rule.max, count) : "");
-    if (!n) {
+    if (!has_n) {
       c.verdict = Verdict::Broken;
       c.note = "not measured now";
-    } else if (rule.max && *n > *rule.max) {
+    } else if (rule.max && nv > *rule.max) {
       c.verdict = Verdict::Worse;
       c.note = "above max " + fmt(*rule.max, count);
-    } else if (!g) {
+    } else if (!has_g) {
       c.verdict = Verdict::Better;
       c.note = "measured now, not in the golden record";
-    } else if (n.value_or(0.0) > g.value_or(0.0) + rule.tolerance) {
+    } else if (nv > gv + rule.tolerance) {
       c.verdict = Verdict::Worse;
-    } else if (n.value_or(0.0) < g.value_or(0.0) - rule.tolerance) {
+    } else if (nv < gv - rule.tolerance) {
       c.verdict = Verdict::Better;
     }
     r.checks.push_back(c);
@@ -396,18 +398,25 @@ std::string format_report(const std::vector<CaseReport>& reports) {
   std::size_t w = 4;
   for (const auto& r : reports) w = std::max(w, r.id.size());
   std::string out;
-  char buf[512];
-  std::snprintf(buf, sizeof buf, "%-*s  %-18s  %-12s  %-12s  %-24s  %s\n", static_cast<int>(w), "case", "property",
-                "golden", "now", "tolerance", "verdict");
-  out += buf;
+  // Columns padded by characters, not bytes ("±", "×", "≤" are two or three bytes of UTF-8).
+  const auto line = [&](const std::string& id, const std::string& property, const std::string& golden,
+                        const std::string& now, const std::string& tolerance, const std::string& verdict) {
+    const auto pad = [](std::string t, std::size_t width) {
+      std::size_t chars = 0;
+      for (unsigned char ch : t) chars += (ch & 0xC0) != 0x80;
+      if (chars < width) t.append(width - chars, ' ');
+      return t;
+    };
+    out += pad(id, w) + "  " + pad(property, 18) + "  " + pad(golden, 12) + "  " + pad(now, 12) + "  " +
+           pad(tolerance, 22) + "  " + verdict + "\n";
+  };
+  line("case", "property", "golden", "now", "tolerance", "verdict");
   int regressed = 0, improved = 0, skipped = 0, same = 0;
   bool any_better = false;
   for (const auto& r : reports) {
     if (r.skipped) {
       ++skipped;
-      std::snprintf(buf, sizeof buf, "%-*s  %-18s  %-12s  %-12s  %-24s  %s\n", static_cast<int>(w), r.id.c_str(), "-",
-                    "-", "-", "-", ("skipped: " + r.skip_reason).c_str());
-      out += buf;
+      line(r.id, "-", "-", "-", "-", "skipped: " + r.skip_reason);
       continue;
     }
     bool first = true;
@@ -415,10 +424,7 @@ std::string format_report(const std::vector<CaseReport>& reports) {
       std::string verdict = verdict_name(c.verdict);
       if (!c.counts && c.verdict == Verdict::Worse) verdict += " (not counted)";
       if (!c.note.empty()) verdict += ": " + c.note;
-      std::snprintf(buf, sizeof buf, "%-*s  %-18s  %-12s  %-12s  %-24s  %s\n", static_cast<int>(w),
-                    first ? r.id.c_str() : "", c.property.c_str(), c.golden.c_str(), c.now.c_str(),
-                    c.tolerance.c_str(), verdict.c_str());
-      out += buf;
+      line(first ? r.id : "", c.property, c.golden, c.now, c.tolerance, verdict);
       first = false;
     }
     any_better = any_better || r.improved();

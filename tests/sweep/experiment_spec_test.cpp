@@ -92,6 +92,9 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{R"({"name":"n","scenarios":[3],"methods":["vfsd"],"amounts":[1]})", "scenarios[0]"},
                       BadCase{R"({"name":"n","scenarios":[{"label":"x"}],"methods":["vfsd"],"amounts":[1]})", "scenarios[0].file"},
                       BadCase{R"({"name":"n","scenarios":[{"file":"a.json","opt":true}],"methods":["vfsd"],"amounts":[1]})", "scenarios[0].opt"},
+                      BadCase{R"({"name":"n","scenarios":[{"file":"a.json","tolerance":0}],"methods":["vfsd"],"amounts":[1]})", "scenarios[0].tolerance"},
+                      BadCase{R"({"name":"n","scenarios":[{"file":"a.json","tolerance":"1e-4"}],"methods":["vfsd"],"amounts":[1]})", "scenarios[0].tolerance"},
+                      BadCase{R"({"name":"n","scenarios":[{"file":"a.json","inner_weight":-1}],"methods":["vfsd"],"amounts":[1]})", "scenarios[0].inner_weight"},
                       BadCase{R"({"name":"n","scenarios":[{"file":"a.json","optional":1}],"methods":["vfsd"],"amounts":[1]})", "scenarios[0].optional"},
                       BadCase{R"({"name":"n","scenarios":[{"file":"a.json","label":"a/b"}],"methods":["vfsd"],"amounts":[1]})", "scenarios[0].label"},
                       BadCase{R"({"name":"n","scenarios":["a.json","x/a.json"],"methods":["vfsd"],"amounts":[1]})", "scenarios[1]"},
@@ -118,6 +121,18 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"{" BASE R"(,"space_map":1})", "space_map"},
                       BadCase{"{" BASE R"(,"reports":["table2"]})", "reports[0]"},
                       BadCase{"{" BASE R"(,"output":false})", "output"}));
+
+// An entry's "tolerance" and "inner_weight" replace the scenario's (the runner applies them).
+TEST(ExperimentSpec, EntryOverridesToleranceAndInnerWeight) {
+  const ExperimentSpec s = parse_experiment(
+      R"({"name":"n","scenarios":["a.json",{"file":"a.json","label":"loose","tolerance":1e-4,"inner_weight":2}],
+          "methods":["vfsd"],"amounts":[1]})",
+      "e.json");
+  EXPECT_FALSE(s.scenarios[0].tolerance.has_value());
+  EXPECT_FALSE(s.scenarios[0].inner_weight.has_value());
+  EXPECT_EQ(s.scenarios[1].tolerance, 1e-4);
+  EXPECT_EQ(s.scenarios[1].inner_weight, 2.0);
+}
 
 TEST(ExperimentSpec, NotJsonAndMissingFile) {
   EXPECT_THROW(parse_experiment("{", "e.json"), InvalidInput);

@@ -105,6 +105,23 @@ TEST(RegressionSuite, BadFieldsNameTheirKey) {
   EXPECT_THROW(parse_suite(R"({"name": "s"})", kSuite), InvalidInput);
 }
 
+// The committed suites parse, and every case of the quick suite (which CI runs) has a readable golden
+// record, except optional entries (the GLSL backend without a GL context when it was recorded).
+TEST(RegressionSuite, CommittedSuitesParseAndQuickHasItsGoldenRecords) {
+  const fs::path dir = fs::path(VFSD_SOURCE_DIR) / "experiments" / "regression";
+  EXPECT_NO_THROW(load_suite(dir / "full.json"));
+  const RegressionSuite quick = load_suite(dir / "quick.json");
+  int read = 0;
+  for (const Cell& c : enumerate_cells(quick.experiment)) {
+    const fs::path g = quick.golden_dir / (case_id(c) + ".json");
+    if (quick.experiment.methods[static_cast<std::size_t>(c.method)].optional && !fs::exists(g)) continue;
+    const CaseState s = read_golden(g);
+    EXPECT_EQ(s.id, case_id(c));
+    ++read;
+  }
+  EXPECT_GE(read, 70);
+}
+
 TEST(RegressionSuite, CaseIdDropsTheCellIndex) {
   Cell c;
   c.id = "0007-box-vfsd-glsl-a1.0000";
@@ -158,7 +175,7 @@ TEST(GoldenRecord, CorruptOrMissingNamesThePath) {
   std::string good = golden_text(state(1, 0));
   fails(good.replace(good.find("\"status\": \"ok\""), 14, "\"status\": \"meh\""), "key 'status'");
   good = golden_text(state(1, 0));
-  fails(good.replace(good.find("\"indices\": [1,5]"), 16, "\"indices\": [1,50]"), "out of range");
+  fails(good.replace(good.find("\"indices\": [1,5]"), 16, "\"indices\": [1,50]"), "key 'fingerprint.indices': 50 out of range");
   try {
     read_golden(dir / "none.json");
     ADD_FAILURE();
