@@ -150,3 +150,26 @@ TEST_F(Regress, BadSuiteIsBadInput) {
 }
 
 }  // namespace
+
+namespace {
+
+// `vfsd experiment` exits 1 when a cell failed and says how many (issue 19); --allow-failures keeps
+// the old exit 0. The failing scenario parses as JSON but lacks its keys: its cells fail, the others run.
+TEST(ExperimentExit, FailedCellsExitOneUnlessAllowed) {
+  const fs::path dir = cli::temp_dir("vfsd_experiment_exit");
+  std::ofstream(dir / "broken.json") << R"({"name": "broken"})";
+  std::ofstream(dir / "e.json") << R"({"name": "e", "scenarios": [")" << cli::scenario_dir()
+                                << R"(box_bend90.json", "broken.json"], "methods": ["rigid-handle"], "amounts": [1],
+      "repetitions": 1, "metrics": ["volume"]})";
+  fs::remove_all(dir / "o1");
+  const cli::CliRun r = vfsd("experiment " + (dir / "e.json").string() + " -o " + (dir / "o1").string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("1 of 2 cells FAILED"));
+  fs::remove_all(dir / "o2");
+  const cli::CliRun a =
+      vfsd("experiment " + (dir / "e.json").string() + " -o " + (dir / "o2").string() + " --allow-failures");
+  EXPECT_EQ(a.code, 0) << a.out;
+  EXPECT_THAT(a.out, HasSubstr("2 cells run (1 failed)"));
+}
+
+}  // namespace

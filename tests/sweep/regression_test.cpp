@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "core/errors.h"
+#include "methods/method_registry.h"
 #include "sweep/regression.h"
 #include "sweep/regression_suite.h"
 
@@ -120,6 +121,11 @@ TEST(RegressionSuite, CommittedSuitesParseAndQuickHasItsGoldenRecords) {
     ++read;
   }
   EXPECT_GE(read, 70);
+  // Every registered method is in the quick suite (a new method joins it with its golden records).
+  for (const MethodInfo& m : method_registry())
+    EXPECT_TRUE(std::any_of(quick.experiment.methods.begin(), quick.experiment.methods.end(),
+                            [&](const MethodEntry& e) { return e.name == m.name; }))
+        << m.name << " is not in experiments/regression/quick.json";
 }
 
 TEST(RegressionSuite, CaseIdDropsTheCellIndex) {
