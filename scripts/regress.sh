@@ -4,6 +4,7 @@
 # size series and the deform pass), then `vfsd regress`. Exit code: vfsd regress's (0 nothing worse,
 # 1 a regression, 2 bad input).
 # Usage: scripts/regress.sh [quick|full|SUITE.json] [vfsd regress options: --update, --junit F, ...]
+#        (relative -o and --junit paths are taken from the repository root)
 # Env: BUILD_DIR (default build). The suites name datasets/scenarios/ of the repository root.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -13,6 +14,7 @@ case "$suite" in
   quick|full) suite="$root/experiments/regression/$suite.json" ;;
 esac
 [ -f "$suite" ] || { echo "regress: no suite '$suite' (quick, full or a SUITE.json)" >&2; exit 2; }
+suite="$(cd "$(dirname "$suite")" && pwd)/$(basename "$suite")"
 build="${BUILD_DIR:-$root/build}"
 vfsd="$build/bin/vfsd"
 [ -x "$vfsd" ] || { echo "regress: $vfsd missing: build first (scripts/build.sh)" >&2; exit 2; }
@@ -39,4 +41,7 @@ if [ -n "$missing" ]; then
     || { tail -20 "$build/regress-datasets.log" >&2; echo "regress: datasets failed (log: $build/regress-datasets.log)" >&2; exit 2; }
   echo "regress: datasets generated in $(( $(date +%s) - start )) s"
 fi
+# From the repository root: the run folder defaults to results/regression/<suite name>, and relative
+# -o / --junit paths are taken from there.
+cd "$root"
 exec "$vfsd" regress "$suite" "$@"
