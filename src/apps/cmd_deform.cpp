@@ -1,5 +1,6 @@
 // vfsd deform SCENARIO [--method M] [--amount λ] [--threads N] [-o OUT.(off|ply|obj|stl)] [--report R.json]
-//             [--metrics a,b] [--field-distortion] [--space-map]
+//             [--metrics a,b] [--field-distortion] [--space-map] [--refine [EPS]] [--max-vertices N]
+//             [--jacobian-normals] [--export-normals N.csv]
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -7,7 +8,9 @@
 #include "apps/command.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "deform/jacobian_normals.h"
 #include "deform/tube_fatness.h"
+#include "core/statistics.h"
 #include "sweep/deformation_report.h"
 #include "mesh/io.h"
 #include "methods/method_registry.h"
@@ -30,7 +33,45 @@ struct DeformOptions {
   std::vector<std::string> metrics = default_metric_names();
   bool field_distortion = false;
   MetricOptions metric_options;
+  double refine_epsilon = 1e-3;
+  long long max_vertices = -1;  // -1: not given
+  bool jacobian_normals = false;
+  std::string export_normals;
 };
+
+/// The report's "jacobian_normals" block and, with a path, the CSV of both normals (docs/design.md).
+nlohmann::json jacobian_normals_block(const Problem& problem, double amount, const DeformResult& result, int threads,
+                                      const std::string& csv) {
+  const JacobianNormals jn = jacobian_normals(problem, amount, threads);
+  const std::vector<double> angle = normal_angles(jn.normals, result.normals);
+  std::vector<double> support;
+  double amax = 0.0;
+  int vmax = -1;
+  for (std::size_t v = 0; v < angle.size(); ++v) {
+    if (problem.regions.labels[v] == Region::Support) support.push_back(angle[v]);
+    if (angle[v] > amax || vmax < 0) {
+      amax = angle[v];
+      vmax = static_cast<int>(v);
+    }
+  }
+  constexpr double deg = 180.0 / M_PI;
+  if (!csv.empty()) {
+    std::string text = "vertex,region,mesh_nx,mesh_ny,mesh_nz,jacobian_nx,jacobian_ny,jacobian_nz,angle_deg\n";
+    char buf[320];
+    for (int v = 0; v < result.normals.rows(); ++v) {
+      std::snprintf(buf, sizeof buf, "%d,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", v,
+                    region_name(problem.regions.labels[v]), result.normals(v, 0), result.normals(v, 1),
+                    result.normals(v, 2), jn.normals(v, 0), jn.normals(v, 1), jn.normals(v, 2), angle[v] * deg);
+      text += buf;
+    }
+    write_text_atomically(csv, text);
+  }
+  return {{"angle_p95_deg", percentile(support, 0.95).value_or(0.0) * deg},
+          {"angle_max_deg", amax * deg},
+          {"angle_max_vertex", vmax},
+          {"ms", jn.ms},
+          {"mesh_normals_ms", result.normals_ms}};
+}
 
 std::string joined(const std::vector<std::string>& names) {
   std::string s;
@@ -58,7 +99,19 @@ Command add_deform_command(CLI::App& root) {
                 "also compute the OpenVDB field distortion (harmonic extension for every method; seconds)");
   app->add_flag("--space-map", opt->metric_options.vfsd_space_map,
                 "with --field-distortion and a VFSD method: sample the field's own flow (see metric.h caveat)");
-  return {app, [opt] {
+  CLI::Option* refine = app->add_option("--refine", opt->refine_epsilon,
+                                        "vfsd: flow-adaptive refinement at λ = 1 to chord deviation EPS x bbox "
+                                        "diagonal (default 1e-3; the scenario's \"refine\" block turns it on too)")
+                           ->expected(0, 1)
+                           ->default_str("1e-3");
+  app->add_option("--max-vertices", opt->max_vertices, "with --refine: vertex budget (default 8 x the vertices)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_flag("--jacobian-normals", opt->jacobian_normals,
+                "vfsd: also transport the rest normals by the deformation gradient and report their angle to the "
+                "mesh normals");
+  app->add_option("--export-normals", opt->export_normals,
+                  "vfsd: write mesh and Jacobian normals per vertex as CSV (implies --jacobian-normals)");
+  return {app, [opt, refine] {
             if (!opt->output.empty() && !is_supported_mesh_extension(opt->output))
               VFSD_THROW(InvalidInput, "--output '", opt->output, "': unknown mesh extension (use .off .ply .obj .stl)");
             VFSD_CHECK(std::isfinite(opt->amount), "--amount: must be finite, got ", opt->amount);
@@ -74,7 +127,29 @@ Command add_deform_command(CLI::App& root) {
             mo.threads = opt->threads;
             mo.backend = opt->backend;
             mo.precision = opt->precision;
-            auto deformer = make_deformer(opt->method, mo);
+            const bool refining = refine->count() > 0 || opt->max_vertices >= 0 ||
+                                  (problem->refine.has_value() && opt->method == "vfsd") ||
+                                  opt->method == "vfsd-refined";
+            std::string method = opt->method;
+            if (refining) {
+              VFSD_CHECK(method == "vfsd" || method == "vfsd-refined" || method == "vfsd-glsl", "--refine: method '",
+                         method, "' is no VFSD method (use vfsd)");
+              if (method == "vfsd-glsl") mo.backend = "glsl";
+              method = "vfsd-refined";
+              RefineSettings rs = problem->refine.value_or(RefineSettings{});
+              if (refine->count() > 0) {
+                VFSD_CHECK(std::isfinite(opt->refine_epsilon) && opt->refine_epsilon > 0, "--refine: epsilon must be > 0, got ",
+                           opt->refine_epsilon);
+                rs.epsilon = opt->refine_epsilon;
+              }
+              if (opt->max_vertices >= 0) rs.max_vertices = opt->max_vertices;
+              mo.refine = rs;
+            }
+            const bool want_normals = opt->jacobian_normals || !opt->export_normals.empty();
+            if (want_normals)
+              VFSD_CHECK(is_space_deformation(method), "--jacobian-normals: method '", method,
+                         "' is no space deformation (the baselines have no deformation gradient)");
+            auto deformer = make_deformer(method, mo);
             DeformResult result;
             try {
               deformer->prepare(problem);
@@ -88,13 +163,25 @@ Command add_deform_command(CLI::App& root) {
               std::cerr << "vfsd deform: " << opt->scenario << ": " << failure << "; nothing written\n";
               return static_cast<int>(kWorkFailed);
             }
-            const nlohmann::json report =
-                measured_report(*problem, *deformer, opt->amount, result, metrics, opt->metric_options);
+            const Problem& result_problem = deformer->result_problem() ? *deformer->result_problem() : *problem;
+            nlohmann::json report =
+                measured_report(result_problem, *deformer, opt->amount, result, metrics, opt->metric_options);
+            if (want_normals)
+              report["jacobian_normals"] =
+                  jacobian_normals_block(result_problem, opt->amount, result, opt->threads, opt->export_normals);
             // Final check before anything is written (issue 9): no NaN/Inf reaches a file.
             require_finite_json(report, opt->report.empty() ? opt->scenario + ": report" : opt->report);
-            if (!opt->output.empty()) write_mesh(opt->output, Mesh{result.positions, problem->rest.F});
+            if (!opt->output.empty()) write_mesh(opt->output, Mesh{result.positions, result_problem.rest.F});
             if (!opt->report.empty()) write_text_atomically(opt->report, report.dump(2) + "\n");
-            if (!opt->quiet) std::cout << summarize_report(report);
+            if (!opt->quiet) {
+              std::cout << summarize_report(report);
+              if (want_normals) {
+                const auto& j = report["jacobian_normals"];
+                std::cout << "  jacobian normals vs mesh normals: angle p95 (support) " << j["angle_p95_deg"].get<double>()
+                          << " deg, max " << j["angle_max_deg"].get<double>() << " deg; " << j["ms"].get<double>()
+                          << " ms (mesh normals " << j["mesh_normals_ms"].get<double>() << " ms)\n";
+              }
+            }
             return static_cast<int>(kOk);
           }};
 }

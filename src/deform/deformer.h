@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "deform/problem.h"
+#include "deform/refine_settings.h"
 #include "mesh/mesh.h"
 
 namespace vfsd {
@@ -49,6 +50,12 @@ class Deformer {
   /// A finer split of the last deform()'s time in milliseconds (e.g. upload, dispatch, readback,
   /// normals), merged into the report's "timing_ms"; empty for CPU methods.
   virtual std::vector<std::pair<std::string, double>> timing_split_ms() const { return {}; }
+  /// The problem whose rest mesh the results of deform() index, when it is not the prepared one (a
+  /// refining method's refined problem, deform/refined_vfsd_deformer.h): reports, metrics and written
+  /// meshes then use it. nullptr (default): the prepared problem.
+  virtual std::shared_ptr<const Problem> result_problem() const { return nullptr; }
+  /// The refinement report of a refining method (the report's "refinement" block); nullptr otherwise.
+  virtual const RefineReport* refinement() const { return nullptr; }
   /// Wall time of the last prepare(), in milliseconds.
   double setup_ms() const { return setup_ms_; }
 

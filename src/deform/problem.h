@@ -4,10 +4,12 @@
 /// H ∪ I move rigidly by the motion, O ∪ Fx stay, S is what each method computes (docs/design.md).
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "deform/integrator.h"
+#include "deform/refine_settings.h"
 #include "deform/regions.h"
 #include "field/blend.h"
 #include "field/polygon_distance.h"
@@ -33,6 +35,9 @@ struct Problem {
   RigidMotion motion;                            ///< the full motion (amount 1)
   bool quadratic_twist = false;                  ///< support vertices follow the quadratic twist field
   IntegratorSettings integration;                ///< atol already in mesh units
+  /// The scenario's "refine" block, if any: `vfsd deform` then refines (deform/refinement.h), and
+  /// vfsd-refined uses it unless given settings of its own.
+  std::optional<RefineSettings> refine;
 
   /// Target of a vertex under amount λ: T_λ(x) for H ∪ I, x for O ∪ Fx (what constraint-based
   /// methods impose on their boundary vertices).

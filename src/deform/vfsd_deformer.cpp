@@ -38,39 +38,46 @@ DeformResult VfsdDeformer::deform(double amount) {
 }
 
 void VfsdDeformer::integrate_support(const SupportPathLines& lines) {
-  const Problem& P = lines.problem;
-  const DeformationField field = make_vfsd_field(P, lines.motion);
+  kernel_code_ = integrate_vfsd_path_lines(lines.problem, lines.motion, lines.problem.rest.V, lines.support,
+                                           lines.positions, lines.stats, lines.violation, settings_);
+}
+
+std::string integrate_vfsd_path_lines(const Problem& P, const RigidMotion& motion, const Positions& starts,
+                                      const std::vector<int>& rows, Positions& out, std::vector<PathStats>& stats,
+                                      std::vector<unsigned char>& violation, const VfsdSettings& settings) {
+  VFSD_ASSERT(stats.size() == rows.size() && violation.size() == rows.size());
+  const DeformationField field = make_vfsd_field(P, motion);
   const auto velocity = [&field](const Eigen::Vector3d& x, double t) { return field.velocity(x, t); };
   const IntegratorSettings& is = P.integration;
-  const std::vector<int>& support = lines.support;
-  const bool batched = settings_.vectorized && is.method == Integrator::Dopri5 && FieldKernel::supports(field);
+  const std::vector<int>& support = rows;
+  const bool batched = settings.vectorized && is.method == Integrator::Dopri5 && FieldKernel::supports(field);
   std::optional<FieldKernel> kernel;
-  if (batched) kernel.emplace(field, settings_.kernel);
-  kernel_code_ = batched ? kernel_code_name(kernel->code()) : "scalar";
+  if (batched) kernel.emplace(field, settings.kernel);
+  std::string code = batched ? kernel_code_name(kernel->code()) : "scalar";
   auto work = [&](const tbb::blocked_range<int>& range) {
     if (batched) {
-      integrate_path_lines(*kernel, is, P.rest.V, support, range.begin(), range.end(), lines.positions, lines.stats,
-                           lines.violation);
+      integrate_path_lines(*kernel, is, starts, support, range.begin(), range.end(), out, stats, violation);
       return;
     }
     for (int i = range.begin(); i != range.end(); ++i) {
       const int v = support[i];
-      const Eigen::Vector3d x0 = P.rest.V.row(v).transpose();
+      const Eigen::Vector3d x0 = starts.row(v).transpose();
       const Eigen::Vector3d x1 = is.method == Integrator::Rk4
-                                     ? integrate_rk4(velocity, x0, 0.0, 1.0, is.rk4_steps, &lines.stats[i])
-                                     : integrate_dopri5(velocity, x0, 0.0, 1.0, is, &lines.stats[i], v);
-      lines.positions.row(v) = x1.transpose();
+                                     ? integrate_rk4(velocity, x0, 0.0, 1.0, is.rk4_steps, &stats[i])
+                                     : integrate_dopri5(velocity, x0, 0.0, 1.0, is, &stats[i], v);
+      out.row(v) = x1.transpose();
       const FieldState end = field.evaluate(x1, 1.0);
-      lines.violation[i] = end.delta_inner <= 0.0 || end.delta_outer <= 0.0;
+      violation[i] = end.delta_inner <= 0.0 || end.delta_outer <= 0.0;
     }
   };
   const tbb::blocked_range<int> all(0, static_cast<int>(support.size()), 64);
-  if (settings_.threads > 0) {
-    tbb::task_arena arena(settings_.threads);
+  if (settings.threads > 0) {
+    tbb::task_arena arena(settings.threads);
     arena.execute([&] { tbb::parallel_for(all, work); });
   } else {
     tbb::parallel_for(all, work);
   }
+  return code;
 }
 
 }  // namespace vfsd

@@ -49,4 +49,14 @@ class VfsdDeformer final : public Deformer {
   std::string kernel_code_;  ///< of the last deform(); empty before the first
 };
 
+/// The support path-line step of VfsdDeformer for any start points: integrates the rows `rows` of `starts`
+/// from t = 0 to 1 under `motion` (P's field, integrator and quadratic-twist choice) and writes the end
+/// points into the same rows of `out`; stats[i] and violation[i] (ends inside a tube) indexed like `rows`.
+/// A path line's end depends only on its start point (lane_driver.h), so a point integrated here ends
+/// where VfsdDeformer puts a support vertex at that rest position (the refinement relies on it).
+/// Returns the kernel code ("avx512-single", ..., "scalar"). 	hrow IntegrationFailure as the deformer.
+std::string integrate_vfsd_path_lines(const Problem& P, const RigidMotion& motion, const Positions& starts,
+                                      const std::vector<int>& rows, Positions& out, std::vector<PathStats>& stats,
+                                      std::vector<unsigned char>& violation, const VfsdSettings& settings);
+
 }  // namespace vfsd

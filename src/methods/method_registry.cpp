@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/errors.h"
+#include "deform/refined_vfsd_deformer.h"
 #include "deform/vfsd_deformer.h"
 #ifdef VFSD_HAVE_BASELINES
 #include "baselines/cgal_arap.h"
@@ -55,6 +56,13 @@ std::vector<MethodInfo> build_registry() {
       {"vfsd-glsl", {}, SpaceDeformation, "vfsd with the path lines integrated by a GLSL compute shader",
        {"preflight", "precision"}, [](const MethodOptions& o) { return make_vfsd("vfsd-glsl", "glsl", o); },
        kHaveGpu},
+      {"vfsd-refined", {}, SpaceDeformation,
+       "vfsd on the mesh refined where its chords depart from the flow (flow-adaptive refinement at λ = 1)",
+       {"threads", "backend", "preflight", "precision", "refine"},
+       [](const MethodOptions& o) -> std::unique_ptr<Deformer> {
+         return std::make_unique<RefinedVfsdDeformer>(make_vfsd("vfsd-refined", o.backend, o), o.refine,
+                                                      VfsdSettings{.threads = o.threads, .preflight = o.preflight});
+       }},
   };
 #ifdef VFSD_HAVE_BASELINES
   const std::vector<MethodInfo> baselines = {
@@ -109,7 +117,7 @@ const char* method_kind_name(MethodKind kind) {
 }
 
 const std::vector<std::string>& method_option_names() {
-  static const std::vector<std::string> names = {"threads", "backend", "preflight", "precision"};
+  static const std::vector<std::string> names = {"threads", "backend", "preflight", "precision", "refine"};
   return names;
 }
 

@@ -9,6 +9,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,10 +32,13 @@ struct MethodOptions {
   std::string backend = "cpu";      ///< vfsd: "cpu" or "glsl" (when built with the GPU module). Default "cpu".
   bool preflight = true;            ///< vfsd: refuse motions during which the tubes touch. Default true.
   std::string precision = "float";  ///< vfsd glsl backend: "float" or "double" (needs fp64). Default "float".
+  /// vfsd-refined: the refinement settings (deform/refine_settings.h); std::nullopt (default): the
+  /// scenario's "refine" block, else the RefineSettings defaults (ε = 1e-3).
+  std::optional<RefineSettings> refine;
 };
 
 /// The names of the MethodOptions fields, as MethodInfo::options spells them:
-/// {"threads", "backend", "preflight", "precision"}.
+/// {"threads", "backend", "preflight", "precision", "refine"}.
 const std::vector<std::string>& method_option_names();
 
 /// One registered method.

@@ -57,7 +57,9 @@ std::shared_ptr<Problem> build_problem(const Scenario& s, Mesh rest) {
     const double diag = bounding_box_diagonal(rest.V);
     is.atol = s.integration.tolerance * diag;
     const bool quadratic = s.motion.type == MotionType::Twist && s.motion.quadratic_twist;
-    return make_problem(s.name, std::move(rest), std::move(b), s.knob, motion, is, quadratic);
+    auto problem = make_problem(s.name, std::move(rest), std::move(b), s.knob, motion, is, quadratic);
+    problem->refine = s.refine;
+    return problem;
   } catch (const InvalidInput& e) {
     const std::string what = e.what();
     const std::string prefix = label(s) + ": ";

@@ -183,6 +183,27 @@ IntegrationSpec parse_integration(const Reader& r, const json& j) {
   return s;
 }
 
+RefineSettings parse_refine(const Reader& r, const json& j) {
+  r.object(j, "refine");
+  r.only_keys(j, "refine", {"epsilon", "max_vertices", "relative", "normal_angle_deg"});
+  RefineSettings s;
+  if (const json* e = r.optional(j, "epsilon")) s.epsilon = r.positive(*e, "refine.epsilon");
+  if (const json* m = r.optional(j, "max_vertices")) {
+    s.max_vertices = r.integer(*m, "refine.max_vertices");
+    if (s.max_vertices < 0) r.fail("refine.max_vertices", detail::concat("must be >= 0 (0: 8 x the vertices), got ", s.max_vertices));
+  }
+  if (const json* x = r.optional(j, "relative")) {
+    s.relative = r.number(*x, "refine.relative");
+    if (s.relative < 0.0) r.fail("refine.relative", detail::concat("must be >= 0 (0: off), got ", s.relative));
+  }
+  if (const json* a = r.optional(j, "normal_angle_deg")) {
+    s.normal_angle_deg = r.number(*a, "refine.normal_angle_deg");
+    if (s.normal_angle_deg < 0.0 || s.normal_angle_deg >= 180.0)
+      r.fail("refine.normal_angle_deg", detail::concat("must be in [0, 180) (0: off), got ", s.normal_angle_deg));
+  }
+  return s;
+}
+
 json vec_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 json boundary_json(const BoundarySpec& b) {
@@ -218,7 +239,7 @@ Scenario parse_scenario(const std::string& json_text, const std::filesystem::pat
   const Reader r(file);
   if (!root.is_object()) VFSD_THROW(InvalidInput, file, ": expected a JSON object at the top level, got ",
                                     type_name(root));
-  r.only_keys(root, "", {"name", "mesh", "boundaries", "handle", "motion", "integration"});
+  r.only_keys(root, "", {"name", "mesh", "boundaries", "handle", "motion", "integration", "refine"});
 
   Scenario s;
   s.source = source;
@@ -253,6 +274,7 @@ Scenario parse_scenario(const std::string& json_text, const std::filesystem::pat
                                (s.motion.type == MotionType::Rotate ? "rotate" : "twist") + "' (the rotation centre)");
 
   if (const json* integration = r.optional(root, "integration")) s.integration = parse_integration(r, *integration);
+  if (const json* refine = r.optional(root, "refine")) s.refine = parse_refine(r, *refine);
   return s;
 }
 
@@ -320,6 +342,11 @@ std::string scenario_to_json(const Scenario& s) {
     integration["steps"] = s.integration.steps;
   }
   root["integration"] = integration;
+  if (s.refine)
+    root["refine"] = {{"epsilon", s.refine->epsilon},
+                      {"max_vertices", s.refine->max_vertices},
+                      {"relative", s.refine->relative},
+                      {"normal_angle_deg", s.refine->normal_angle_deg}};
   return root.dump(2) + "\n";
 }
 

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "deform/refine_settings.h"  // plain struct, no link dependency
+
 namespace vfsd {
 
 /// One implicit boundary: a closed polygon (last point joins the first) with its tube threshold.
@@ -48,6 +50,9 @@ struct Scenario {
   std::optional<Eigen::Vector3d> joint;   ///< rotation centre; required by rotate and twist
   MotionSpec motion;
   IntegrationSpec integration;
+  /// "refine": {"epsilon", "max_vertices", "relative", "normal_angle_deg"} (all optional, defaults of
+  /// RefineSettings): flow-adaptive refinement for `vfsd deform` and vfsd-refined (docs/design.md).
+  std::optional<RefineSettings> refine;
 };
 
 /// Parses scenario JSON text. `source` names the file in messages and anchors relative mesh paths.

@@ -11,7 +11,35 @@ namespace vfsd {
 
 using nlohmann::json;
 
-json deformation_report(const Problem& problem, const Deformer& deformer, double amount, const DeformResult& result) {
+json refinement_json(const RefineReport& rr) {
+  json rounds = json::array();
+  for (const RefineRound& x : rr.rounds)
+    rounds.push_back({{"evaluated", x.evaluated},
+                      {"max_deviation", x.max_deviation},
+                      {"marked_chord", x.marked_chord},
+                      {"marked_relative", x.marked_relative},
+                      {"marked_normal", x.marked_normal},
+                      {"normal_angle_max_deg", x.normal_angle_max_deg},
+                      {"added", x.added}});
+  return {{"epsilon", rr.settings.epsilon},
+          {"max_vertices", rr.settings.max_vertices},
+          {"relative", rr.settings.relative},
+          {"normal_angle_deg", rr.settings.normal_angle_deg},
+          {"vertices_before", rr.vertices_before},
+          {"vertices_after", rr.vertices_after},
+          {"faces_before", rr.faces_before},
+          {"faces_after", rr.faces_after},
+          {"epsilon_reached", rr.epsilon_reached},
+          {"normal_angle_p95_deg", rr.normal_angle_p95_deg},
+          {"normal_angle_max_deg", rr.normal_angle_max_deg},
+          {"stop_reason", rr.stop_reason},
+          {"path_lines", rr.path_lines},
+          {"ms", rr.ms},
+          {"rounds", rounds}};
+}
+
+json deformation_report(const Problem& prepared, const Deformer& deformer, double amount, const DeformResult& result) {
+  const Problem& problem = deformer.result_problem() ? *deformer.result_problem() : prepared;
   json r;
   r["scenario"] = problem.name;
   r["method"] = deformer.method();
@@ -33,6 +61,7 @@ json deformation_report(const Problem& problem, const Deformer& deformer, double
     r["backend_info"] = json::object();
     for (const auto& [key, value] : info) r["backend_info"][key] = value;
   }
+  if (const RefineReport* rr = deformer.refinement()) r["refinement"] = refinement_json(*rr);
   r["integration"] = nullptr;
   if (result.integration) {
     const auto& s = *result.integration;
@@ -45,8 +74,9 @@ json deformation_report(const Problem& problem, const Deformer& deformer, double
   return r;
 }
 
-json measured_report(const Problem& problem, const Deformer& deformer, double amount, const DeformResult& result,
+json measured_report(const Problem& prepared, const Deformer& deformer, double amount, const DeformResult& result,
                      const std::vector<std::string>& metrics, const MetricOptions& options) {
+  const Problem& problem = deformer.result_problem() ? *deformer.result_problem() : prepared;
   json r = deformation_report(problem, deformer, amount, result);
   MetricInput in;
   in.rest = &problem.rest;
@@ -127,6 +157,16 @@ std::string summarize_report(const json& r) {
     os << "  integr.   steps mean " << s["steps_mean"].get<double>() << ", max " << s["steps_max"] << ", rejected "
        << s["rejected"] << ", evaluations " << s["evaluations"] << ", band violations " << s["band_violations"]
        << "\n";
+  }
+  if (r.contains("refinement")) {
+    const auto& f = r["refinement"];
+    std::string added;
+    for (const auto& x : f["rounds"]) added += (added.empty() ? "" : " ") + std::to_string(x["added"].get<long long>());
+    os << "  refine    " << f["vertices_before"] << " -> " << f["vertices_after"] << " vertices (added per round: "
+       << added << "), epsilon reached " << std::scientific << f["epsilon_reached"].get<double>() << std::fixed
+       << " (target " << std::scientific << f["epsilon"].get<double>() << std::fixed << "), normal angle p95 "
+       << f["normal_angle_p95_deg"].get<double>() << " max " << f["normal_angle_max_deg"].get<double>()
+       << " deg, stop " << f["stop_reason"].get<std::string>() << ", " << f["ms"].get<double>() << " ms\n";
   }
   if (r.contains("metrics")) os << summarize_metrics(r["metrics"]);
   return os.str();

@@ -15,7 +15,9 @@
 namespace vfsd {
 
 /// The report without its metrics block: scenario, method, backend, amount, sizes, region counts,
-/// timing_ms (setup, deform, normals, total, split_*), backend_info, integration statistics.
+/// timing_ms (setup, deform, normals, total, split_*), backend_info, integration statistics and, for a
+/// refining method, "refinement" (docs/design.md). A deformer with a result_problem() (vfsd-refined) is
+/// reported on that problem (its refined mesh) instead of `problem`; so is measured_report().
 nlohmann::json deformation_report(const Problem& problem, const Deformer& deformer, double amount,
                                   const DeformResult& result);
 
@@ -35,6 +37,9 @@ std::string result_failure(const DeformResult& result, const std::string& method
 /// SolverFailure (exit 1) naming `what` and the key path of the first one, e.g. "R.json: non-finite
 /// number (nan) at key 'metrics.volume_change_pct'; nothing written".
 void require_finite_json(const nlohmann::json& j, const std::string& what);
+
+/// The report's "refinement" block of a RefineReport (docs/design.md "Report (JSON) keys").
+nlohmann::json refinement_json(const RefineReport& report);
 
 /// A one-screen human summary of a report (the metric lines come from the metric registry).
 std::string summarize_report(const nlohmann::json& report);

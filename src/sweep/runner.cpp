@@ -543,7 +543,8 @@ class Sweep {
     }
     require_finite_result(last, method.name);  // before the metrics, which refuse non-finite positions
     Stopwatch msw;
-    const Problem& problem = *loaded.problem;
+    // A refining method's results index its refined problem (Deformer::result_problem()).
+    const Problem& problem = deformer.result_problem() ? *deformer.result_problem() : *loaded.problem;
     record["report"] = settings_.make_report
                            ? settings_.make_report(problem, deformer, cell.amount, last, spec_.metrics)
                            : measured_report(problem, deformer, cell.amount, last, spec_.metrics, metric_options());

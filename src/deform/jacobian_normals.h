@@ -1,0 +1,41 @@
+#pragma once
+/// \file jacobian_normals.h
+/// Normals from the Jacobian (paper Sec. 5's alternative to recomputing mesh normals; docs/method.md
+/// "Jacobian normals"): a rest normal n is carried by the deformation gradient F of the piecewise VFSD
+/// deformation as n' ∝ F⁻ᵀ n (cofactor transport of a surface normal). F is R_λ on H ∪ I (the closed-form
+/// rigid motion), I on O ∪ Fx and, on the support, the variational equation integrated along the path line
+/// (deform/flow_gradient.h). The angle between these normals and the deformed mesh's normals is large where
+/// the mesh under-resolves the flow: a fold-over predictor, and the second criterion of the refinement
+/// (deform/refinement.h).
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "deform/problem.h"
+#include "deform/regions.h"
+
+namespace vfsd {
+
+/// F of the piecewise deformation under `motion` at `points` (rows), each with its region label.
+/// Support points are integrated in parallel (`threads`: 0 = all), the others are closed form.
+/// \throw IntegrationFailure where a support path line cannot be integrated.
+std::vector<Eigen::Matrix3d> deformation_gradients(const Problem& problem, const RigidMotion& motion,
+                                                   const Positions& points, const std::vector<Region>& labels,
+                                                   int threads = 0);
+
+/// n'_v = F_v⁻ᵀ n_v normalised (zero where n_v is zero). \pre F.size() == rest_normals.rows().
+Positions transport_normals(const std::vector<Eigen::Matrix3d>& F, const Positions& rest_normals);
+
+/// Angle in radians between rows a_v and b_v (unit vectors; 0 where either is zero).
+std::vector<double> normal_angles(const Positions& a, const Positions& b);
+
+/// The Jacobian normals of the problem's vertices under amount λ: rest mesh normals (vertex_normals of
+/// the rest mesh) transported by deformation_gradients of every vertex.
+struct JacobianNormals {
+  Positions normals;                        ///< #V×3 unit normals F⁻ᵀ n / |F⁻ᵀ n|
+  std::vector<Eigen::Matrix3d> gradients;   ///< #V deformation gradients
+  double ms = 0.0;                          ///< wall time (gradients and transport)
+};
+JacobianNormals jacobian_normals(const Problem& problem, double amount, int threads = 0);
+
+}  // namespace vfsd

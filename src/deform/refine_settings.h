@@ -1,0 +1,60 @@
+#pragma once
+/// \file refine_settings.h
+/// Settings and report of the flow-adaptive refinement (deform/refinement.h, docs/method.md
+/// "Flow-adaptive refinement"); kept apart so Problem and Deformer can carry them without the algorithm.
+
+#include <string>
+#include <vector>
+
+namespace vfsd {
+
+struct RefineSettings {
+  /// Chord deviation |φ(m) − ½(φ(a) + φ(b))| of an edge (m its rest midpoint) above which the edge is split,
+  /// relative to the bounding-box diagonal. Default 1e-3 (scenario "refine.epsilon", `--refine EPS`).
+  double epsilon = 1e-3;
+  /// Vertex budget: refinement stops before the mesh exceeds this many vertices; 0 (default) = 8 × the
+  /// original count (scenario "refine.max_vertices", `--max-vertices`).
+  long long max_vertices = 0;
+  /// Also split an edge whose chord deviation exceeds this fraction of its deformed length (the edge
+  /// bends by more than ~45° at 0.1), once the deviation exceeds 5 % of epsilon × diagonal; 0 = off.
+  /// Default 0.1 (scenario "refine.relative").
+  double relative = 0.1;
+  /// Also split the support edges at a vertex whose Jacobian normal (deform/jacobian_normals.h) and mesh
+  /// normal differ by more than this angle, in degrees; 0 = off. Default 20 (scenario "refine.normal_angle_deg").
+  double normal_angle_deg = 20.0;
+  /// Edges shorter than this fraction of the diagonal at rest are never split. Default 1e-6.
+  double min_edge = 1e-6;
+  /// At most this many rounds. Default 40.
+  int max_rounds = 40;
+
+  /// \throw InvalidInput naming the field for a non-finite or out-of-range value.
+  void validate() const;
+};
+
+/// One round of refinement: the edges that exceeded a criterion and the vertices the split added.
+struct RefineRound {
+  long long evaluated = 0;       ///< edges whose midpoint was mapped this round (new candidate edges)
+  double max_deviation = 0.0;    ///< largest chord deviation over all candidate edges, × 1/diagonal
+  long long marked_chord = 0;    ///< edges over epsilon
+  long long marked_relative = 0; ///< further edges over the relative criterion
+  long long marked_normal = 0;   ///< further edges at vertices over the normal angle
+  double normal_angle_max_deg = 0.0;  ///< largest Jacobian-vs-mesh normal angle this round
+  long long added = 0;           ///< vertices added by the split (marked edges and their closure)
+};
+
+struct RefineReport {
+  RefineSettings settings;            ///< as run (max_vertices resolved)
+  long long vertices_before = 0, vertices_after = 0;
+  long long faces_before = 0, faces_after = 0;
+  std::vector<RefineRound> rounds;    ///< the last round evaluates and adds nothing unless the budget stopped it
+  double epsilon_reached = 0.0;       ///< the largest chord deviation left, × 1/diagonal
+  double normal_angle_p95_deg = 0.0;  ///< Jacobian-vs-mesh normal angle left (0 when the criterion is off)
+  double normal_angle_max_deg = 0.0;
+  /// "converged" (no edge over a criterion), "budget" (max_vertices), "rounds" (max_rounds) or
+  /// "min_edge" (only edges shorter than min_edge exceed a criterion).
+  std::string stop_reason;
+  long long path_lines = 0;           ///< midpoints integrated (support midpoints; others are closed form)
+  double ms = 0.0;                    ///< wall time of the refinement (λ = 1 deformation included)
+};
+
+}  // namespace vfsd

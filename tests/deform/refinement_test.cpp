@@ -1,0 +1,124 @@
+// Flow-adaptive refinement (deform/refinement.h): terminates, conforming, rest geometry kept, regions of
+// new vertices from the continuous region function, and the refined mesh deforms as the refinement said.
+#include "deform/refinement.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "deform/refined_vfsd_deformer.h"
+#include "mesh/edge_bisection.h"
+#include "support/scenarios.h"
+
+namespace vfsd {
+namespace {
+
+std::shared_ptr<Problem> coarse_cylinder() { return test::cylinder_problem({.segments = 16, .rings = 20}); }
+
+void expect_closed_manifold(const Mesh& m) {
+  std::map<std::pair<int, int>, int> half;
+  for (int f = 0; f < m.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c) ++half[{m.F(f, c), m.F(f, (c + 1) % 3)}];
+  int bad = 0;
+  for (const auto& [e, n] : half) bad += n != 1 || half.count({e.second, e.first}) != 1;
+  EXPECT_EQ(bad, 0) << "half-edges without exactly one opposite (T-junctions or flipped faces)";
+}
+
+TEST(Refinement, TerminatesConformingWithTheRestGeometryAndRegions) {
+  const auto P = coarse_cylinder();
+  const Refinement r = refine_problem(P, {.epsilon = 1e-3});
+  const Problem& Q = *r.problem;
+  const int n = P->rest.num_vertices();
+  EXPECT_EQ(r.report.stop_reason, "converged");
+  EXPECT_LE(r.report.epsilon_reached, 1e-3);
+  EXPECT_GT(Q.rest.num_vertices(), n);
+  long long added = 0;
+  for (const RefineRound& x : r.report.rounds) added += x.added;
+  EXPECT_EQ(added, Q.rest.num_vertices() - n);
+  EXPECT_EQ(r.report.rounds.back().added, 0);
+  expect_closed_manifold(Q.rest);
+  const double v0 = signed_volume(P->rest.V, P->rest.F);
+  EXPECT_LT(std::abs(signed_volume(Q.rest.V, Q.rest.F) - v0) / std::abs(v0), 1e-12);
+  // Original vertices first, same index, place and region.
+  EXPECT_TRUE((Q.rest.V.topRows(n).array() == P->rest.V.array()).all());
+  for (int v = 0; v < n; ++v) EXPECT_EQ(Q.regions.labels[v], P->regions.labels[v]) << v;
+  // New vertices: the bands are the tubes; no face joins regions a band separates.
+  const Boundaries& b = Q.boundaries;
+  for (int v = n; v < Q.rest.num_vertices(); ++v) {
+    const Eigen::Vector3d x = Q.rest.V.row(v);
+    EXPECT_EQ(Q.regions.labels[v] == Region::InnerBand, b.inner.value(x) <= b.params.t_inner) << v;
+    EXPECT_EQ(Q.regions.labels[v] == Region::OuterBand, b.outer.value(x) <= b.params.t_outer) << v;
+  }
+  int counted = 0;
+  for (int c = 0; c < 5; ++c) counted += Q.regions.counts[c];
+  EXPECT_EQ(counted, Q.rest.num_vertices());
+  for (int f = 0; f < Q.rest.num_faces(); ++f) {
+    bool has[5] = {};
+    for (int c = 0; c < 3; ++c) has[static_cast<int>(Q.regions.labels[Q.rest.F(f, c)])] = true;
+    EXPECT_FALSE((has[0] && has[2]) || (has[2] && has[4]) || (has[0] && has[4])) << "face " << f;
+  }
+  // The refined problem deforms at λ = 1 to what the refinement measured (path lines depend on their start only).
+  VfsdDeformer d;
+  d.prepare(r.problem);
+  const DeformResult full = d.deform(1.0);
+  EXPECT_LT((full.positions - r.deformed).cwiseAbs().maxCoeff(), 1e-12);
+  // Every chord is now within ε of the flow image of its midpoint.
+  const EdgeFaces ef = edge_faces(Q.rest.F);
+  int checked = 0;
+  for (const auto& [k, faces] : ef) {
+    const MeshEdge e = MeshEdge::from_key(k);
+    if (Q.regions.labels[e.a] != Region::Support || Q.regions.labels[e.b] != Region::Support) continue;
+    if (++checked % 7) continue;  // a sample: one path line each
+    Positions mid(1, 3);
+    mid.row(0) = 0.5 * (Q.rest.V.row(e.a) + Q.rest.V.row(e.b));
+    Positions out = mid;
+    std::vector<PathStats> st(1);
+    std::vector<unsigned char> vi(1);
+    integrate_vfsd_path_lines(Q, Q.motion, mid, {0}, out, st, vi, {});
+    const double dev = (out.row(0) - 0.5 * (full.positions.row(e.a) + full.positions.row(e.b))).norm();
+    EXPECT_LE(dev, 1e-3 * Q.bbox_diagonal * (1 + 1e-9)) << e.a << "-" << e.b;
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(Refinement, StopsAtTheVertexBudget) {
+  const auto P = coarse_cylinder();
+  const int n = P->rest.num_vertices();
+  const Refinement r = refine_problem(P, {.epsilon = 1e-4, .max_vertices = n + 60});
+  EXPECT_EQ(r.report.stop_reason, "budget");
+  EXPECT_LE(r.problem->rest.num_vertices(), n + 60);
+  EXPECT_GT(r.problem->rest.num_vertices(), n);
+  EXPECT_GT(r.report.epsilon_reached, 1e-4);
+  expect_closed_manifold(r.problem->rest);
+}
+
+TEST(Refinement, IdentityMotionAddsNothing) {
+  const auto P = test::cylinder_problem({.segments = 16, .rings = 20, .motion = R"({"type":"rotate","axis":[1,0,0],"angle_deg":0})"});
+  const Refinement r = refine_problem(P, {});
+  EXPECT_EQ(r.problem->rest.num_vertices(), P->rest.num_vertices());
+  EXPECT_EQ(r.report.stop_reason, "converged");
+}
+
+TEST(Refinement, RejectsInvalidSettings) {
+  const auto P = coarse_cylinder();
+  EXPECT_THROW(refine_problem(P, {.epsilon = 0.0}), InvalidInput);
+  EXPECT_THROW(refine_problem(P, {.epsilon = std::nan("")}), InvalidInput);
+  EXPECT_THROW(refine_problem(P, {.max_vertices = -1}), InvalidInput);
+  EXPECT_THROW(refine_problem(P, {.normal_angle_deg = 180.0}), InvalidInput);
+}
+
+TEST(RefinedVfsdDeformer, DeformsTheRefinedMeshForEveryAmount) {
+  const auto P = coarse_cylinder();
+  RefinedVfsdDeformer d(std::make_unique<VfsdDeformer>(), RefineSettings{.epsilon = 2e-3}, {});
+  EXPECT_EQ(d.result_problem(), nullptr);
+  d.prepare(P);
+  ASSERT_NE(d.result_problem(), nullptr);
+  ASSERT_NE(d.refinement(), nullptr);
+  const int nv = d.result_problem()->rest.num_vertices();
+  EXPECT_EQ(d.refinement()->vertices_after, nv);
+  for (double a : {0.0, 0.5, 1.0}) EXPECT_EQ(d.deform(a).positions.rows(), nv) << a;
+  EXPECT_EQ(d.method(), "vfsd-refined");
+}
+
+}  // namespace
+}  // namespace vfsd
