@@ -16,11 +16,13 @@ struct RefineSettings {
   /// original count (scenario "refine.max_vertices", `--max-vertices`).
   long long max_vertices = 0;
   /// Also split an edge whose chord deviation exceeds this fraction of its deformed length (the edge
-  /// bends by more than ~45° at 0.1), once the deviation exceeds 5 % of epsilon × diagonal; 0 = off.
+  /// bends by more than ~45° at 0.1), once the deviation exceeds 100 × the integration tolerance; 0 = off.
   /// Default 0.1 (scenario "refine.relative").
   double relative = 0.1;
-  /// Also split the support edges at a vertex whose Jacobian normal (deform/jacobian_normals.h) and mesh
-  /// normal differ by more than this angle, in degrees; 0 = off. Default 20 (scenario "refine.normal_angle_deg").
+  /// Also split the candidate edges at a vertex whose Jacobian normal (deform/jacobian_normals.h) and mesh
+  /// normal differ by more than this angle, and the edges of a face whose deformed normal differs by more
+  /// from its rest normal carried by the mean F of its corners, in degrees; 0 = off. Default 20 (scenario
+  /// "refine.normal_angle_deg").
   double normal_angle_deg = 20.0;
   /// Edges shorter than this fraction of the diagonal at rest are never split. Default 1e-6.
   double min_edge = 1e-6;
@@ -39,6 +41,7 @@ struct RefineRound {
   long long marked_relative = 0; ///< further edges over the relative criterion
   long long marked_normal = 0;   ///< further edges at vertices over the normal angle
   double normal_angle_max_deg = 0.0;  ///< largest Jacobian-vs-mesh normal angle this round
+  long long faces_over_angle = 0;     ///< faces whose normal is farther than normal_angle_deg from cof(F̄) n
   long long added = 0;           ///< vertices added by the split (marked edges and their closure)
 };
 

@@ -193,12 +193,28 @@ class Refiner {
 
   /// The edges over a criterion, with a priority (how far over); true when some were too short to split.
   bool mark(const EdgeFaces& edges, RefineRound& r, std::vector<std::pair<double, std::uint64_t>>& marks) {
-    const double abs_tol = s_.epsilon * diag_, floor = 0.05 * abs_tol, min_len = s_.min_edge * diag_;
-    std::vector<double> angle;
+    const double abs_tol = s_.epsilon * diag_, min_len = s_.min_edge * diag_;
+    // The relative criterion only above the integration noise (100 × atol).
+    const double floor = 100.0 * P_->integration.atol;
     const double theta = s_.normal_angle_deg * M_PI / 180.0;
+    std::unordered_map<std::uint64_t, std::pair<double, int>> over;  // edge → (priority, criterion 1..3)
+    const auto raise = [&](std::uint64_t key, double score, int kind) {
+      auto [it, fresh] = over.try_emplace(key, score, kind);
+      if (!fresh && score > it->second.first) it->second = {score, std::min(kind, it->second.second)};
+    };
+    for (const auto& [key, faces] : edges) {
+      const auto it = cache_.find(key);
+      if (it == cache_.end()) continue;  // not a candidate
+      const EdgeEval& ev = it->second;
+      r.max_deviation = std::max(r.max_deviation, ev.deviation / diag_);
+      if (ev.deviation > abs_tol) raise(key, ev.deviation / abs_tol, 1);
+      else if (s_.relative > 0.0 && ev.deviation > floor && ev.deviation > s_.relative * ev.length)
+        raise(key, ev.deviation / (s_.relative * std::max(ev.length, 1e-300)), 2);
+    }
     if (normals_on()) {
+      // Vertices: the area-weighted mesh normal against the transported rest normal (jacobian_normals.h).
       const Positions jac = transport_normals(F_, vertex_normals(mesh_.V, mesh_.F));
-      angle = normal_angles(jac, vertex_normals(X_, mesh_.F));
+      const std::vector<double> angle = normal_angles(jac, vertex_normals(X_, mesh_.F));
       std::vector<double> support_angles;
       double amax = 0.0;
       for (std::size_t v = 0; v < angle.size(); ++v) {
@@ -208,33 +224,44 @@ class Refiner {
       r.normal_angle_max_deg = amax * 180.0 / M_PI;
       report_.normal_angle_max_deg = r.normal_angle_max_deg;
       report_.normal_angle_p95_deg = percentile(support_angles, 0.95).value_or(0.0) * 180.0 / M_PI;
+      for (const auto& [key, faces] : edges) {
+        if (!cache_.count(key)) continue;
+        const MeshEdge e = MeshEdge::from_key(key);
+        const double a = std::max(angle[e.a], angle[e.b]);
+        if (a > theta) raise(key, a / theta, 3);
+      }
+      // Faces: the deformed face normal against the rest face normal carried by the mean F of its corners;
+      // catches a small triangle that flips although its chords stay within ε (all three edges are marked).
+      for (int f = 0; f < mesh_.num_faces(); ++f) {
+        const int i = mesh_.F(f, 0), j = mesh_.F(f, 1), k = mesh_.F(f, 2);
+        if (!is_candidate(labels_[i], labels_[j]) && !is_candidate(labels_[j], labels_[k]) &&
+            !is_candidate(labels_[k], labels_[i]))
+          continue;
+        const Eigen::Vector3d n0 = (mesh_.V.row(j) - mesh_.V.row(i)).cross(mesh_.V.row(k) - mesh_.V.row(i)).transpose();
+        const Eigen::Vector3d n1 = (X_.row(j) - X_.row(i)).cross(X_.row(k) - X_.row(i)).transpose();
+        if (n0.squaredNorm() == 0.0) continue;
+        Positions nf(1, 3);
+        nf.row(0) = n0.normalized().transpose();
+        const Positions carried = transport_normals({(F_[i] + F_[j] + F_[k]) / 3.0}, nf);
+        const Eigen::Vector3d cn = carried.row(0).transpose();
+        const double a = n1.squaredNorm() > 0.0 ? std::atan2(cn.cross(n1).norm(), cn.dot(n1)) : M_PI;
+        if (a <= theta) continue;
+        ++r.faces_over_angle;
+        for (int c = 0; c < 3; ++c) {
+          const std::uint64_t key = MeshEdge::of(mesh_.F(f, c), mesh_.F(f, (c + 1) % 3)).key();
+          if (cache_.count(key)) raise(key, a / theta, 3);
+        }
+      }
     }
     bool too_short = false;
-    for (const auto& [key, faces] : edges) {
-      const auto it = cache_.find(key);
-      if (it == cache_.end()) continue;  // not a candidate
-      const EdgeEval& ev = it->second;
+    for (const auto& [key, sk] : over) {
       const MeshEdge e = MeshEdge::from_key(key);
-      r.max_deviation = std::max(r.max_deviation, ev.deviation / diag_);
-      double score = 0.0;
-      int kind = 0;
-      if (ev.deviation > abs_tol) {
-        score = ev.deviation / abs_tol;
-        kind = 1;
-      } else if (s_.relative > 0.0 && ev.deviation > floor && ev.deviation > s_.relative * ev.length) {
-        score = ev.deviation / (s_.relative * std::max(ev.length, 1e-300));
-        kind = 2;
-      } else if (normals_on() && std::max(angle[e.a], angle[e.b]) > theta) {
-        score = std::max(angle[e.a], angle[e.b]) / theta;
-        kind = 3;
-      }
-      if (kind == 0) continue;
       if ((mesh_.V.row(e.a) - mesh_.V.row(e.b)).norm() < min_len) {
         too_short = true;
         continue;
       }
-      (kind == 1 ? r.marked_chord : kind == 2 ? r.marked_relative : r.marked_normal) += 1;
-      marks.emplace_back(score, key);
+      (sk.second == 1 ? r.marked_chord : sk.second == 2 ? r.marked_relative : r.marked_normal) += 1;
+      marks.emplace_back(sk.first, key);
     }
     std::sort(marks.begin(), marks.end(), [](const auto& x, const auto& y) {
       return x.first != y.first ? x.first > y.first : x.second < y.second;

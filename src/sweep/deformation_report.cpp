@@ -20,6 +20,7 @@ json refinement_json(const RefineReport& rr) {
                       {"marked_relative", x.marked_relative},
                       {"marked_normal", x.marked_normal},
                       {"normal_angle_max_deg", x.normal_angle_max_deg},
+                      {"faces_over_angle", x.faces_over_angle},
                       {"added", x.added}});
   return {{"epsilon", rr.settings.epsilon},
           {"max_vertices", rr.settings.max_vertices},

@@ -44,6 +44,7 @@ TEST(MethodRegistry, NamesAreTheMethodsOfThisBuildInCompareOrder) {
 #ifdef VFSD_HAVE_GPU
   expected.push_back("vfsd-glsl");
 #endif
+  expected.push_back("vfsd-refined");
 #ifdef VFSD_HAVE_BASELINES
   for (const char* n : {"membrane", "thin-plate", "minimal-variation", "lse", "arap", "sr-arap", "spokes-rims",
                         "rigid-handle"})
@@ -140,7 +141,7 @@ TEST(MethodRegistry, KindsSeparateTheSpaceDeformationFromTheSurfaceSolves) {
 
 TEST(MethodRegistry, OptionsNameOnlyRealMethodOptionsFields) {
   const std::vector<std::string>& real = method_option_names();
-  EXPECT_EQ(real, (std::vector<std::string>{"threads", "backend", "preflight", "precision"}));
+  EXPECT_EQ(real, (std::vector<std::string>{"threads", "backend", "preflight", "precision", "refine"}));
   for (const MethodInfo& info : method_registry()) {
     std::set<std::string> seen;
     for (const auto& o : info.options) {
@@ -148,7 +149,8 @@ TEST(MethodRegistry, OptionsNameOnlyRealMethodOptionsFields) {
       EXPECT_TRUE(seen.insert(o).second) << info.name << ": '" << o << "' twice";
     }
   }
-  EXPECT_EQ(find_method("vfsd")->options, real);
+  EXPECT_EQ(find_method("vfsd")->options, (std::vector<std::string>{"threads", "backend", "preflight", "precision"}));
+  EXPECT_EQ(find_method("vfsd-refined")->options, real);
 }
 
 // Every surface solve leaves O ∪ Fx exactly in place and puts H ∪ I exactly on T(x): the shared
