@@ -26,7 +26,7 @@ void expect_closed_manifold(const Mesh& m) {
 
 TEST(Refinement, TerminatesConformingWithTheRestGeometryAndRegions) {
   const auto P = coarse_cylinder();
-  const Refinement r = refine_problem(P, {.epsilon = 1e-3});
+  const Refinement r = refine_problem(P, {.epsilon = 1e-3, .max_vertices = 100000});
   const Problem& Q = *r.problem;
   const int n = P->rest.num_vertices();
   EXPECT_EQ(r.report.stop_reason, "converged");
