@@ -9,6 +9,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,10 +33,13 @@ struct MethodOptions {
   bool preflight = true;            ///< vfsd: refuse motions during which the tubes touch. Default true.
   std::string precision = "float";  ///< vfsd glsl backend: "float" or "double" (needs fp64). Default "float".
   int steps = 0;                    ///< kelvinlet: sub-steps per unit amount (0 = the method's default, 32).
+  /// vfsd-refined: the refinement settings (deform/refine_settings.h); std::nullopt (default): the
+  /// scenario's "refine" block, else the RefineSettings defaults (ε = 1e-3).
+  std::optional<RefineSettings> refine;
 };
 
 /// The names of the MethodOptions fields, as MethodInfo::options spells them:
-/// {"threads", "backend", "preflight", "precision", "steps"}.
+/// {"threads", "backend", "preflight", "precision", "steps", "refine"}.
 const std::vector<std::string>& method_option_names();
 
 /// One registered method.
