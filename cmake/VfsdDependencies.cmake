@@ -12,7 +12,9 @@ set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL REQUIRED)
 
 # OpenVDB ships a Find module (not a config package) that needs Boost.Iostreams.
-list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+# (cmake/vfsdConfig.cmake.in looks in the same folder for the installed package's users.)
+set(VFSD_OPENVDB_MODULE_DIR /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
+list(APPEND CMAKE_MODULE_PATH ${VFSD_OPENVDB_MODULE_DIR})
 find_package(OpenVDB QUIET)
 
 find_package(PkgConfig REQUIRED)

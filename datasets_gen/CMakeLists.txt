@@ -13,4 +13,4 @@ add_executable(vfsd_datasets_tool main.cpp)
 target_link_libraries(vfsd_datasets_tool PRIVATE vfsd_datasets CLI11::CLI11 nlohmann_json::nlohmann_json)
 vfsd_target_settings(vfsd_datasets_tool)
 set_target_properties(vfsd_datasets_tool PROPERTIES OUTPUT_NAME vfsd_datasets
-                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -38,8 +38,9 @@ if [ $sanitize -eq 1 ]; then
     done
     echo "test: sanitizer subset: ${targets[*]}"
     cmake --build "$BUILD_DIR" -j "${JOBS:-$(nproc)}" --target "${targets[@]}"
-    # gtest_discover_tests registers "<target>_NOT_BUILT" for the executables left out.
-    exclude="_NOT_BUILT"
+    # gtest_discover_tests registers "<target>_NOT_BUILT" for the executables left out; the package
+    # and Python tests need the whole build (cmake --install, the module).
+    exclude="_NOT_BUILT|^package_|^python_"
   else
     "$root/scripts/build.sh" "${flags[@]}"
   fi

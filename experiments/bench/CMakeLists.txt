@@ -41,5 +41,5 @@ if(bench_sources)
   target_compile_definitions(vfsd_bench PRIVATE VFSD_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
                              VFSD_BENCH_GIT_SHA="${vfsd_bench_sha}" VFSD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   vfsd_target_settings(vfsd_bench)
-  set_target_properties(vfsd_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  set_target_properties(vfsd_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endif()

@@ -20,4 +20,7 @@ vfsd_target_settings(vfsd_app_lib)
 
 add_executable(vfsd main.cpp)
 target_link_libraries(vfsd PRIVATE vfsd_app_lib)
+# bin/vfsd of this project's build folder (scripts and docs use build/bin/vfsd), set on the target so a
+# parent project's output folders stay its own.
+set_target_properties(vfsd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 vfsd_target_settings(vfsd)

@@ -44,7 +44,7 @@ function(vfsd_fuzzer name)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${VFSD_FUZZ_SAN})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer ${VFSD_FUZZ_SAN})
   target_link_libraries(${name} PRIVATE ${ARGN})
-  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endfunction()
 
 vfsd_fuzzer(fuzz_mesh_reader vfsd_fuzz_mesh)

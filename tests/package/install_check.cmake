@@ -1,0 +1,30 @@
+# cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DPREFIX=... -P install_check.cmake
+# Installs the build into a fresh PREFIX and fails if an installed CMake file of the package names the
+# build or source tree (the exported targets must be relocatable: install-relative paths only).
+file(REMOVE_RECURSE ${PREFIX})
+execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX}
+                RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "cmake --install ${BUILD_DIR} --prefix ${PREFIX} failed (${rc}): ${err}")
+endif()
+file(GLOB package_files ${PREFIX}/lib*/cmake/vfsd/*.cmake)
+list(LENGTH package_files n)
+if(n LESS 4)
+  message(FATAL_ERROR "expected vfsdConfig, vfsdConfigVersion, vfsdTargets and vfsdTargets-<config> in "
+                      "${PREFIX}/lib*/cmake/vfsd, found ${n}: ${package_files}")
+endif()
+foreach(f ${package_files})
+  file(READ ${f} text)
+  foreach(tree ${BUILD_DIR} ${SOURCE_DIR})
+    string(FIND "${text}" "${tree}" at)
+    if(NOT at EQUAL -1)
+      message(FATAL_ERROR "${f} names the tree ${tree} (offset ${at}): the package is not relocatable")
+    endif()
+  endforeach()
+endforeach()
+foreach(header deform/problem.h methods/method_registry.h metrics/metric_registry.h sweep/deformation_report.h)
+  if(NOT EXISTS ${PREFIX}/include/${header})
+    message(FATAL_ERROR "${PREFIX}/include/${header} was not installed")
+  endif()
+endforeach()
+message(STATUS "installed ${n} package files into ${PREFIX}, none names ${BUILD_DIR} or ${SOURCE_DIR}")
