@@ -1,5 +1,5 @@
 // vfsd deform SCENARIO [--method M] [--amount λ] [--threads N] [-o OUT.(off|ply|obj|stl)] [--report R.json]
-//             [--metrics a,b] [--field-distortion] [--space-map]
+//             [--metrics a,b] [--field-distortion] [--space-map] [--ply-quantities Q.ply]
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -11,6 +11,7 @@
 #include "sweep/deformation_report.h"
 #include "mesh/io.h"
 #include "methods/method_registry.h"
+#include "metrics/mesh_quantities.h"
 #include "metrics/metric_registry.h"
 #include "scenario/problem_builder.h"
 
@@ -26,6 +27,7 @@ struct DeformOptions {
   int threads = 0;
   std::string output;
   std::string report;
+  std::string ply_quantities;
   bool quiet = false;
   std::vector<std::string> metrics = default_metric_names();
   bool field_distortion = false;
@@ -50,6 +52,8 @@ Command add_deform_command(CLI::App& root) {
   app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(CLI::NonNegativeNumber);
   app->add_option("--output,-o", opt->output, "deformed mesh (.off .ply .obj .stl), written atomically");
   app->add_option("--report,-r", opt->report, "report JSON (docs/design.md, Report (JSON) keys), written atomically");
+  app->add_option("--ply-quantities", opt->ply_quantities,
+                  "deformed mesh as binary PLY with per-vertex/face quantities (docs/design.md, PLY quantities)");
   app->add_flag("--quiet,-q", opt->quiet, "print nothing on success");
   app->add_option("--metrics", opt->metrics, "comma-separated metrics of the report: " + joined(metric_names()))
       ->delimiter(',')
@@ -62,6 +66,7 @@ Command add_deform_command(CLI::App& root) {
             if (!opt->output.empty() && !is_supported_mesh_extension(opt->output))
               VFSD_THROW(InvalidInput, "--output '", opt->output, "': unknown mesh extension (use .off .ply .obj .stl)");
             VFSD_CHECK(std::isfinite(opt->amount), "--amount: must be finite, got ", opt->amount);
+            require_ply_extension(opt->ply_quantities, "--ply-quantities");
             std::vector<std::string> metrics = opt->metrics;
             require_known_metrics(metrics, "--metrics");
             if (opt->field_distortion) metrics.push_back("field_distortion");
@@ -93,8 +98,21 @@ Command add_deform_command(CLI::App& root) {
             // Final check before anything is written (issue 9): no NaN/Inf reaches a file.
             require_finite_json(report, opt->report.empty() ? opt->scenario + ": report" : opt->report);
             if (!opt->output.empty()) write_mesh(opt->output, Mesh{result.positions, problem->rest.F});
+            std::vector<std::string> left_out;
+            if (!opt->ply_quantities.empty()) {
+              QuantityInput qi;
+              qi.rest = &problem->rest;
+              qi.deformed = &result.positions;
+              qi.problem = problem.get();
+              qi.amount = opt->amount;
+              qi.space_deformation = is_space_deformation(deformer->method());
+              left_out = write_quantities_ply(opt->ply_quantities, qi);
+            }
             if (!opt->report.empty()) write_text_atomically(opt->report, report.dump(2) + "\n");
-            if (!opt->quiet) std::cout << summarize_report(report);
+            if (!opt->quiet) {
+              std::cout << summarize_report(report);
+              if (!opt->ply_quantities.empty()) print_ply_quantities_line(std::cout, opt->ply_quantities, left_out);
+            }
             return static_cast<int>(kOk);
           }};
 }

@@ -1,5 +1,5 @@
 // vfsd metrics REST DEFORMED [--scenario S] [--json OUT.json] [--vdb DIR] [--voxel-size H]
-//                            [--export-intersections F.ply] [--metrics a,b] [--no-field]
+//                            [--export-intersections F.ply] [--metrics a,b] [--no-field] [--ply-quantities Q.ply]
 #include <iostream>
 #include <memory>
 
@@ -8,6 +8,7 @@
 #include "core/errors.h"
 #include "sweep/deformation_report.h"
 #include "mesh/io.h"
+#include "metrics/mesh_quantities.h"
 #include "metrics/metric_registry.h"
 #include "scenario/problem_builder.h"
 
@@ -15,7 +16,7 @@ namespace vfsd::app {
 
 namespace {
 struct MetricsOptions {
-  std::string rest, deformed, scenario, json, vdb, export_ply;
+  std::string rest, deformed, scenario, json, vdb, export_ply, ply_quantities;
   double voxel_size = 0.0;
   bool quiet = false;
   bool no_field = false;
@@ -46,11 +47,14 @@ Command add_metrics_command(CLI::App& root) {
       ->delimiter(',')
       ->capture_default_str();
   app->add_flag("--no-field", opt->no_field, "skip the OpenVDB field distortion");
+  app->add_option("--ply-quantities", opt->ply_quantities,
+                  "deformed mesh as binary PLY with per-vertex/face quantities (docs/design.md, PLY quantities)");
   app->add_flag("--quiet,-q", opt->quiet, "print nothing on success");
   return {app, [opt] {
             if (!opt->export_ply.empty())
               VFSD_CHECK(std::filesystem::path(opt->export_ply).extension() == ".ply", "--export-intersections '",
                          opt->export_ply, "': must end in .ply");
+            require_ply_extension(opt->ply_quantities, "--ply-quantities");
             const Mesh rest = load_mesh(opt->rest);
             const Mesh deformed = load_mesh(opt->deformed);
             VFSD_CHECK(deformed.num_vertices() == rest.num_vertices(), opt->deformed, ": ", deformed.num_vertices(),
@@ -94,6 +98,14 @@ Command add_metrics_command(CLI::App& root) {
                 exported = true;
               }
             }
+            std::vector<std::string> left_out;
+            if (!opt->ply_quantities.empty()) {
+              QuantityInput qi;
+              qi.rest = &rest;
+              qi.deformed = &deformed.V;
+              qi.problem = problem.get();  // no method or amount here: det_f_error is left out
+              left_out = write_quantities_ply(opt->ply_quantities, qi);
+            }
             if (!opt->json.empty()) write_text_atomically(opt->json, doc.dump(2) + "\n");
             if (!opt->quiet) {
               std::cout << opt->rest << " -> " << opt->deformed << "  (" << rest.num_vertices() << " vertices, "
@@ -101,6 +113,7 @@ Command add_metrics_command(CLI::App& root) {
                         << summarize_metrics(j);
               if (!opt->export_ply.empty() && !exported)
                 std::cout << "  (no intersection PLY written: self-intersections unavailable)\n";
+              if (!opt->ply_quantities.empty()) print_ply_quantities_line(std::cout, opt->ply_quantities, left_out);
             }
             return static_cast<int>(kOk);
           }};

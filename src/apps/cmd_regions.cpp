@@ -1,4 +1,5 @@
-// vfsd regions SCENARIO -o LABELS.(csv|ply): the per-vertex classification of a scenario.
+// vfsd regions SCENARIO -o LABELS.(csv|ply) [--ply-quantities Q.ply]: the per-vertex classification of a
+// scenario.
 #include <array>
 #include <iostream>
 #include <memory>
@@ -8,6 +9,7 @@
 #include "core/errors.h"
 #include "deform/region_palette.h"
 #include "mesh/io.h"
+#include "metrics/mesh_quantities.h"
 #include "scenario/problem_builder.h"
 
 namespace vfsd::app {
@@ -16,6 +18,7 @@ namespace {
 struct RegionsOptions {
   std::string scenario;
   std::string output;
+  std::string ply_quantities;
 };
 
 }  // namespace
@@ -25,7 +28,10 @@ Command add_regions_command(CLI::App& root) {
   CLI::App* app = root.add_subcommand("regions", "Classify a scenario's vertices into handle, bands, support, fixed");
   app->add_option("scenario", opt->scenario, "scenario JSON file")->required();
   app->add_option("--output,-o", opt->output, "labels as CSV (vertex,label) or coloured PLY")->required();
+  app->add_option("--ply-quantities", opt->ply_quantities,
+                  "rest mesh as binary PLY with the integer per-vertex property `region` (docs/design.md, PLY quantities)");
   return {app, [opt] {
+            require_ply_extension(opt->ply_quantities, "--ply-quantities");
             const std::filesystem::path out(opt->output);
             std::string ext = out.extension().string();
             for (auto& c : ext) c = static_cast<char>(std::tolower(c));
@@ -41,6 +47,12 @@ Command add_regions_command(CLI::App& root) {
               std::vector<std::array<unsigned char, 3>> colors(labels.size());
               for (size_t v = 0; v < labels.size(); ++v) colors[v] = region_rgb8(labels[v]);
               write_colored_ply(out, problem->rest, colors);
+            }
+            if (!opt->ply_quantities.empty()) {
+              QuantityInput qi;
+              qi.rest = &problem->rest;
+              qi.problem = problem.get();
+              write_quantities_ply(opt->ply_quantities, qi);  // no deformation: the region label only
             }
             const auto& R = problem->regions;
             std::cout << "handle " << R.count(Region::Handle) << ", inner_band " << R.count(Region::InnerBand)

@@ -5,7 +5,9 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <ostream>
 #include <string>
+#include <vector>
 
 namespace vfsd::app {
 
@@ -19,6 +21,12 @@ struct Command {
 /// Runs `body`, mapping InvalidInput/IoError (on input) and CLI errors to 2, everything else to 1,
 /// printing "vfsd <command>: <message>" on stderr.
 int run_guarded(const std::string& command, const std::function<int()>& body);
+
+/// `--ply-quantities` (deform, metrics, regions): \throw InvalidInput naming `option` unless `path` is
+/// empty or ends in .ply (any case).
+void require_ply_extension(const std::string& path, const std::string& option);
+/// The summary line after writing a quantities PLY: its path and the quantities left out, with why.
+void print_ply_quantities_line(std::ostream& os, const std::string& path, const std::vector<std::string>& left_out);
 
 Command add_deform_command(CLI::App& root);
 Command add_regions_command(CLI::App& root);

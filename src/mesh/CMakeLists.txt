@@ -1,6 +1,6 @@
 # Mesh data structure, validation and procedural meshes: Eigen only.
 vfsd_library(vfsd_mesh
-  SOURCES mesh.cpp validate.cpp builtin.cpp
+  SOURCES mesh.cpp validate.cpp builtin.cpp ply_properties.cpp
   PUBLIC_DEPS vfsd_core Eigen3::Eigen)
 
 # File IO through CGAL: kept in its own target so CGAL headers are compiled in one translation unit.

@@ -6,7 +6,8 @@
 set(metrics_sources
   volume.cpp self_intersections.cpp region_checks.cpp surface_distortion.cpp vfsd_space_map.cpp
   metric_registry.cpp volume_metric.cpp self_intersections_metric.cpp surface_distortion_metric.cpp
-  field_distortion_metric.cpp region_checks_metric.cpp reference_error_metric.cpp hausdorff_metric.cpp)
+  field_distortion_metric.cpp region_checks_metric.cpp reference_error_metric.cpp hausdorff_metric.cpp
+  mesh_quantities.cpp)
 set(metrics_private_deps CGAL::CGAL)
 if(TARGET OpenVDB::openvdb)
   list(APPEND metrics_sources field_distortion.cpp)

@@ -78,7 +78,8 @@ DistortionStats stats_of(std::vector<FaceValue> v) {
 }  // namespace
 
 SurfaceDistortion evaluate_surface_distortion(const Mesh& rest, const Positions& deformed,
-                                              const std::vector<unsigned char>* support_face) {
+                                              const std::vector<unsigned char>* support_face,
+                                              SurfaceDistortionFaces* faces) {
   VFSD_CHECK(deformed.rows() == rest.V.rows(), "evaluate_surface_distortion: ", deformed.rows(),
              " deformed positions for ", rest.V.rows(), " rest vertices");
   VFSD_CHECK(!support_face || static_cast<Eigen::Index>(support_face->size()) == rest.F.rows(),
@@ -102,6 +103,12 @@ SurfaceDistortion evaluate_surface_distortion(const Mesh& rest, const Positions&
 
   std::vector<FaceValue> all, sup;
   all.reserve(nf);
+  if (faces) {
+    faces->area_log.assign(static_cast<std::size_t>(nf), 0.0);
+    faces->conformal.assign(static_cast<std::size_t>(nf), 1.0);
+    faces->rest_area.assign(static_cast<std::size_t>(nf), 0.0);
+    faces->flipped.assign(static_cast<std::size_t>(nf), 0);
+  }
   for (int f = 0; f < nf; ++f) {
     const Eigen::Vector3d a = rest.V.row(rest.F(f, 0)), b = rest.V.row(rest.F(f, 1)), c = rest.V.row(rest.F(f, 2));
     const Eigen::Vector3d A = deformed.row(rest.F(f, 0)), B = deformed.row(rest.F(f, 1)), C = deformed.row(rest.F(f, 2));
@@ -118,6 +125,7 @@ SurfaceDistortion evaluate_surface_distortion(const Mesh& rest, const Positions&
       double aligned = 0.0;
       for (int k = 0; k < 3; ++k) aligned += (R[rest.F(f, k)] * u0).dot(u1);
       out.flipped_faces += aligned < 0.0;
+      if (faces) faces->flipped[static_cast<std::size_t>(f)] = aligned < 0.0;
       out.flipped_faces_vs_rest += u0.dot(u1) < 0.0;
     }
     const Eigen::Vector2d s = triangle_singular_values(a, b, c, A, B, C);
@@ -127,6 +135,11 @@ SurfaceDistortion evaluate_surface_distortion(const Mesh& rest, const Positions&
     fv.area_log = ratio > 0.0 ? std::abs(std::log(ratio)) : std::log(kConformalCap);
     out.collapsed_faces += is_collapsed(s(0), s(1));
     fv.conformal = conformal_ratio(s(0), s(1));
+    if (faces) {
+      faces->area_log[static_cast<std::size_t>(f)] = fv.area_log;
+      faces->conformal[static_cast<std::size_t>(f)] = fv.conformal;
+      faces->rest_area[static_cast<std::size_t>(f)] = area0;
+    }
     all.push_back(fv);
     if (support_face && (*support_face)[f]) sup.push_back(fv);
   }

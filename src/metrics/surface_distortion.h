@@ -43,7 +43,17 @@ struct SurfaceDistortion {
 /// normals. `flipped_faces_vs_rest` is the plain n_f·n'_f < 0 count for reference.
 /// \param support_face optional #F flags selecting the support statistics (nullptr: support empty).
 /// \pre deformed.rows() == rest.V.rows(); finite.
+/// The per-face values behind SurfaceDistortion (for per-face and per-vertex output, e.g. PLY
+/// quantities): one entry per face of rest.F.
+struct SurfaceDistortionFaces {
+  std::vector<double> area_log;        ///< |ln(A'/A)|; 0 for a degenerate rest face
+  std::vector<double> conformal;       ///< σ₁/σ₂, capped at kConformalCap; 1 for a degenerate rest face
+  std::vector<double> rest_area;       ///< rest area A, 0 for a degenerate rest face (the averaging weight)
+  std::vector<unsigned char> flipped;  ///< 1 where the face counts in SurfaceDistortion::flipped_faces
+};
+/// \param faces optional per-face output (filled, resized to #F).
 SurfaceDistortion evaluate_surface_distortion(const Mesh& rest, const Positions& deformed,
-                                              const std::vector<unsigned char>* support_face = nullptr);
+                                              const std::vector<unsigned char>* support_face = nullptr,
+                                              SurfaceDistortionFaces* faces = nullptr);
 
 }  // namespace vfsd

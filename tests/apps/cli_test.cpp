@@ -71,6 +71,39 @@ TEST(Cli, DeformWritesMeshAndReport) {
     EXPECT_THAT(ss.str(), HasSubstr(key));
 }
 
+TEST(Cli, PlyQuantitiesOfDeformMetricsAndRegions) {
+  // The properties themselves are read back by CGAL's reader in tests/metrics/mesh_quantities_test.cpp;
+  // here each command writes its set and says what it left out.
+  const std::string scenario = scenario_dir() + "box_bend90.json";
+  const fs::path deformed = temp_dir() / "q_deformed.off", q = temp_dir() / "q.ply", qm = temp_dir() / "qm.ply",
+                 qr = temp_dir() / "qr.ply";
+  auto header = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::string text, line;
+    while (std::getline(in, line) && line != "end_header") text += line + "\n";
+    return text;
+  };
+  CliRun r = run_vfsd("deform " + scenario + " -o " + deformed.string() + " --ply-quantities " + q.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("ply quantities  " + q.string() + "\n"));  // vfsd: nothing left out
+  for (const char* p : {"property int region\n", "property float displacement\n", "property float det_f_error\n",
+                        "property float area_distortion\n", "property float conformal_distortion\n",
+                        "property uchar new_self_intersection\n", "property uchar flipped\n"})
+    EXPECT_THAT(header(q), HasSubstr(p));
+  r = run_vfsd("metrics 'builtin:box?nx=8&ny=8&nz=32' 'builtin:box?nx=8&ny=8&nz=32' --no-field --ply-quantities " + qm.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("left out: region (no scenario), det_f_error ("));
+  EXPECT_THAT(header(qm), HasSubstr("property float displacement\n"));
+  r = run_vfsd("regions " + scenario + " -o " + (temp_dir() / "labels.csv").string() + " --ply-quantities " + qr.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(header(qr), HasSubstr("element vertex 4610\nproperty double x\nproperty double y\nproperty double z\n"
+                                    "property int region\nelement face"));
+  r = run_vfsd("deform " + scenario + " --ply-quantities " + (temp_dir() / "q.off").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("--ply-quantities '"));
+  EXPECT_THAT(r.out, HasSubstr("must end in .ply"));
+}
+
 TEST(Cli, MissingScenarioFileExitsTwoNamingIt) {
   const CliRun r = run_vfsd("deform /nonexistent/scenario.json");
   EXPECT_EQ(r.code, 2);
