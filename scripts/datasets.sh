@@ -5,7 +5,8 @@
 #   scaling/       a Loop-subdivision size series up to ~1M vertices
 #   scenarios/     one scenario per datasets_gen/specs/*.json, generated.json, index.md
 #   reports/, deformed/   the `vfsd deform` run of every scenario (index.md quotes these numbers)
-# Builds what is missing first (scripts/setup.sh, scripts/build.sh). Exit 0 only if every scenario
+# Builds what it needs first (scripts/setup.sh, then only the `vfsd` tool and the generator
+# vfsd_datasets_tool; a first configure leaves tests and benchmarks off). Exit 0 only if every scenario
 # generated and deformed with 0 band violations.
 # Env: BUILD_DIR (default build), DATASETS_DIR, DATASETS_SKIP_SCALING=1, DATASETS_SKIP_DEFORM=1,
 #      DATASETS_CMAKE_ARGS (extra configure arguments for a first build).
@@ -16,11 +17,13 @@ out="${DATASETS_DIR:-$root/datasets}"
 
 "$root/scripts/setup.sh"
 if [ ! -f "$build/CMakeCache.txt" ]; then
+  mkdir -p "$build"
   # shellcheck disable=SC2086
-  BUILD_DIR="$build" "$root/scripts/build.sh" -DVFSD_BUILD_BENCH=OFF ${DATASETS_CMAKE_ARGS:-}
-else
-  cmake --build "$build" -j "${JOBS:-$(nproc)}" --target vfsd vfsd_datasets_tool
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" -DVFSD_BUILD_TESTS=OFF \
+        -DVFSD_BUILD_BENCH=OFF ${DATASETS_CMAKE_ARGS:-} > "$build/configure.log" 2>&1 \
+    || { cat "$build/configure.log" >&2; echo "datasets: configure failed (log: $build/configure.log)" >&2; exit 1; }
 fi
+cmake --build "$build" -j "${JOBS:-$(nproc)}" --target vfsd vfsd_datasets_tool
 vfsd="$build/bin/vfsd"
 gen="$build/bin/vfsd_datasets"
 [ -x "$vfsd" ] && [ -x "$gen" ] || { echo "datasets: $vfsd or $gen missing after the build" >&2; exit 1; }

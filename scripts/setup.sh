@@ -13,7 +13,8 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libpng-dev
   libcgal-demo
-  python3-matplotlib
+  python3-matplotlib python3-numpy
+  pybind11-dev python3-pybind11 python3-dev python3-pytest
 )
 PACKAGES+=("$@")
 

@@ -50,7 +50,8 @@ else
   export BUILD_DIR="${BUILD_DIR:-$root/build}"
   # Tests and benchmarks on explicitly: scripts/run.sh configures the same folder with both off, and the
   # CMake cache would keep that.
-  "$root/scripts/build.sh" -DVFSD_BUILD_TESTS=ON -DVFSD_BUILD_BENCH=ON
+  # The Python module too (its pytest suite is a ctest test; README "Using the testbed as a library").
+  "$root/scripts/build.sh" -DVFSD_BUILD_TESTS=ON -DVFSD_BUILD_BENCH=ON -DVFSD_BUILD_PYTHON=ON
 fi
 cd "$BUILD_DIR"
 if [ -n "$exclude" ]; then
