@@ -45,8 +45,10 @@ nlohmann::json to_json(const py::handle& obj, const std::string& what) {
   } catch (const py::error_already_set& e) {
     VFSD_THROW(InvalidInput, what, ": not JSON-serialisable (", e.what(), ")");
   }
-  // NaN/Infinity pass through as JSON extensions so the scenario parser names them ("non-finite").
-  return nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false, /*ignore_comments=*/false);
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  // JSON has no NaN or Infinity (json.dumps writes them as extensions, which do not parse).
+  if (j.is_discarded()) VFSD_THROW(InvalidInput, what, ": not valid JSON (", text.substr(0, 80), "): a NaN or infinity?");
+  return j;
 }
 
 /// A C-contiguous (rows × 3) array of `kind` ('f' floating, 'i' integer) as that dtype, or InvalidInput
@@ -133,8 +135,16 @@ std::shared_ptr<PyProblem> problem_from_arrays(const py::handle& V, const py::ha
                                                const std::string& name) {
   vfsd::Mesh rest = mesh_from_arrays(V, F, name);
   auto polygon = [&](const py::handle& pts, const char* which) {
-    py::array a = require_rows3(pts, name + ": " + which, 'f');
-    return to_json(a, name + ": " + which);
+    const std::string what = name + ": " + which;
+    const auto a = require_rows3(pts, what, 'f').cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
+    nlohmann::json points = nlohmann::json::array();
+    const auto p = a.unchecked<2>();
+    for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+      for (int c = 0; c < 3; ++c)
+        VFSD_CHECK(std::isfinite(p(i, c)), what, ": point ", i, " has a non-finite coordinate (", p(i, c), ")");
+      points.push_back({p(i, 0), p(i, 1), p(i, 2)});
+    }
+    return points;  // fewer than 3 points: the scenario parser's "a closed polygon needs at least 3 points"
   };
   nlohmann::json s = {{"name", name},
                       {"mesh", "python arrays"},

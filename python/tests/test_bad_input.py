@@ -48,7 +48,9 @@ def test_nan_positions(mesh):
     assert isinstance(e, ValueError)
     inner = ring(3.4)
     inner[2, 0] = np.inf
-    raises(vfsd.InvalidInput, "boundaries.inner.points", problem, V, F, inner=inner)
+    raises(vfsd.InvalidInput, "inner: point 2 has a non-finite coordinate (inf)", problem, V, F, inner=inner)
+    raises(vfsd.InvalidInput, "motion: not valid JSON", problem, V, F,
+           motion={"type": "rotate", "axis": [1, 0, 0], "angle_deg": float("nan")})
 
 
 def test_open_polygon_and_bad_faces(mesh):
