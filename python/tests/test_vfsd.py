@@ -31,8 +31,12 @@ def test_problem_views_share_the_problems_memory(cylinder):
 
 @pytest.mark.parametrize("method", vfsd.method_names())
 def test_every_method_deforms_at_any_amount(cylinder, method):
-    d = vfsd.Deformer(method, threads=1)
-    d.prepare(cylinder)
+    try:
+        d = vfsd.Deformer(method, threads=1)
+        d.prepare(cylinder)
+    except vfsd.BackendUnavailable as e:  # vfsd-glsl listed, but no GL context on this machine
+        pytest.skip(str(e))
+    atol = 1e-5 if "glsl" in method else 1e-9  # the GLSL backend computes in float by default
     for amount in (0.0, 0.4, 1.0):
         r = d.deform(amount)
         P = r.positions
@@ -44,7 +48,7 @@ def test_every_method_deforms_at_any_amount(cylinder, method):
         R = np.array([[1, 0, 0], [0, math.cos(a), -math.sin(a)], [0, math.sin(a), math.cos(a)]])
         c = np.array([0, 0, 2.0])
         expected = (cylinder.V[handle] - c) @ R.T + c
-        np.testing.assert_allclose(P[handle], expected, atol=1e-9)
+        np.testing.assert_allclose(P[handle], expected, atol=atol)
         report = r.report(["volume"])
         assert report["method"] == d.method and report["amount"] == amount
         assert math.isfinite(report["metrics"]["volume_change_pct"])
