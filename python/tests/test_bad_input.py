@@ -9,7 +9,7 @@ from conftest import BEND, ring
 
 @pytest.fixture(scope="module")
 def mesh():
-    return vfsd.load_mesh("builtin:cylinder?segments=16&rings=8")
+    return vfsd.load_mesh("builtin:cylinder?segments=16&rings=40")
 
 
 def problem(V, F, inner=None, outer=None, **kw):

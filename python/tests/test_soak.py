@@ -14,7 +14,7 @@ def rss_bytes():
 
 
 def test_two_threads_thousands_of_deforms_keep_rss_flat():
-    problem = cylinder_problem(segments=16, rings=8)
+    problem = cylinder_problem(segments=16, rings=40)
     n = problem.V.shape[0]
     errors = []
 
