@@ -5,6 +5,11 @@ include(GNUInstallDirs)
 function(vfsd_target_settings target)
   target_compile_features(${target} PUBLIC cxx_std_20)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+  if(CMAKE_POSITION_INDEPENDENT_CODE)
+    # PIC (VFSD_BUILD_PYTHON) would otherwise let GCC assume every global function may be interposed and
+    # stop inlining them within a translation unit; nothing here is interposed.
+    target_compile_options(${target} PRIVATE -fno-semantic-interposition)
+  endif()
   if(VFSD_STRICT)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
