@@ -38,11 +38,12 @@ if [ $sanitize -eq 1 ]; then
     done
     echo "test: sanitizer subset: ${targets[*]}"
     cmake --build "$BUILD_DIR" -j "${JOBS:-$(nproc)}" --target "${targets[@]}"
-    # gtest_discover_tests registers "<target>_NOT_BUILT" for the executables left out. The two accuracy
-    # tests against a 2000-step RK4 reference of every support vertex are pure arithmetic on fixed
-    # arrays (no input, no allocation that varies) and took two of the subset's five minutes under the
-    # sanitizers; the normal build runs them.
-    exclude="_NOT_BUILT|Integrator.Dopri5MeetsItsToleranceOnTheCylinderBend|LaneDriver.AccurateAgainstRk4Reference"
+    # gtest_discover_tests registers "<target>_NOT_BUILT" for the executables left out; the package
+    # and Python tests need the whole build (cmake --install, the module). The two accuracy tests against
+    # a 2000-step RK4 reference of every support vertex are pure arithmetic on fixed arrays (no input, no
+    # allocation that varies) and took two of the subset's five minutes under the sanitizers; the normal
+    # build runs them.
+    exclude="_NOT_BUILT|^package_|^python_|Integrator.Dopri5MeetsItsToleranceOnTheCylinderBend|LaneDriver.AccurateAgainstRk4Reference"
   else
     "$root/scripts/build.sh" "${flags[@]}"
   fi
@@ -52,7 +53,8 @@ else
   export BUILD_DIR="${BUILD_DIR:-$root/build}"
   # Tests and benchmarks on explicitly: scripts/run.sh configures the same folder with both off, and the
   # CMake cache would keep that.
-  "$root/scripts/build.sh" -DVFSD_BUILD_TESTS=ON -DVFSD_BUILD_BENCH=ON
+  # The Python module too (its pytest suite is a ctest test; README "Using the testbed as a library").
+  "$root/scripts/build.sh" -DVFSD_BUILD_TESTS=ON -DVFSD_BUILD_BENCH=ON -DVFSD_BUILD_PYTHON=ON
 fi
 cd "$BUILD_DIR"
 if [ -n "$exclude" ]; then

@@ -1,6 +1,7 @@
 // vfsd deform SCENARIO [--method M] [--amount λ] [--threads N] [-o OUT.(off|ply|obj|stl)] [--report R.json]
 //             [--metrics a,b] [--field-distortion] [--space-map] [--stop-at-contact] [--no-contact-check]
 //             [--refine [EPS]] [--max-vertices N] [--jacobian-normals] [--export-normals N.csv]
+//             [--ply-quantities Q.ply]
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -15,6 +16,7 @@
 #include "sweep/deformation_report.h"
 #include "mesh/io.h"
 #include "methods/method_registry.h"
+#include "metrics/mesh_quantities.h"
 #include "metrics/metric_registry.h"
 #include "metrics/static_contact.h"
 #include "scenario/problem_builder.h"
@@ -32,6 +34,7 @@ struct DeformOptions {
   int steps = 0;
   std::string output;
   std::string report;
+  std::string ply_quantities;
   bool quiet = false;
   std::vector<std::string> metrics = default_metric_names();
   bool field_distortion = false;
@@ -99,6 +102,8 @@ Command add_deform_command(CLI::App& root) {
       ->check(CLI::NonNegativeNumber);
   app->add_option("--output,-o", opt->output, "deformed mesh (.off .ply .obj .stl), written atomically");
   app->add_option("--report,-r", opt->report, "report JSON (docs/design.md, Report (JSON) keys), written atomically");
+  app->add_option("--ply-quantities", opt->ply_quantities,
+                  "deformed mesh as binary PLY with per-vertex/face quantities (docs/design.md, PLY quantities)");
   app->add_flag("--quiet,-q", opt->quiet, "print nothing on success");
   app->add_option("--metrics", opt->metrics, "comma-separated metrics of the report: " + joined(metric_names()))
       ->delimiter(',')
@@ -128,6 +133,7 @@ Command add_deform_command(CLI::App& root) {
             if (!opt->output.empty() && !is_supported_mesh_extension(opt->output))
               VFSD_THROW(InvalidInput, "--output '", opt->output, "': unknown mesh extension (use .off .ply .obj .stl)");
             VFSD_CHECK(std::isfinite(opt->amount), "--amount: must be finite, got ", opt->amount);
+            require_ply_extension(opt->ply_quantities, "--ply-quantities");
             std::vector<std::string> metrics = opt->metrics;
             require_known_metrics(metrics, "--metrics");
             if (opt->field_distortion) metrics.push_back("field_distortion");
@@ -213,9 +219,20 @@ Command add_deform_command(CLI::App& root) {
             // Final check before anything is written (issue 9): no NaN/Inf reaches a file.
             require_finite_json(report, opt->report.empty() ? opt->scenario + ": report" : opt->report);
             if (!opt->output.empty()) write_mesh(opt->output, Mesh{result.positions, result_problem.rest.F});
+            std::vector<std::string> left_out;
+            if (!opt->ply_quantities.empty()) {
+              QuantityInput qi;
+              qi.rest = &result_problem.rest;
+              qi.deformed = &result.positions;
+              qi.problem = &result_problem;
+              qi.amount = amount;
+              qi.space_deformation = is_space_deformation(deformer->method());
+              left_out = write_quantities_ply(opt->ply_quantities, qi);
+            }
             if (!opt->report.empty()) write_text_atomically(opt->report, report.dump(2) + "\n");
             if (!opt->quiet) {
               std::cout << summarize_report(report);
+              if (!opt->ply_quantities.empty()) print_ply_quantities_line(std::cout, opt->ply_quantities, left_out);
               if (want_normals) {
                 const auto& j = report["jacobian_normals"];
                 std::cout << "  jacobian normals vs mesh normals: angle p95 (support) " << j["angle_p95_deg"].get<double>()

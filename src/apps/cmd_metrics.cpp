@@ -1,5 +1,6 @@
 // vfsd metrics REST DEFORMED [--scenario S] [--json OUT.json] [--vdb DIR] [--voxel-size H]
 //                            [--export-intersections F.ply] [--metrics a,b] [--no-field] [--amount λ] [--method M]
+//                            [--ply-quantities Q.ply]
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "mesh/io.h"
 #include "methods/method_registry.h"
 #include "metrics/fold_attribution.h"
+#include "metrics/mesh_quantities.h"
 #include "metrics/metric_registry.h"
 #include "scenario/problem_builder.h"
 
@@ -18,7 +20,7 @@ namespace vfsd::app {
 
 namespace {
 struct MetricsOptions {
-  std::string rest, deformed, scenario, json, vdb, export_ply;
+  std::string rest, deformed, scenario, json, vdb, export_ply, ply_quantities;
   double voxel_size = 0.0;
   double amount = 1.0;
   std::string method;
@@ -60,11 +62,14 @@ Command add_metrics_command(CLI::App& root) {
       ->capture_default_str();
   app->add_option("--method,-m", opt->method,
                   "the method that made the deformed mesh: a space deformation (vfsd) gets chord deviations");
+  app->add_option("--ply-quantities", opt->ply_quantities,
+                  "deformed mesh as binary PLY with per-vertex/face quantities (docs/design.md, PLY quantities)");
   app->add_flag("--quiet,-q", opt->quiet, "print nothing on success");
   return {app, [opt] {
             if (!opt->export_ply.empty())
               VFSD_CHECK(std::filesystem::path(opt->export_ply).extension() == ".ply", "--export-intersections '",
                          opt->export_ply, "': must end in .ply");
+            require_ply_extension(opt->ply_quantities, "--ply-quantities");
             const Mesh rest = load_mesh(opt->rest);
             const Mesh deformed = load_mesh(opt->deformed);
             VFSD_CHECK(deformed.num_vertices() == rest.num_vertices(), opt->deformed, ": ", deformed.num_vertices(),
@@ -131,6 +136,14 @@ Command add_metrics_command(CLI::App& root) {
                 exported = true;
               }
             }
+            std::vector<std::string> left_out;
+            if (!opt->ply_quantities.empty()) {
+              QuantityInput qi;
+              qi.rest = &rest;
+              qi.deformed = &deformed.V;
+              qi.problem = problem.get();  // no method or amount here: det_f_error is left out
+              left_out = write_quantities_ply(opt->ply_quantities, qi);
+            }
             if (!opt->json.empty()) write_text_atomically(opt->json, doc.dump(2) + "\n");
             if (!opt->quiet) {
               std::cout << opt->rest << " -> " << opt->deformed << "  (" << rest.num_vertices() << " vertices, "
@@ -138,6 +151,7 @@ Command add_metrics_command(CLI::App& root) {
                         << summarize_metrics(j);
               if (!opt->export_ply.empty() && !exported)
                 std::cout << "  (no intersection PLY written: self-intersections unavailable)\n";
+              if (!opt->ply_quantities.empty()) print_ply_quantities_line(std::cout, opt->ply_quantities, left_out);
             }
             return static_cast<int>(kOk);
           }};
