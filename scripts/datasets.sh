@@ -61,7 +61,9 @@ failed=0
 for s in "$out"/scenarios/*.json; do
   name="$(basename "$s" .json)"
   [ "$name" = generated ] && continue
-  if "$vfsd" deform "$s" -o "$out/deformed/$name.off" --report "$out/reports/$name.json" -q; then
+  # --stop-at-contact: a spec whose motion meets the static part (finger_thumb_contact) is deformed to
+  # just before the contact instead of being refused (its report says so: contact.stopped_at_contact).
+  if "$vfsd" deform "$s" -o "$out/deformed/$name.off" --report "$out/reports/$name.json" -q --stop-at-contact; then
     echo "datasets: deform $name: ok"
   else
     echo "datasets: deform $name: FAILED (exit $?)" >&2

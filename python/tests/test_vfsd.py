@@ -40,8 +40,12 @@ def test_every_method_deforms_at_any_amount(cylinder, method):
     for amount in (0.0, 0.4, 1.0):
         r = d.deform(amount)
         P = r.positions
-        assert P.shape == cylinder.V.shape and P.dtype == np.float64 and np.isfinite(P).all()
+        n = cylinder.V.shape[0]
+        # vfsd-refined appends the vertices of its refinement after the n original ones.
+        assert P.shape[1] == 3 and (P.shape[0] >= n if method == "vfsd-refined" else P.shape[0] == n)
+        assert P.dtype == np.float64 and np.isfinite(P).all()
         assert np.shares_memory(r.positions, P) and not P.flags.writeable
+        P = P[:n]
         handle = cylinder.regions == 0
         # H moves rigidly by the motion scaled by the amount: rotation about x through (0, 0, 2).
         a = math.radians(90 * amount)

@@ -138,7 +138,7 @@ Command add_compare_command(CLI::App& root) {
             rs.resume = opt->resume;
             rs.make_method = [mo](const std::string& name) { return make_deformer(name, mo); };
             rs.on_result = [&dir](const sweep::Cell& cell, const Problem& problem, const std::string& method,
-                                  const DeformResult& result) {
+                                  const DeformResult& result, const Problem&) {
               const std::string name = method + "_" + amount_tag(cell.amount) + ".off";
               write_mesh(dir / name, Mesh{result.positions, problem.rest.F});
             };

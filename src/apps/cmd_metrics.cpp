@@ -141,7 +141,9 @@ Command add_metrics_command(CLI::App& root) {
               QuantityInput qi;
               qi.rest = &rest;
               qi.deformed = &deformed.V;
-              qi.problem = problem.get();  // no method or amount here: det_f_error is left out
+              qi.problem = problem.get();  // det_f_error needs the scenario, --method vfsd and --amount
+              if (problem) qi.amount = opt->amount;
+              qi.space_deformation = in.space_deformation;
               left_out = write_quantities_ply(opt->ply_quantities, qi);
             }
             if (!opt->json.empty()) write_text_atomically(opt->json, doc.dump(2) + "\n");

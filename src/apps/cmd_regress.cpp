@@ -107,9 +107,17 @@ int run_regress(const RegressOptions& opt) {
   RunnerSettings rs;
   rs.output_dir = dir;
   rs.make_method = make_method;
-  rs.on_result = [&](const Cell& cell, const Problem& problem, const std::string&, const DeformResult& result) {
-    fingerprints[cell.index] =
-        make_fingerprint(problem.rest.V, result.positions, problem.regions.vertices(Region::Support), samples);
+  rs.on_result = [&](const Cell& cell, const Problem& problem, const std::string&, const DeformResult& result,
+                     const Problem& prepared) {
+    // A refining method (vfsd-refined) appends vertices after the original ones, and how many depends on
+    // floating-point marking (SIMD target): the fingerprint samples the original vertices only, so a
+    // different refinement shows as a distance, not as a different sample.
+    const int original = prepared.rest.num_vertices();
+    std::vector<int> support;
+    for (int v : problem.regions.vertices(Region::Support))
+      if (v < original) support.push_back(v);
+    fingerprints[cell.index] = make_fingerprint(problem.rest.V.topRows(original), result.positions.topRows(original),
+                                                support, samples);
   };
   rs.cancelled = [] { return g_regress_signal != 0; };
   rs.log = opt.quiet ? nullptr : &std::cerr;

@@ -566,7 +566,7 @@ class Sweep {
                          dmed + nmed > 0 ? json(V * 1000.0 / (dmed + nmed)) : json(nullptr)}};
     // The one policy (deformation_report.h), as in vfsd deform: band violations fail the cell.
     std::string error = result_failure(last, method.name);
-    if (error.empty() && settings_.on_result) settings_.on_result(cell, problem, method.name, last);
+    if (error.empty() && settings_.on_result) settings_.on_result(cell, problem, method.name, last, *loaded.problem);
     return error;
   }
 

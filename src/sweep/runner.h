@@ -42,9 +42,11 @@ struct RunnerSettings {
   MethodFactory make_method;             ///< required
   ReportFn make_report;                  ///< empty (default): measured_report()
   /// Called with every result that passed the policy, before its record is written (e.g. `vfsd compare`
-  /// writes the deformed mesh); throwing fails the cell with the message. May be empty.
+  /// writes the deformed mesh); throwing fails the cell with the message. May be empty. `problem` is the
+  /// one the result indexes (a refining method's refined problem, Deformer::result_problem()), `prepared`
+  /// the scenario's: a refined problem's first prepared.rest.num_vertices() vertices are the original ones.
   std::function<void(const Cell& cell, const Problem& problem, const std::string& method,
-                     const DeformResult& result)>
+                     const DeformResult& result, const Problem& prepared)>
       on_result;
   std::function<bool()> cancelled;       ///< polled between cells and repetitions (may be empty)
   std::ostream* log = nullptr;           ///< progress and warnings (nullptr: silent)
