@@ -2,7 +2,7 @@
 # method and metric registries and the experiment runner (deformation reports, the failure policy);
 # the renderer is optional and contributes `vfsd render` with VFSD_HAVE_RENDER.
 set(app_sources command.cpp cmd_deform.cpp cmd_regions.cpp cmd_info.cpp cmd_metrics.cpp cmd_compare.cpp
-                cmd_experiment.cpp cmd_regress.cpp extra_commands.cpp)
+                cmd_experiment.cpp cmd_regress.cpp extra_commands.cpp stop_signal.cpp)
 set(app_deps vfsd_problem vfsd_deform vfsd_mesh_io vfsd_metrics vfsd_methods vfsd_sweep
              CLI11::CLI11 nlohmann_json::nlohmann_json)
 set(app_defs "")

@@ -6,12 +6,12 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
 
 #include "apps/command.h"
+#include "apps/stop_signal.h"
 #include "core/errors.h"
 #include "sweep/cells.h"
 #include "sweep/experiment_spec.h"
@@ -22,21 +22,6 @@
 namespace vfsd::app {
 
 namespace {
-
-volatile std::sig_atomic_t g_signal = 0;
-
-extern "C" void on_stop_signal(int sig) { g_signal = sig; }
-
-/// Installs one-shot handlers: the first SIGINT/SIGTERM sets the flag, a second one kills at once
-/// (what is on disk stays consistent: every write is atomic).
-void install_stop_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
 
 struct ExperimentOptions {
   std::string file;
@@ -115,7 +100,7 @@ Command add_experiment_command(CLI::App& root) {
             rs.resume = opt->resume;
             rs.shard = shard;
             rs.make_method = make_method;
-            rs.cancelled = [] { return g_signal != 0; };
+            rs.cancelled = [] { return stop_signal() != 0; };
             rs.log = opt->quiet ? nullptr : &std::cerr;
             rs.tty_progress = ::isatty(STDERR_FILENO) && std::getenv("CI") == nullptr;
             rs.build_type = build;
@@ -129,7 +114,7 @@ Command add_experiment_command(CLI::App& root) {
                         << r.total + r.unavailable << " in shard " << shard.index << "/" << shard.count << " in "
                         << r.elapsed_s << " s" << (r.interrupted ? "; INTERRUPTED (run again with --resume)" : "")
                         << "\n";
-            if (r.interrupted || g_signal != 0) return 128 + (g_signal != 0 ? static_cast<int>(g_signal) : SIGINT);
+            if (r.interrupted || stop_signal() != 0) return stopped_exit_code();
             // Failed cells are recorded with their error; the exit code says so unless --allow-failures.
             if (r.failed > 0 && !opt->allow_failures) {
               std::cerr << "vfsd experiment: " << r.failed << " of " << r.ran

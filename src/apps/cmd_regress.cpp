@@ -7,13 +7,13 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <map>
 #include <memory>
 
 #include "apps/command.h"
+#include "apps/stop_signal.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "core/json_path.h"
@@ -27,9 +27,6 @@
 namespace vfsd::app {
 
 namespace {
-
-volatile std::sig_atomic_t g_regress_signal = 0;
-extern "C" void on_regress_signal(int sig) { g_regress_signal = sig; }
 
 struct RegressOptions {
   std::string file;
@@ -98,12 +95,7 @@ int run_regress(const RegressOptions& opt) {
   }
   std::map<int, Fingerprint> fingerprints;
   const int samples = suite.fingerprint_samples;
-  struct sigaction sa {};
-  sa.sa_handler = on_regress_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  install_stop_handlers();
   RunnerSettings rs;
   rs.output_dir = dir;
   rs.make_method = make_method;
@@ -119,14 +111,14 @@ int run_regress(const RegressOptions& opt) {
     fingerprints[cell.index] = make_fingerprint(problem.rest.V.topRows(original), result.positions.topRows(original),
                                                 support, samples);
   };
-  rs.cancelled = [] { return g_regress_signal != 0; };
+  rs.cancelled = [] { return stop_signal() != 0; };
   rs.log = opt.quiet ? nullptr : &std::cerr;
   rs.tty_progress = ::isatty(STDERR_FILENO) && std::getenv("CI") == nullptr;
   rs.build_type = compiled_build_type();
   const RunResult run = run_experiment(spec, rs);
-  if (run.interrupted || g_regress_signal != 0) {
+  if (run.interrupted || stop_signal() != 0) {
     std::cerr << "vfsd regress: interrupted; nothing compared or updated\n";
-    return 128 + (g_regress_signal != 0 ? static_cast<int>(g_regress_signal) : SIGINT);
+    return stopped_exit_code();
   }
   write_reports(spec, dir, available_cell_count(spec, make_method));
 

@@ -9,11 +9,17 @@
 
 namespace vfsd {
 
+int require_labelled_problem(const Problem* problem, const std::string& method) {
+  VFSD_CHECK(problem != nullptr, method, ": no problem given");
+  const int n = problem->rest.num_vertices();
+  VFSD_CHECK(static_cast<int>(problem->regions.labels.size()) == n, method, ": ", problem->regions.labels.size(),
+             " region labels for ", n, " vertices");
+  return n;
+}
+
 ConstraintSplit split_constraints(const Problem& problem, const std::string& method) {
   const Mesh& mesh = problem.rest;
-  const int n = mesh.num_vertices();
-  VFSD_CHECK(static_cast<int>(problem.regions.labels.size()) == n, method, ": ", problem.regions.labels.size(),
-             " region labels for ", n, " vertices");
+  const int n = require_labelled_problem(&problem, method);
   VFSD_CHECK(static_cast<int>(problem.adjacency.size()) == n, method, ": adjacency has ", problem.adjacency.size(),
              " entries for ", n, " vertices");
   ConstraintSplit s;

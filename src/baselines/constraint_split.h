@@ -17,6 +17,10 @@ struct ConstraintSplit {
   std::vector<int> free_index;  ///< #V: position of a vertex in `free`, -1 for constrained vertices
 };
 
+/// The vertex count of a problem whose regions label every vertex.
+/// \throw InvalidInput naming `method` when `problem` is null or the labels do not match the vertices.
+int require_labelled_problem(const Problem* problem, const std::string& method);
+
 /// Splits the vertices and checks that the problem suits a constraint-based method.
 /// \throw InvalidInput naming `method` and the cause when: the mesh has non-manifold edges; a face
 ///        touching the support or its one-ring is degenerate; the support is empty while both moving

@@ -36,10 +36,7 @@ KelvinletDeformer::KelvinletDeformer(KelvinletSettings settings) : settings_(set
 
 void KelvinletDeformer::prepare(std::shared_ptr<const Problem> problem) {
   const std::string name = method();
-  VFSD_CHECK(problem != nullptr, name, ": no problem given");
-  const int n = problem->rest.num_vertices();
-  VFSD_CHECK(static_cast<int>(problem->regions.labels.size()) == n, name, ": ", problem->regions.labels.size(),
-             " region labels for ", n, " vertices");
+  const int n = require_labelled_problem(problem.get(), name);
   Stopwatch watch;
   support_.clear();
   inner_band_.clear();

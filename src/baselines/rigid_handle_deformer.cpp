@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "baselines/constraint_split.h"
 #include "core/errors.h"
 #include "core/timer.h"
 
@@ -10,11 +11,7 @@ namespace vfsd {
 RigidHandleDeformer::RigidHandleDeformer(RigidHandleSettings settings) : settings_(settings) { settings_.validate(); }
 
 void RigidHandleDeformer::prepare(std::shared_ptr<const Problem> problem) {
-  const std::string name = method();
-  VFSD_CHECK(problem != nullptr, name, ": no problem given");
-  const int n = problem->rest.num_vertices();
-  VFSD_CHECK(static_cast<int>(problem->regions.labels.size()) == n, name, ": ", problem->regions.labels.size(),
-             " region labels for ", n, " vertices");
+  const int n = require_labelled_problem(problem.get(), method());
   Stopwatch watch;
   split_ = {};
   for (int v = 0; v < n; ++v)
