@@ -16,6 +16,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <string>
 #include <utility>
@@ -144,6 +145,25 @@ double kernel_flops(const Problem& P) {
   return 30.0 * (P.boundaries.inner.segments().size() + P.boundaries.outer.segments().size()) + 150.0;
 }
 
+// The rest positions of the support vertices packed kLanes at a time (whole batches only, at most
+// max_batches of them).
+std::vector<LanePoints> support_lane_points(const Problem& P, int max_batches) {
+  const auto support = P.regions.vertices(Region::Support);
+  const int batches = std::min(max_batches, static_cast<int>(support.size()) / kLanes);
+  std::vector<LanePoints> points(batches);
+  for (int b = 0; b < batches; ++b)
+    for (int l = 0; l < kLanes; ++l) {
+      const int v = support[b * kLanes + l];
+      points[b].x[l] = P.rest.V(v, 0), points[b].y[l] = P.rest.V(v, 1), points[b].z[l] = P.rest.V(v, 2);
+    }
+  return points;
+}
+
+// Whether the kernel's segment loop runs in single precision (the peak to compare with).
+bool runs_single(const FieldKernel& kernel) {
+  return kernel.code() == KernelCode::Avx512Single || kernel.code() == KernelCode::SimdSingle;
+}
+
 // Arg(boundary points), Arg(KernelPath: 0 = Fastest (single-precision segment sums), 1 = Double),
 // Arg(target: index into bench_targets(), 0 = the dispatched one).
 // Each iteration evaluates every support vertex at 8 times in one parallel_for, so the fork/join of the
@@ -154,15 +174,9 @@ void BM_FieldKernel(benchmark::State& state) {
                            MotionField::from_motion(P->motion));
   const std::string target = bench_targets().at(state.range(2));
   const FieldKernel kernel(f, state.range(1) == 0 ? KernelPath::Fastest : KernelPath::Double, target);
-  const auto support = P->regions.vertices(Region::Support);
-  const int batches = static_cast<int>(support.size()) / kLanes;
+  const std::vector<LanePoints> points = support_lane_points(*P, std::numeric_limits<int>::max());
+  const int batches = static_cast<int>(points.size());
   constexpr int kTimes = 8;
-  std::vector<LanePoints> points(batches);
-  for (int b = 0; b < batches; ++b)
-    for (int l = 0; l < kLanes; ++l) {
-      const int v = support[b * kLanes + l];
-      points[b].x[l] = P->rest.V(v, 0), points[b].y[l] = P->rest.V(v, 1), points[b].z[l] = P->rest.V(v, 2);
-    }
   double seconds = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -179,7 +193,7 @@ void BM_FieldKernel(benchmark::State& state) {
     });
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  const bool single = kernel.code() == KernelCode::Avx512Single || kernel.code() == KernelCode::SimdSingle;
+  const bool single = runs_single(kernel);
   const double evals = static_cast<double>(batches) * kLanes * kTimes * state.iterations();
   const double gflops = evals * kernel_flops(*P) * 1e-9;
   const std::string peak_target = fma_target_for(target);
@@ -231,14 +245,8 @@ void BM_FieldKernelOneThread(benchmark::State& state) {
                            MotionField::from_motion(P->motion));
   const std::string target = bench_targets().at(state.range(2));
   const FieldKernel kernel(f, state.range(1) == 0 ? KernelPath::Fastest : KernelPath::Double, target);
-  const auto support = P->regions.vertices(Region::Support);
-  const int batches = std::min(256, static_cast<int>(support.size()) / kLanes);
-  std::vector<LanePoints> points(batches);
-  for (int b = 0; b < batches; ++b)
-    for (int l = 0; l < kLanes; ++l) {
-      const int v = support[b * kLanes + l];
-      points[b].x[l] = P->rest.V(v, 0), points[b].y[l] = P->rest.V(v, 1), points[b].z[l] = P->rest.V(v, 2);
-    }
+  const std::vector<LanePoints> points = support_lane_points(*P, 256);
+  const int batches = static_cast<int>(points.size());
   LaneArray t;
   LanePoints v;
   for (int l = 0; l < kLanes; ++l) t[l] = 0.5;
@@ -251,7 +259,7 @@ void BM_FieldKernelOneThread(benchmark::State& state) {
     }
     cpu += thread_cpu_seconds() - c0;
   }
-  const bool single = kernel.code() == KernelCode::Avx512Single || kernel.code() == KernelCode::SimdSingle;
+  const bool single = runs_single(kernel);
   const double evals = static_cast<double>(batches) * kLanes * state.iterations();
   const std::string peak_target = fma_target_for(target);
   const double peak = peak_gflops_one_thread_cpu(single, peak_target);

@@ -120,14 +120,8 @@ Command add_metrics_command(CLI::App& root) {
               if (si.available) {
                 ColoredMesh cm;
                 if (problem) {  // by cause (fold_attribution.h)
-                  AttributionInput ai;
-                  ai.rest = &rest;
-                  ai.deformed = &deformed.V;
-                  ai.regions = in.regions;
-                  ai.problem = in.problem;
-                  ai.amount = in.amount;
-                  ai.space_deformation = in.space_deformation;
-                  cm = attribution_highlight_mesh(rest.F, deformed.V, attribute_folds(si, ai, options.attribution),
+                  cm = attribution_highlight_mesh(rest.F, deformed.V,
+                                                  attribute_folds(si, attribution_input(in), options.attribution),
                                                   si.rest_pair_list);
                 } else {
                   cm = intersection_highlight_mesh(rest.F, deformed.V, si);

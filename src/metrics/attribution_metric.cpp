@@ -24,14 +24,7 @@ void compute_attribution(const MetricInput& in, const MetricOptions& o, nlohmann
     m["attribution_null_reason"] = si.null_reason;
     return;
   }
-  AttributionInput ai;
-  ai.rest = in.rest;
-  ai.deformed = in.deformed;
-  ai.regions = in.regions;
-  ai.problem = in.problem;
-  ai.amount = in.amount;
-  ai.space_deformation = in.space_deformation;
-  const FoldAttribution a = attribute_folds(si, ai, o.attribution);
+  const FoldAttribution a = attribute_folds(si, attribution_input(in), o.attribution);
   m.update(attribution_json(a, o.attribution));
   m["attribution_null_reason"] = si.capped ? nlohmann::json("pair lists capped at max_pairs: counts are lower bounds")
                                            : nlohmann::json(nullptr);

@@ -7,10 +7,22 @@
 
 #include "core/errors.h"
 #include "deform/tube_fatness.h"
+#include "metrics/metric.h"
 #include "metrics/surface_distortion.h"
 #include "metrics/vfsd_space_map.h"
 
 namespace vfsd {
+
+AttributionInput attribution_input(const MetricInput& in) {
+  AttributionInput ai;
+  ai.rest = in.rest;
+  ai.deformed = in.deformed;
+  ai.regions = in.regions;
+  ai.problem = in.problem;
+  ai.amount = in.amount;
+  ai.space_deformation = in.space_deformation;
+  return ai;
+}
 
 void AttributionSettings::validate() const {
   VFSD_CHECK(std::isfinite(chord_epsilon) && chord_epsilon > 0.0,

@@ -82,6 +82,8 @@ struct FoldAttribution {
 };
 
 /// What the attribution reads.
+struct MetricInput;
+
 struct AttributionInput {
   const Mesh* rest = nullptr;
   const Positions* deformed = nullptr;
@@ -93,6 +95,10 @@ struct AttributionInput {
   const std::vector<FacePair>* new_pairs = nullptr;   ///< new pairs f < g
   const std::vector<int>* flipped_faces = nullptr;    ///< flipped faces
 };
+
+/// The attribution input of a metric input (metric.h): meshes, regions, problem, amount and kind; the
+/// pair and face lists left empty for attribute_folds(si, ...) to fill.
+AttributionInput attribution_input(const MetricInput& in);
 
 /// \throw InvalidInput for missing lists or settings out of range.
 FoldAttribution attribute_folds(const AttributionInput& in, const AttributionSettings& settings = {});

@@ -200,8 +200,11 @@ TEST(FoldAttribution, MetricCountsEveryNewPairOfAVertexPushedThroughTheWall) {
   EXPECT_EQ(m["attribution_pairs"]["discretisation"].get<long long>(), n);
   EXPECT_EQ(m["attribution_pairs"]["collision"].get<long long>(), 0);
   EXPECT_TRUE(m["attribution_null_reason"].is_null());
-  for (const auto& e : m["attribution_list"])
-    if (e["kind"] == "pair") EXPECT_GT(e["chord_deviation"].get<double>(), 0.1);
+  for (const auto& e : m["attribution_list"]) {
+    if (e["kind"] == "pair") {
+      EXPECT_GT(e["chord_deviation"].get<double>(), 0.1);
+    }
+  }
 }
 
 TEST(FoldAttribution, SettingsAreValidated) {
