@@ -22,3 +22,11 @@ vfsd_library(vfsd_metrics
   SOURCES ${metrics_sources}
   PUBLIC_DEPS vfsd_mesh vfsd_deform nlohmann_json::nlohmann_json
   PRIVATE_DEPS ${metrics_private_deps} TBB::tbb)
+
+if(VFSD_SANITIZE AND TARGET OpenVDB::openvdb)
+  # The sanitizer subset (scripts/test.sh --sanitize-subset, run by CI) compiles this OpenVDB translation
+  # unit uninstrumented: under ASan it was the subset's longest compile (171 s at -O1, against 86 s without
+  # sanitizers at -O2), and its own code is a thin layer over OpenVDB's voxel loops. The metric still runs
+  # in the subset's tests; its inputs are checked by the instrumented code that calls it.
+  set_source_files_properties(field_distortion.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all")
+endif()
