@@ -7,7 +7,10 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh"
 mkdir -p "$root/results"
-"$root/scripts/build.sh" -DVFSD_BUILD_TESTS=OFF -DVFSD_BUILD_BENCH=OFF > "$root/results/build.log" 2>&1 \
+# Only the tool, configured as scripts/test.sh configures it (the Python module's PIC libraries), so a
+# later scripts/test.sh reuses every library instead of compiling them a second time.
+BUILD_TARGETS=vfsd "$root/scripts/build.sh" -DVFSD_BUILD_TESTS=OFF -DVFSD_BUILD_BENCH=OFF -DVFSD_BUILD_PYTHON=ON \
+  > "$root/results/build.log" 2>&1 \
   || { tail -40 "$root/results/build.log" >&2; echo "run: build failed (log: $root/results/build.log)" >&2; exit 1; }
 vfsd="${BUILD_DIR:-$root/build}/bin/vfsd"
 out="${OUT_DIR:-$root/results/run}"

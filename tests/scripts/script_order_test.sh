@@ -21,6 +21,8 @@ cmake_minimum_required(VERSION 3.16)
 project(script_order NONE)
 option(VFSD_BUILD_TESTS "tests" ON)
 option(VFSD_BUILD_BENCH "benchmarks" ON)
+option(VFSD_BUILD_PYTHON "module" OFF)
+add_custom_target(vfsd)
 file(WRITE "${CMAKE_BINARY_DIR}/bin/vfsd" "#!/bin/sh\nexit 0\n")
 file(CHMOD "${CMAKE_BINARY_DIR}/bin/vfsd" PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE)
 if(VFSD_BUILD_TESTS)
@@ -37,6 +39,8 @@ make_root "$tmp/a"
 unset BUILD_DIR OUT_DIR
 "$tmp/a/scripts/run.sh" > "$tmp/a/run.log" 2>&1 || { cat "$tmp/a/run.log"; echo "FAIL: run.sh"; exit 1; }
 [ "$(cache_value "$tmp/a" VFSD_BUILD_TESTS)" = OFF ] || { echo "FAIL: run.sh did not configure tests off"; exit 1; }
+# run.sh configures the libraries as test.sh does (PIC for the Python module), so test.sh reuses them.
+[ "$(cache_value "$tmp/a" VFSD_BUILD_PYTHON)" = ON ] || { echo "FAIL: run.sh configured VFSD_BUILD_PYTHON differently from test.sh"; exit 1; }
 "$tmp/a/scripts/test.sh" > "$tmp/a/test.log" 2>&1 || { cat "$tmp/a/test.log"; echo "FAIL: test.sh after run.sh"; exit 1; }
 [ "$(cache_value "$tmp/a" VFSD_BUILD_TESTS)" = ON ] || { echo "FAIL: test.sh left VFSD_BUILD_TESTS off"; exit 1; }
 [ "$(cache_value "$tmp/a" VFSD_BUILD_BENCH)" = ON ] || { echo "FAIL: test.sh left VFSD_BUILD_BENCH off"; exit 1; }
