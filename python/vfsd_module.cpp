@@ -170,6 +170,9 @@ struct PyDeformer {
 struct PyResult {
   std::shared_ptr<vfsd::Deformer> deformer;
   std::shared_ptr<vfsd::Problem> problem;
+  /// The problem the result indexes: the deformer's result_problem() (vfsd-refined: the refined mesh,
+  /// other connectivity and more vertices), else `problem`.
+  std::shared_ptr<const vfsd::Problem> mesh_problem;
   vfsd::DeformResult result;
   double amount = 1.0;
 };
@@ -271,6 +274,28 @@ PYBIND11_MODULE(vfsd, m) {
                                return view_rows3(r.result.normals.data(), r.result.normals.rows(), self);
                              }, "unit vertex normals (n,3), read-only view")
       .def_property_readonly("amount", [](const PyResult& r) { return r.amount; })
+      .def_property_readonly(
+          "F",
+          [](py::object self) {
+            const auto& F = self.cast<PyResult&>().mesh_problem->rest.F;
+            return view_rows3(F.data(), F.rows(), self);
+          },
+          "faces (m,3) of the result mesh, a read-only view: the problem's faces, except for a method that "
+          "changes the connectivity (vfsd-refined: the refined mesh's faces)")
+      .def_property_readonly(
+          "rest_V",
+          [](py::object self) {
+            const auto& V = self.cast<PyResult&>().mesh_problem->rest.V;
+            return view_rows3(V.data(), V.rows(), self);
+          },
+          "rest positions (n,3) of the result mesh, a read-only view (vfsd-refined: the problem's vertices, "
+          "then the inserted ones)")
+      .def_property_readonly(
+          "num_vertices", [](const PyResult& r) { return r.result.positions.rows(); },
+          "vertices of the result mesh (vfsd-refined: more than the problem's)")
+      .def_property_readonly(
+          "changes_connectivity", [](const PyResult& r) { return r.mesh_problem != r.problem; },
+          "True when the result mesh is not the problem's mesh (vfsd-refined)")
       .def(
           "report",
           [](const PyResult& r, const std::optional<std::vector<std::string>>& metrics) {
@@ -312,6 +337,8 @@ PYBIND11_MODULE(vfsd, m) {
             }
             r->deformer = d.deformer;
             r->problem = d.problem;
+            r->mesh_problem = d.deformer->result_problem();
+            if (!r->mesh_problem) r->mesh_problem = d.problem;
             r->amount = amount;
             // The one failure policy of every command (deformation_report.h).
             const std::string failure = vfsd::result_failure(r->result, d.deformer->method());

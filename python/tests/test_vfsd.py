@@ -95,3 +95,45 @@ def test_metrics_agree_with_the_report(cylinder):
 def test_a_scenario_file_from_the_repository():
     p = vfsd.Problem.from_scenario(os.path.join(SOURCE_DIR, "experiments", "scenarios", "box_bend90.json"))
     assert p.name == "box_bend90" and p.V.shape == (4610, 3)
+
+
+def signed_volume(V, F):
+    """Σ x0·(x1×x2)/6 over the faces: the enclosed volume of a closed, outward-oriented mesh."""
+    a, b, c = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
+    return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
+
+
+def test_a_refined_result_exposes_its_own_mesh(cylinder):
+    n, m = cylinder.V.shape[0], cylinder.F.shape[0]
+    d = vfsd.Deformer("vfsd-refined", threads=1)
+    d.prepare(cylinder)
+    r = d.deform(1.0)
+    assert r.changes_connectivity
+    N = r.num_vertices
+    assert N > n and r.positions.shape == (N, 3) and r.rest_V.shape == (N, 3)
+    F = r.F
+    assert F.ndim == 2 and F.shape[1] == 3 and F.shape[0] > m and F.dtype.kind == "i"
+    assert not F.flags.writeable and not r.rest_V.flags.writeable
+    assert np.shares_memory(r.F, F)  # a view of the result's mesh, no copy
+    assert F.min() == 0 and F.max() == N - 1 and np.unique(F).size == N  # every vertex in a face
+    # The refinement keeps the problem's vertices first, then inserts.
+    np.testing.assert_array_equal(r.rest_V[:n], cylinder.V)
+    # A closed mesh: every undirected edge in exactly two faces.
+    edges = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    _, counts = np.unique(edges, axis=0, return_counts=True)
+    assert (counts == 2).all()
+    # The faces index the positions the report measured: ΔV/V from (positions, F) and (rest_V, F).
+    pct = 100.0 * (signed_volume(r.positions, F) / signed_volume(r.rest_V, F) - 1.0)
+    report = r.report(["volume"])
+    assert report["vertices"] == N
+    assert abs(pct - report["metrics"]["volume_change_pct"]) < 1e-6
+    assert abs(pct) < 0.5  # VFSD on the refined mesh is volume preserving to second order too
+
+
+def test_a_result_of_the_problems_mesh_has_its_faces(cylinder):
+    d = vfsd.Deformer("vfsd", threads=1)
+    d.prepare(cylinder)
+    r = d.deform(0.5)
+    assert not r.changes_connectivity and r.num_vertices == cylinder.V.shape[0]
+    np.testing.assert_array_equal(r.F, cylinder.F)
+    np.testing.assert_array_equal(r.rest_V, cylinder.V)
