@@ -103,7 +103,12 @@ def signed_volume(V, F):
     return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
 
 
-def test_a_refined_result_exposes_its_own_mesh(cylinder):
+def test_a_refined_result_exposes_its_own_mesh():
+    # A coarse cylinder bent by 45 degrees: the refinement adds ~500 vertices in half a second (the full
+    # bend of the fixture takes 40 s of refinement on two shared cores).
+    V, F = vfsd.load_mesh("builtin:cylinder?segments=16&rings=20")
+    cylinder = vfsd.Problem(V, F, ring(3.4), ring(0.6), knob=[0, 0, 4], joint=[0, 0, 2],
+                            motion={"type": "rotate", "axis": [1, 0, 0], "angle_deg": 45})
     n, m = cylinder.V.shape[0], cylinder.F.shape[0]
     d = vfsd.Deformer("vfsd-refined", threads=1)
     d.prepare(cylinder)
