@@ -1,7 +1,7 @@
 // vfsd deform SCENARIO [--method M] [--amount λ] [--threads N] [-o OUT.(off|ply|obj|stl)] [--report R.json]
 //             [--metrics a,b] [--field-distortion] [--space-map] [--stop-at-contact] [--no-contact-check]
 //             [--refine [EPS]] [--max-vertices N] [--jacobian-normals] [--export-normals N.csv]
-//             [--ply-quantities Q.ply]
+//             [--ply-quantities Q.ply] [--export-vdb F.vdb] [--vdb-voxel-size H]
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -19,6 +19,7 @@
 #include "metrics/mesh_quantities.h"
 #include "metrics/metric_registry.h"
 #include "metrics/static_contact.h"
+#include "metrics/vdb_export.h"
 #include "scenario/problem_builder.h"
 
 namespace vfsd::app {
@@ -35,6 +36,8 @@ struct DeformOptions {
   std::string output;
   std::string report;
   std::string ply_quantities;
+  std::string export_vdb;
+  double vdb_voxel_size = 0.0;
   bool quiet = false;
   std::vector<std::string> metrics = default_metric_names();
   bool field_distortion = false;
@@ -104,6 +107,12 @@ Command add_deform_command(CLI::App& root) {
   app->add_option("--report,-r", opt->report, "report JSON (docs/design.md, Report (JSON) keys), written atomically");
   app->add_option("--ply-quantities", opt->ply_quantities,
                   "deformed mesh as binary PLY with per-vertex/face quantities (docs/design.md, PLY quantities)");
+  app->add_option("--export-vdb", opt->export_vdb,
+                  "write the deformed shape's level set and, for VFSD methods, the velocity at t = 0 and 1 into one "
+                  ".vdb, atomically (docs/design.md, OpenVDB outputs)");
+  app->add_option("--vdb-voxel-size", opt->vdb_voxel_size,
+                  "voxel size of --export-vdb in mesh units (default 0: rest bbox diagonal / 100)")
+      ->check(CLI::NonNegativeNumber);
   app->add_flag("--quiet,-q", opt->quiet, "print nothing on success");
   app->add_option("--metrics", opt->metrics, "comma-separated metrics of the report: " + joined(metric_names()))
       ->delimiter(',')
@@ -134,6 +143,7 @@ Command add_deform_command(CLI::App& root) {
               VFSD_THROW(InvalidInput, "--output '", opt->output, "': unknown mesh extension (use .off .ply .obj .stl)");
             VFSD_CHECK(std::isfinite(opt->amount), "--amount: must be finite, got ", opt->amount);
             require_ply_extension(opt->ply_quantities, "--ply-quantities");
+            require_vdb_export(opt->export_vdb, "--export-vdb");
             std::vector<std::string> metrics = opt->metrics;
             require_known_metrics(metrics, "--metrics");
             if (opt->field_distortion) metrics.push_back("field_distortion");
@@ -229,10 +239,21 @@ Command add_deform_command(CLI::App& root) {
               qi.space_deformation = is_space_deformation(deformer->method());
               left_out = write_quantities_ply(opt->ply_quantities, qi);
             }
+            std::optional<VdbExport> vdb;
+            if (!opt->export_vdb.empty()) {
+              VdbExportSettings vs;
+              vs.voxel_size = opt->vdb_voxel_size;
+              vdb = write_shape_vdb(opt->export_vdb,
+                                    shape_vdb_input(result_problem, result.positions, amount, method,
+                                                    is_space_deformation(deformer->method())),
+                                    vs);
+              report["vdb_export"] = vdb_export_json(*vdb);
+            }
             if (!opt->report.empty()) write_text_atomically(opt->report, report.dump(2) + "\n");
             if (!opt->quiet) {
               std::cout << summarize_report(report);
               if (!opt->ply_quantities.empty()) print_ply_quantities_line(std::cout, opt->ply_quantities, left_out);
+              if (vdb) std::cout << describe_vdb_export(*vdb);
               if (want_normals) {
                 const auto& j = report["jacobian_normals"];
                 std::cout << "  jacobian normals vs mesh normals: angle p95 (support) " << j["angle_p95_deg"].get<double>()

@@ -1,6 +1,6 @@
 // vfsd metrics REST DEFORMED [--scenario S] [--json OUT.json] [--vdb DIR] [--voxel-size H]
 //                            [--export-intersections F.ply] [--metrics a,b] [--no-field] [--amount λ] [--method M]
-//                            [--ply-quantities Q.ply]
+//                            [--ply-quantities Q.ply] [--export-vdb F.vdb]
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -14,13 +14,14 @@
 #include "metrics/fold_attribution.h"
 #include "metrics/mesh_quantities.h"
 #include "metrics/metric_registry.h"
+#include "metrics/vdb_export.h"
 #include "scenario/problem_builder.h"
 
 namespace vfsd::app {
 
 namespace {
 struct MetricsOptions {
-  std::string rest, deformed, scenario, json, vdb, export_ply, ply_quantities;
+  std::string rest, deformed, scenario, json, vdb, export_ply, ply_quantities, export_vdb;
   double voxel_size = 0.0;
   double amount = 1.0;
   std::string method;
@@ -64,12 +65,16 @@ Command add_metrics_command(CLI::App& root) {
                   "the method that made the deformed mesh: a space deformation (vfsd) gets chord deviations");
   app->add_option("--ply-quantities", opt->ply_quantities,
                   "deformed mesh as binary PLY with per-vertex/face quantities (docs/design.md, PLY quantities)");
+  app->add_option("--export-vdb", opt->export_vdb,
+                  "write the deformed shape's level set and, with --scenario and a VFSD --method, the velocity at "
+                  "t = 0 and 1 into one .vdb, atomically (docs/design.md, OpenVDB outputs; voxel size --voxel-size)");
   app->add_flag("--quiet,-q", opt->quiet, "print nothing on success");
   return {app, [opt] {
             if (!opt->export_ply.empty())
               VFSD_CHECK(std::filesystem::path(opt->export_ply).extension() == ".ply", "--export-intersections '",
                          opt->export_ply, "': must end in .ply");
             require_ply_extension(opt->ply_quantities, "--ply-quantities");
+            require_vdb_export(opt->export_vdb, "--export-vdb");
             const Mesh rest = load_mesh(opt->rest);
             const Mesh deformed = load_mesh(opt->deformed);
             VFSD_CHECK(deformed.num_vertices() == rest.num_vertices(), opt->deformed, ": ", deformed.num_vertices(),
@@ -140,6 +145,24 @@ Command add_metrics_command(CLI::App& root) {
               qi.space_deformation = in.space_deformation;
               left_out = write_quantities_ply(opt->ply_quantities, qi);
             }
+            std::optional<VdbExport> vdb;
+            if (!opt->export_vdb.empty()) {
+              VdbExportSettings vs;
+              vs.voxel_size = opt->voxel_size;
+              VdbExportInput vi;
+              if (problem) {
+                vi = shape_vdb_input(*problem, deformed.V, opt->amount, opt->method, in.space_deformation);
+                if (opt->method.empty())
+                  vi.velocity_unavailable = "no --method (the velocity is VFSD's field: pass --method vfsd)";
+              } else {
+                vi.rest = &rest.V;
+                vi.deformed = &deformed.V;
+                vi.faces = &rest.F;
+                vi.velocity_unavailable = "no --scenario (the velocity field needs its boundaries and motion)";
+              }
+              vdb = write_shape_vdb(opt->export_vdb, vi, vs);
+              doc["vdb_export"] = vdb_export_json(*vdb);
+            }
             if (!opt->json.empty()) write_text_atomically(opt->json, doc.dump(2) + "\n");
             if (!opt->quiet) {
               std::cout << opt->rest << " -> " << opt->deformed << "  (" << rest.num_vertices() << " vertices, "
@@ -148,6 +171,7 @@ Command add_metrics_command(CLI::App& root) {
               if (!opt->export_ply.empty() && !exported)
                 std::cout << "  (no intersection PLY written: self-intersections unavailable)\n";
               if (!opt->ply_quantities.empty()) print_ply_quantities_line(std::cout, opt->ply_quantities, left_out);
+              if (vdb) std::cout << describe_vdb_export(*vdb);
             }
             return static_cast<int>(kOk);
           }};

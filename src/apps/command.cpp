@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "core/errors.h"
+#include "metrics/vdb_export.h"
 
 namespace vfsd::app {
 
@@ -32,6 +33,14 @@ void require_ply_extension(const std::string& path, const std::string& option) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   VFSD_CHECK(ext == ".ply", option, " '", path, "': must end in .ply");
+}
+
+void require_vdb_export(const std::string& path, const std::string& option) {
+  if (path.empty()) return;
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  VFSD_CHECK(ext == ".vdb", option, " '", path, "': must end in .vdb");
+  VFSD_CHECK(vdb_export_supported(), option, " '", path, "': this build has no OpenVDB (no .vdb output)");
 }
 
 void print_ply_quantities_line(std::ostream& os, const std::string& path, const std::vector<std::string>& left_out) {

@@ -25,6 +25,9 @@ int run_guarded(const std::string& command, const std::function<int()>& body);
 /// `--ply-quantities` (deform, metrics, regions): \throw InvalidInput naming `option` unless `path` is
 /// empty or ends in .ply (any case).
 void require_ply_extension(const std::string& path, const std::string& option);
+/// `--export-vdb` (deform, metrics): \throw InvalidInput naming `option` unless `path` is empty or ends in
+/// .vdb (any case) and this build has OpenVDB.
+void require_vdb_export(const std::string& path, const std::string& option);
 /// The summary line after writing a quantities PLY: its path and the quantities left out, with why.
 void print_ply_quantities_line(std::ostream& os, const std::string& path, const std::vector<std::string>& left_out);
 

@@ -1,4 +1,5 @@
-// The only OpenVDB translation unit of the testbed (docs/design.md: heavy headers stay inside few TUs).
+// The only OpenVDB translation unit of the testbed (docs/design.md: heavy headers stay inside few TUs):
+// the field distortion (metrics/field_distortion.h) and the shape/velocity export (metrics/vdb_export.h).
 #include "metrics/field_distortion.h"
 
 #include <openvdb/openvdb.h>
@@ -22,7 +23,10 @@
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "core/statistics.h"
+#include "core/timer.h"
+#include "mesh/validate.h"
 #include "metrics/singular_values.h"
+#include "metrics/vdb_export.h"
 
 namespace vfsd {
 
@@ -103,12 +107,13 @@ std::vector<openvdb::Vec3I> triangles(const Faces& F) {
   return t;
 }
 
-void write_grid(const std::filesystem::path& path, openvdb::GridBase::Ptr grid) {
+/// Writes `grids` (and the file metadata) to a temporary file next to `path`, then renames it over `path`.
+void write_grids(const std::filesystem::path& path, const openvdb::GridPtrVec& grids,
+                 const openvdb::MetaMap& metadata = {}) {
   const auto tmp = temporary_path_for(path);
   try {
     openvdb::io::File file(tmp.string());
-    openvdb::GridPtrVec grids{grid};
-    file.write(grids);
+    file.write(grids, metadata);
     file.close();
   } catch (const std::exception& e) {
     std::error_code ec;
@@ -579,7 +584,7 @@ std::vector<std::filesystem::path> write_vdbs(const std::filesystem::path& dir, 
     for (std::size_t i = 0; i < s.size(); ++i)
       if (f.evaluated(i)) acc.setValue(s.coord[i], float((*values)[i]));
     files.push_back(dir / (std::string(name) + ".vdb"));
-    write_grid(files.back(), g);
+    write_grids(files.back(), {g});
   }
   return files;
 }
@@ -594,7 +599,133 @@ std::string voxel_budget_problem(const Positions& rest, double h, int band, doub
                         max_voxels, " (use a larger --voxel-size)");
 }
 
+/// h for the export: the settings' voxel size or the rest diagonal / voxels_per_diagonal.
+double export_voxel_size(const Positions& rest, const VdbExportSettings& s) {
+  return s.voxel_size > 0.0 ? s.voxel_size : bounding_box_diagonal(rest) / s.voxels_per_diagonal;
+}
+
+/// The voxel-index box of the velocity grids: voxel centres i·h covering `box`, widened by `pad`.
+openvdb::CoordBBox velocity_index_box(const Eigen::AlignedBox3d& box, double h, int pad) {
+  Coord lo, hi;
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = static_cast<openvdb::Int32>(std::floor(box.min()(k) / h)) - pad;
+    hi[k] = static_cast<openvdb::Int32>(std::ceil(box.max()(k) / h)) + pad;
+  }
+  return openvdb::CoordBBox(lo, hi);
+}
+
+/// v(·, t) on every voxel of `ibox` (dense, x fastest), in parallel. \throw SolverFailure at a
+/// non-finite value, naming the point.
+std::vector<openvdb::Vec3s> sample_velocity(const VdbExportInput& in, const openvdb::CoordBBox& ibox, double h,
+                                            double t) {
+  const openvdb::Coord dim = ibox.dim();
+  const std::size_t nx = dim.x(), ny = dim.y(), n = ibox.volume();
+  std::vector<openvdb::Vec3s> out(n);
+  std::vector<unsigned char> bad(n, 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t q = r.begin(); q != r.end(); ++q) {
+      const Coord c = ibox.min() + Coord(int(q % nx), int(q / nx % ny), int(q / (nx * ny)));
+      const Eigen::Vector3d v = in.velocity(h * Eigen::Vector3d(c.x(), c.y(), c.z()), t);
+      bad[q] = !v.allFinite();
+      out[q] = openvdb::Vec3s(float(v.x()), float(v.y()), float(v.z()));
+    }
+  });
+  const auto first_bad = std::find(bad.begin(), bad.end(), 1);
+  if (first_bad != bad.end()) {
+    const std::size_t q = static_cast<std::size_t>(first_bad - bad.begin());
+    const Coord c = ibox.min() + Coord(int(q % nx), int(q / nx % ny), int(q / (nx * ny)));
+    VFSD_THROW(SolverFailure, "velocity at t = ", t, " is not finite at (", c.x() * h, ", ", c.y() * h, ", ",
+               c.z() * h, ")");
+  }
+  return out;
+}
+
 }  // namespace
+
+bool vdb_export_supported() { return true; }
+
+VdbExport write_shape_vdb(const std::filesystem::path& path, const VdbExportInput& in,
+                          const VdbExportSettings& settings) {
+  settings.validate();
+  VFSD_CHECK(in.rest && in.deformed && in.faces, "write_shape_vdb: rest, deformed and faces are required");
+  VFSD_CHECK(in.deformed->rows() == in.rest->rows(), "write_shape_vdb: ", in.deformed->rows(),
+             " deformed positions for ", in.rest->rows(), " rest vertices");
+  {
+    const Mesh deformed{*in.deformed, *in.faces};
+    validate_mesh(deformed, path.string() + ": deformed mesh");
+    const MeshReport report = analyze_mesh(deformed);
+    VFSD_CHECK(report.closed(), path.string(), ": the deformed mesh is not closed (", report.boundary_edges,
+               " boundary and ", report.non_manifold_edges, " non-manifold edges): its level set has no inside");
+  }
+  VdbExport out;
+  out.file = path;
+  const double h = export_voxel_size(*in.rest, settings);
+  VFSD_CHECK(std::isfinite(h) && h > 0.0, path.string(), ": voxel size ", h,
+             " (the rest mesh has a zero-size bounding box?)");
+  out.voxel_size = h;
+  // The level set is sparse, but its bounding box bounds the worst case: refuse what no machine holds.
+  {
+    const Eigen::Vector3d ext = in.deformed->colwise().maxCoeff() - in.deformed->colwise().minCoeff();
+    double cells = 1.0;
+    for (int k = 0; k < 3; ++k) cells *= ext(k) / h + 2.0 * (settings.half_width + 1.0);
+    VFSD_CHECK(cells <= settings.max_voxels, path.string(), ": voxel size ", h, " gives ~", cells,
+               " voxels in the deformed bounding box, above max_voxels ", settings.max_voxels,
+               " (use a larger voxel size)");
+  }
+  init_openvdb();
+  const auto xf = openvdb::math::Transform::createLinearTransform(h);
+  Stopwatch clock;
+  openvdb::FloatGrid::Ptr surface = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(
+      *xf, world_points(*in.deformed, 1.0), triangles(*in.faces), float(settings.half_width));
+  surface->setName("surface");
+  surface->setGridClass(openvdb::GRID_LEVEL_SET);
+  out.level_set_voxels = static_cast<long long>(surface->activeVoxelCount());
+  out.level_set_ms = clock.elapsed_ms();
+  openvdb::GridPtrVec grids{surface};
+  out.grids.push_back("surface");
+
+  out.velocity_unavailable = in.velocity ? "" : in.velocity_unavailable.empty() ? "no velocity field given"
+                                                                               : in.velocity_unavailable;
+  if (in.velocity) {
+    VFSD_CHECK(!in.velocity_box.isEmpty() && in.velocity_box.min().allFinite() && in.velocity_box.max().allFinite(),
+               path.string(), ": the velocity box is empty or not finite");
+    const openvdb::CoordBBox ibox = velocity_index_box(in.velocity_box, h, settings.velocity_padding);
+    const double count = double(ibox.dim().x()) * ibox.dim().y() * ibox.dim().z();
+    VFSD_CHECK(count <= settings.max_voxels, path.string(), ": voxel size ", h, " gives ", count,
+               " velocity voxels, above max_voxels ", settings.max_voxels, " (use a larger voxel size)");
+    clock.restart();
+    for (const double t : {0.0, 1.0}) {
+      const std::vector<openvdb::Vec3s> values = sample_velocity(in, ibox, h, t);
+      auto grid = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
+      grid->setTransform(xf->copy());
+      grid->setName(t == 0.0 ? "velocity_t0" : "velocity_t1");
+      grid->setGridClass(openvdb::GRID_UNKNOWN);  // values at voxel centres (not staggered)
+      grid->setVectorType(openvdb::VEC_CONTRAVARIANT_RELATIVE);
+      grid->setIsInWorldSpace(true);
+      grid->insertMeta("vfsd_time", openvdb::FloatMetadata(float(t)));
+      openvdb::Vec3SGrid::Accessor acc = grid->getAccessor();
+      std::size_t q = 0;
+      for (int k = ibox.min().z(); k <= ibox.max().z(); ++k)
+        for (int j = ibox.min().y(); j <= ibox.max().y(); ++j)
+          for (int i = ibox.min().x(); i <= ibox.max().x(); ++i) acc.setValueOn(Coord(i, j, k), values[q++]);
+      out.grids.push_back(grid->getName());
+      grids.push_back(grid);
+    }
+    out.velocity_voxels = static_cast<long long>(count);
+    out.velocity_ms = clock.elapsed_ms();
+  }
+
+  openvdb::MetaMap meta;
+  for (const auto& [key, value] : in.metadata) meta.insertMeta(key, openvdb::StringMetadata(value));
+  meta.insertMeta("vfsd_voxel_size", openvdb::DoubleMetadata(h));
+  meta.insertMeta("vfsd_velocity", openvdb::StringMetadata(out.velocity_unavailable.empty()
+                                                               ? "velocity_t0, velocity_t1"
+                                                               : "unavailable: " + out.velocity_unavailable));
+  clock.restart();
+  write_grids(path, grids, meta);
+  out.write_ms = clock.elapsed_ms();
+  return out;
+}
 
 std::optional<double> levelset_volume(const Positions& V, const Faces& F, double h) {
   VFSD_CHECK(h > 0.0 && std::isfinite(h), "levelset_volume: voxel size must be > 0, got ", h);

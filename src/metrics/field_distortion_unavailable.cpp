@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/errors.h"
+#include "metrics/vdb_export.h"
 
 namespace vfsd {
 
@@ -32,6 +33,13 @@ FieldDistortion evaluate_field_distortion(const Mesh& rest, const Positions&, co
   out.voxel_size = field_voxel_size(rest.V, settings);
   out.null_reason = "this build has no OpenVDB (field distortion and level-set volumes unavailable)";
   return out;
+}
+
+bool vdb_export_supported() { return false; }
+
+VdbExport write_shape_vdb(const std::filesystem::path& path, const VdbExportInput&, const VdbExportSettings& settings) {
+  settings.validate();
+  VFSD_THROW(InvalidInput, path.string(), ": this build has no OpenVDB (no .vdb output)");
 }
 
 }  // namespace vfsd

@@ -158,6 +158,46 @@ TEST(Cli, PlyQuantitiesOfDeformMetricsAndRegions) {
   EXPECT_THAT(r.out, HasSubstr("must end in .ply"));
 }
 
+TEST(Cli, ExportVdbOfDeformAndMetrics) {
+  // The grids themselves are read back with OpenVDB in tests/metrics/vdb_export_test.cpp; here the
+  // commands write the file, say what it holds and refuse bad options before any work.
+  const std::string scenario = write("vdb_cyl.json", cylinder(3.4, 0.6));
+  const fs::path v = temp_dir() / "v.vdb", report = temp_dir() / "v_report.json", m = temp_dir() / "m.vdb",
+                 deformed = temp_dir() / "v_deformed.off";
+  CliRun r = run_vfsd("deform " + scenario + " -o " + deformed.string() + " --export-vdb " + v.string() +
+                      " --report " + report.string());
+  if (r.code == 2 && r.out.find("no OpenVDB") != std::string::npos) GTEST_SKIP() << "built without OpenVDB";
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("vdb: " + v.string() + ": surface, velocity_t0, velocity_t1 (h = "));
+  ASSERT_TRUE(fs::exists(v));
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(report));
+  EXPECT_EQ(j["vdb_export"]["grids"], nlohmann::json::parse(R"(["surface","velocity_t0","velocity_t1"])"));
+  EXPECT_TRUE(j["vdb_export"]["velocity_unavailable"].is_null());
+  EXPECT_GT(j["vdb_export"]["velocity_voxels"].get<long long>(), 1000);
+  EXPECT_GT(j["vdb_export"]["level_set_voxels"].get<long long>(), 1000);
+
+  r = run_vfsd("deform " + scenario + " --method membrane --export-vdb " + v.string() + " --vdb-voxel-size 0.1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr(": surface (no velocity grids: method 'membrane' is no VFSD method: it has no "
+                               "velocity field) (h = 0.1;"));
+  r = run_vfsd("metrics " + deformed.string() + " " + deformed.string() + " --no-field --metrics volume --export-vdb " +
+               m.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr(": surface (no velocity grids: no --scenario"));
+
+  for (const std::string bad : {"deform " + scenario + " --export-vdb " + (temp_dir() / "v.ply").string(),
+                                "metrics builtin:cylinder builtin:cylinder --export-vdb " + (temp_dir() / "x").string()}) {
+    r = run_vfsd(bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_THAT(r.out, HasSubstr("--export-vdb '")) << bad;
+    EXPECT_THAT(r.out, HasSubstr("must end in .vdb")) << bad;
+  }
+  r = run_vfsd("deform " + scenario + " --export-vdb " + (temp_dir() / "tiny.vdb").string() + " --vdb-voxel-size 1e-4");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("above max_voxels"));
+  EXPECT_FALSE(fs::exists(temp_dir() / "tiny.vdb"));
+}
+
 TEST(Cli, MissingScenarioFileExitsTwoNamingIt) {
   const CliRun r = run_vfsd("deform /nonexistent/scenario.json");
   EXPECT_EQ(r.code, 2);

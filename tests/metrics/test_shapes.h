@@ -2,6 +2,7 @@
 // Small procedural shapes and maps for the metrics tests.
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <utility>
 
@@ -45,6 +46,43 @@ inline Mesh make_icosphere(int levels, double r = 1.0) {
   for (std::size_t i = 0; i < V.size(); ++i) m.V.row(i) = r * V[i].transpose();
   for (std::size_t i = 0; i < F.size(); ++i) m.F.row(i) = F[i].transpose();
   return m;
+}
+
+/// Distance from p to the closest point of the triangles (V, F), brute force (Ericson, Real-Time
+/// Collision Detection §5.1.5).
+inline double unsigned_distance(const Positions& V, const Faces& F, const Eigen::Vector3d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    Eigen::Vector3d q;
+    const Eigen::Vector3d bp = p - b, cp = p - c;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp), d5 = ab.dot(cp), d6 = ac.dot(cp);
+    const double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
+    if (d1 <= 0 && d2 <= 0) q = a;
+    else if (d3 >= 0 && d4 <= d3) q = b;
+    else if (d6 >= 0 && d5 <= d6) q = c;
+    else if (vc <= 0 && d1 >= 0 && d3 <= 0) q = a + d1 / (d1 - d3) * ab;
+    else if (vb <= 0 && d2 >= 0 && d6 <= 0) q = a + d2 / (d2 - d6) * ac;
+    else if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) q = b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+    else q = a + (vb * ab + vc * ac) / (va + vb + vc);
+    best = std::min(best, (p - q).norm());
+  }
+  return best;
+}
+
+/// Generalised winding number of p with respect to the closed, outward-oriented mesh (V, F): the sum of
+/// the faces' signed solid angles / 4π (Van Oosterom and Strackee 1983); 1 inside, 0 outside.
+inline double winding_number(const Positions& V, const Faces& F, const Eigen::Vector3d& p) {
+  double sum = 0.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = Eigen::Vector3d(V.row(F(f, 0))) - p, b = Eigen::Vector3d(V.row(F(f, 1))) - p,
+                          c = Eigen::Vector3d(V.row(F(f, 2))) - p;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    sum += 2.0 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb);
+  }
+  return sum / (4.0 * M_PI);
 }
 
 /// Applies a point map to every row.
