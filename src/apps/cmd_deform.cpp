@@ -47,10 +47,12 @@ struct DeformOptions {
   std::string export_normals;
 };
 
-/// The report's "jacobian_normals" block and, with a path, the CSV of both normals (docs/design.md).
-nlohmann::json jacobian_normals_block(const Problem& problem, double amount, const DeformResult& result, int threads,
-                                      const std::string& csv) {
-  const JacobianNormals jn = jacobian_normals(problem, amount, threads);
+/// The report's "jacobian_normals" block and, with a path, the CSV of both normals (docs/design.md). F from the
+/// deformer's backend where it integrates one (the GLSL compute shader), else from the CPU (docs/method.md §4i).
+nlohmann::json jacobian_normals_block(const Problem& problem, Deformer& deformer, double amount,
+                                      const DeformResult& result, int threads, const std::string& csv) {
+  std::optional<JacobianNormals> backend = deformer.backend_jacobian_normals(amount);
+  const JacobianNormals jn = backend ? std::move(*backend) : jacobian_normals(problem, amount, threads);
   const std::vector<double> angle = normal_angles(jn.normals, result.normals);
   std::vector<double> support;
   double amax = 0.0;
@@ -215,7 +217,7 @@ Command add_deform_command(CLI::App& root) {
             report["contact"] = contact;
             if (want_normals)
               report["jacobian_normals"] =
-                  jacobian_normals_block(result_problem, amount, result, opt->threads, opt->export_normals);
+                  jacobian_normals_block(result_problem, *deformer, amount, result, opt->threads, opt->export_normals);
             // Final check before anything is written (issue 9): no NaN/Inf reaches a file.
             require_finite_json(report, opt->report.empty() ? opt->scenario + ": report" : opt->report);
             if (!opt->output.empty()) write_mesh(opt->output, Mesh{result.positions, result_problem.rest.F});

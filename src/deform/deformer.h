@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "deform/jacobian_normals.h"
 #include "deform/problem.h"
 #include "deform/refine_settings.h"
 #include "mesh/mesh.h"
@@ -56,6 +57,13 @@ class Deformer {
   virtual std::shared_ptr<const Problem> result_problem() const { return nullptr; }
   /// The refinement report of a refining method (the report's "refinement" block); nullptr otherwise.
   virtual const RefineReport* refinement() const { return nullptr; }
+  /// The Jacobian normals (deform/jacobian_normals.h) of the prepared problem's vertices at amount λ computed
+  /// by this backend itself (the GLSL deformer integrates F in its compute shader); nullopt (default) where the
+  /// backend has none of its own: callers then use the CPU's jacobian_normals(). \pre prepare() succeeded.
+  virtual std::optional<JacobianNormals> backend_jacobian_normals(double amount) {
+    (void)amount;
+    return std::nullopt;
+  }
   /// Wall time of the last prepare(), in milliseconds.
   double setup_ms() const { return setup_ms_; }
 

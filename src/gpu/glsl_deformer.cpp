@@ -13,6 +13,7 @@
 #include "gpu/gl_program.h"
 #include "gpu/path_line_status.h"
 #include "gpu/shader_sources.h"
+#include "mesh/mesh.h"
 
 namespace vfsd::gpu {
 
@@ -20,6 +21,15 @@ namespace {
 
 constexpr int kFieldTranslation = 0, kFieldRotation = 1, kFieldTwist = 2;
 constexpr int kMotionTranslation = 0, kMotionRotation = 1;
+
+int motion_kind_of(const RigidMotion& motion) {
+  return motion.kind == RigidMotion::Kind::Translation ? kMotionTranslation : kMotionRotation;
+}
+int field_kind_of(const MotionField& mf) {
+  return mf.kind == FieldKind::Translation ? kFieldTranslation
+         : mf.kind == FieldKind::Rotation  ? kFieldRotation
+                                           : kFieldTwist;
+}
 
 // Writes the std140 Params block of vfsd.comp; T is the shader's REAL.
 template <class T>
@@ -89,7 +99,10 @@ std::vector<unsigned char> build_params(const Problem& P, const RigidMotion& mot
   w.member(5, is.atol / s, is.h_initial, is.h_max, is.h_min);  // atol is a length; the steps are in t
   const double t_last = 1.0 - 1e-14 * 1.0;  // t1 − 1e−14·span with [t0, t1] = [0, 1]
   const double tiny = single ? 1e-30 : 1e-300;
-  w.member(6, t_last, 1.0 / is.rk4_steps, tiny, 0.0);
+  // c = L/s: the CPU holds L·F to atol in mesh units (deform/flow_gradient.cpp), the frame holds positions
+  // and atol divided by s, so c·F against atol/s is the same error ratio and the same step sequence.
+  const double length = P.bbox_diagonal > 0.0 ? P.bbox_diagonal : 1.0;
+  w.member(6, t_last, 1.0 / is.rk4_steps, tiny, length / s);
   w.ivec4(0, static_cast<int>(P.boundaries.inner.segments().size()),
           static_cast<int>(P.boundaries.outer.segments().size()), P.boundaries.inner.k(), is.max_steps);
   w.ivec4(1, is.method == Integrator::Rk4 ? 1 : 0, is.rk4_steps, 0, 0);
@@ -112,10 +125,12 @@ ShaderFrame ShaderFrame::of(const Boundaries& b) {
 struct GlslDeformer::Buffers {
   const GlFunctions* gl = nullptr;
   GLuint params = 0, in_pos = 0, out_pos = 0, out_stats = 0, query = 0;
+  GLuint out_grad = 0;  ///< JACOBIAN variant: 3 vec4 per support vertex, allocated on first use
   size_t params_bytes = 0;
   ~Buffers() {
     const GLuint b[4] = {params, in_pos, out_pos, out_stats};
     gl->DeleteBuffers(4, b);
+    if (out_grad) gl->DeleteBuffers(1, &out_grad);
     if (query) gl->DeleteQueries(1, &query);
   }
 };
@@ -151,6 +166,7 @@ GlslDeformer::~GlslDeformer() {
     return;  // cannot free GL objects without the context; it goes with them
   }
   program_.reset();
+  jacobian_program_.reset();
   buffers_.reset();
 }
 
@@ -178,10 +194,9 @@ std::vector<std::pair<std::string, double>> GlslDeformer::timing_split_ms() cons
           {"normals", timing_.normals}};
 }
 
-void GlslDeformer::build_program(int field_kind, int motion_kind) {
+std::unique_ptr<GlProgram> GlslDeformer::compile_variant(int field_kind, int motion_kind, bool jacobian,
+                                                         double& ms) const {
   const int integrator = front_.problem().integration.method == Integrator::Rk4 ? 1 : 0;
-  const int key = (field_kind * 2 + motion_kind) * 2 + integrator;
-  if (program_ && program_key_ == key) return;
   std::string preamble = "#version 450 core\n";
   preamble += "#define VFSD_DOUBLE " + std::string(use_double_ ? "1" : "0") + "\n";
   preamble += "#define MAX_SEG " + std::to_string(max_seg_) + "\n";
@@ -189,10 +204,38 @@ void GlslDeformer::build_program(int field_kind, int motion_kind) {
   preamble += "#define MOTION_KIND " + std::to_string(motion_kind) + "\n";
   preamble += "#define WG_SIZE " + std::to_string(settings_.work_group_size) + "\n";
   preamble += "#define INTEGRATOR " + std::to_string(integrator) + "\n";
+  preamble += "#define JACOBIAN " + std::string(jacobian ? "1" : "0") + "\n";
+  auto program = std::make_unique<GlProgram>(context_->gl(), "vfsd.comp", preamble, shader_source("vfsd.comp"));
+  ms = program->build_ms();
+  return program;
+}
+
+void GlslDeformer::build_program(int field_kind, int motion_kind) {
+  const int integrator = front_.problem().integration.method == Integrator::Rk4 ? 1 : 0;
+  const int key = (field_kind * 2 + motion_kind) * 2 + integrator;
+  if (program_ && program_key_ == key) return;
   program_.reset();
-  program_ = std::make_unique<GlProgram>(context_->gl(), "vfsd.comp", preamble, shader_source("vfsd.comp"));
+  double ms = 0.0;
+  program_ = compile_variant(field_kind, motion_kind, false, ms);
   program_key_ = key;
-  timing_.compile += program_->build_ms();
+  timing_.compile += ms;
+}
+
+void GlslDeformer::build_jacobian_program(int field_kind, int motion_kind) {
+  const int integrator = front_.problem().integration.method == Integrator::Rk4 ? 1 : 0;
+  const int key = (field_kind * 2 + motion_kind) * 2 + integrator;
+  if (jacobian_program_ && jacobian_program_key_ == key) return;
+  jacobian_program_.reset();
+  double ms = 0.0;
+  jacobian_program_ = compile_variant(field_kind, motion_kind, true, ms);
+  jacobian_program_key_ = key;
+  jacobian_timing_.compile += ms;
+}
+
+double GlslDeformer::gradient_scale() const {
+  const Problem& P = front_.problem();
+  const double c = (P.bbox_diagonal > 0.0 ? P.bbox_diagonal : 1.0) / frame_.scale;
+  return use_double_ ? c : static_cast<double>(static_cast<float>(c));
 }
 
 void GlslDeformer::release_buffers() { buffers_.reset(); }
@@ -219,6 +262,8 @@ void GlslDeformer::prepare(std::shared_ptr<const Problem> problem) {
   // The shader variant for this problem's motion (the kind does not change with the amount).
   program_.reset();
   program_key_ = -1;
+  jacobian_program_.reset();
+  jacobian_program_key_ = -1;
   if (!P.motion.is_identity()) {
     const int motion_kind = P.motion.kind == RigidMotion::Kind::Translation ? kMotionTranslation : kMotionRotation;
     const int field_kind = motion_kind == kMotionTranslation ? kFieldTranslation
@@ -288,18 +333,23 @@ void GlslDeformer::integrate_support(const SupportPathLines& lines) {
   if (ns == 0) return;
   context_->make_current();
   upload_params(lines.motion, make_motion_field(lines.problem, lines.motion));
-  dispatch(ns);
+  const DispatchTimes d = dispatch(ns, *program_, false);
+  timing_.dispatch = d.wall;
+  timing_.dispatch_gpu = d.gpu;
+  chunks_ = d.chunks;
+  dispatches_ = d.dispatches;
   read_back(lines);
 }
 
 void GlslDeformer::upload_params(const RigidMotion& motion, const MotionField& mf) {
+  build_program(field_kind_of(mf), motion_kind_of(motion));
+  timing_.upload = write_params(motion, mf);
+  context_->gl().UseProgram(program_->id());
+}
+
+double GlslDeformer::write_params(const RigidMotion& motion, const MotionField& mf) {
   const GlFunctions& gl = context_->gl();
   const Problem& P = front_.problem();
-  const int motion_kind = motion.kind == RigidMotion::Kind::Translation ? kMotionTranslation : kMotionRotation;
-  const int field_kind = mf.kind == FieldKind::Translation ? kFieldTranslation
-                         : mf.kind == FieldKind::Rotation  ? kFieldRotation
-                                                           : kFieldTwist;
-  build_program(field_kind, motion_kind);
   const Buffers& B = *buffers_;
   Stopwatch phase;
   const std::vector<unsigned char> params = use_double_ ? build_params<double>(P, motion, mf, frame_, max_seg_)
@@ -307,13 +357,12 @@ void GlslDeformer::upload_params(const RigidMotion& motion, const MotionField& m
   gl.BindBuffer(GL_UNIFORM_BUFFER, B.params);
   gl.BufferSubData(GL_UNIFORM_BUFFER, 0, static_cast<GLsizeiptr>(params.size()), params.data());
   gl.BindBufferBase(GL_UNIFORM_BUFFER, 0, B.params);
-  gl.UseProgram(program_->id());
   check_gl(gl, "vfsd (glsl): parameter upload");
   gl.Finish();
-  timing_.upload = phase.elapsed_ms();
+  return phase.elapsed_ms();
 }
 
-size_t GlslDeformer::chunk_vertices() const {
+size_t GlslDeformer::chunk_vertices(size_t vec4s_per_vertex) const {
   // Every bound SSBO range stays within the binding limit; offsets respect the alignment.
   const GlInfo& info = context_->info();
   const long long limit = settings_.max_chunk_bytes > 0
@@ -322,20 +371,22 @@ size_t GlslDeformer::chunk_vertices() const {
                                                                                    : settings_.max_chunk_bytes)
                               : (info.max_ssbo_block_bytes > 0 ? info.max_ssbo_block_bytes : (128LL << 20));
   const size_t granule = std::max<size_t>(64, static_cast<size_t>(std::max(1, info.ssbo_offset_alignment)));
-  const size_t chunk = static_cast<size_t>(limit) / vec4_bytes() / granule * granule;
+  const size_t chunk = static_cast<size_t>(limit) / (vec4s_per_vertex * vec4_bytes()) / granule * granule;
   if (chunk == 0)
     VFSD_THROW(InvalidInput, "vfsd (glsl): SSBO chunk limit of ", limit, " bytes holds fewer than ", granule,
                " vertices");
   return chunk;
 }
 
-void GlslDeformer::dispatch(size_t ns) {
+GlslDeformer::DispatchTimes GlslDeformer::dispatch(size_t ns, const GlProgram& program, bool gradients) {
   const GlFunctions& gl = context_->gl();
   const Buffers& B = *buffers_;
+  DispatchTimes times;
   Stopwatch phase;
+  gl.UseProgram(program.id());
   const size_t vec4 = vec4_bytes();
-  const size_t chunk = chunk_vertices();
-  const GLint loc_count = gl.GetUniformLocation(program_->id(), "u_count");
+  const size_t chunk = chunk_vertices(gradients ? 3 : 1);
+  const GLint loc_count = gl.GetUniformLocation(program.id(), "u_count");
   gl.BeginQuery(GL_TIME_ELAPSED, B.query);
   for (size_t start = 0; start < ns; start += chunk) {
     const size_t count = std::min(chunk, ns - start);
@@ -345,25 +396,28 @@ void GlslDeformer::dispatch(size_t ns) {
                        static_cast<GLsizeiptr>(count * vec4));
     gl.BindBufferRange(GL_SHADER_STORAGE_BUFFER, 2, B.out_stats, static_cast<GLintptr>(start * 16),
                        static_cast<GLsizeiptr>(count * 16));
+    if (gradients)
+      gl.BindBufferRange(GL_SHADER_STORAGE_BUFFER, 3, B.out_grad, static_cast<GLintptr>(start * 3 * vec4),
+                         static_cast<GLsizeiptr>(count * 3 * vec4));
     gl.Uniform1ui(loc_count, static_cast<GLuint>(count));
     check_gl(gl, "vfsd (glsl): binding chunk");
-    ++chunks_;
-    dispatch_chunk(count);
+    ++times.chunks;
+    dispatch_chunk(count, program, times);
   }
   gl.EndQuery(GL_TIME_ELAPSED);
   gl.MemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
   gl.Finish();
-  timing_.dispatch = phase.elapsed_ms();
+  times.wall = phase.elapsed_ms();
   GLuint64 ns_elapsed = 0;
   gl.GetQueryObjectui64v(B.query, GL_QUERY_RESULT, &ns_elapsed);
-  timing_.dispatch_gpu = static_cast<double>(ns_elapsed) * 1e-6;
+  times.gpu = static_cast<double>(ns_elapsed) * 1e-6;
   // llvmpipe's GL_TIME_ELAPSED does not time compute work (it returns nonsense): keep the GPU time
   // only when it is consistent with the wall clock, else report 0 (unavailable).
-  if (!(timing_.dispatch_gpu > 0.0 && timing_.dispatch_gpu <= 1.05 * timing_.dispatch + 0.5))
-    timing_.dispatch_gpu = 0.0;
+  if (!(times.gpu > 0.0 && times.gpu <= 1.05 * times.wall + 0.5)) times.gpu = 0.0;
+  return times;
 }
 
-void GlslDeformer::dispatch_chunk(size_t count) {
+void GlslDeformer::dispatch_chunk(size_t count, const GlProgram& program, DispatchTimes& times) {
   // A 2-D grid of at most max_x × max_y groups per dispatch, as many dispatches as the chunk needs.
   const GlFunctions& gl = context_->gl();
   const GlInfo& info = context_->info();
@@ -371,7 +425,7 @@ void GlslDeformer::dispatch_chunk(size_t count) {
                                           ? std::min(settings_.max_groups_x, std::max(1, info.max_groups[0]))
                                           : std::max(1, info.max_groups[0]));
   const long long max_y = std::max(1, info.max_groups[1]);
-  const GLint loc_base = gl.GetUniformLocation(program_->id(), "u_base");
+  const GLint loc_base = gl.GetUniformLocation(program.id(), "u_base");
   const long long wg = settings_.work_group_size;
   const long long groups = (static_cast<long long>(count) + wg - 1) / wg;
   for (long long g0 = 0; g0 < groups;) {
@@ -383,8 +437,8 @@ void GlslDeformer::dispatch_chunk(size_t count) {
     const GLenum e = gl.GetError();
     if (e != GL_NO_ERROR)
       VFSD_THROW(BackendUnavailable, "vfsd (glsl): glDispatchCompute(", gx, ", ", gy, ", 1) failed with ",
-                 gl_error_name(e), " (chunk ", chunks_, ", ", count, " vertices, work group ", wg, ")");
-    ++dispatches_;
+                 gl_error_name(e), " (chunk ", times.chunks, ", ", count, " vertices, work group ", wg, ")");
+    ++times.dispatches;
     g0 += gx * gy;
   }
 }
@@ -422,6 +476,89 @@ void GlslDeformer::read_back(const SupportPathLines& lines) {
                                static_cast<int>(st[4 * i + 2])};
     lines.violation[i] = path_line_band_violation(status) ? 1 : 0;
   }
+}
+
+JacobianNormals GlslDeformer::jacobian_normals(double amount) {
+  require_deformable(front_.prepared(), amount);
+  Stopwatch watch;
+  jacobian_timing_ = {};
+  jacobian_stats_ = {};
+  const Problem& P = front_.problem();
+  const RigidMotion motion = P.motion.scaled(amount);
+  const int n = P.rest.num_vertices();
+  JacobianNormals out;
+  out.gradients.assign(static_cast<std::size_t>(n), Eigen::Matrix3d::Identity());
+  const std::vector<int>& support = front_.support();
+  if (!motion.is_identity()) {
+    // H ∪ I: R_λ, O ∪ Fx: I (deformation_gradients, deform/jacobian_normals.cpp).
+    const Eigen::Matrix3d R = motion.rotation_at(1.0);
+    for (int v = 0; v < n; ++v) {
+      const Region r = P.regions.labels[static_cast<std::size_t>(v)];
+      if (r == Region::Handle || r == Region::InnerBand) out.gradients[static_cast<std::size_t>(v)] = R;
+    }
+    if (!support.empty()) {
+      context_->make_current();
+      const GlFunctions& gl = context_->gl();
+      const MotionField mf = make_motion_field(P, motion);
+      build_jacobian_program(field_kind_of(mf), motion_kind_of(motion));  // adds to jacobian_timing_.compile
+      jacobian_timing_.upload = write_params(motion, mf);
+      Buffers& B = *buffers_;
+      const size_t ns = support.size(), vec4 = vec4_bytes();
+      if (!B.out_grad) {
+        gl.GenBuffers(1, &B.out_grad);
+        gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, B.out_grad);
+        gl.BufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(ns * 3 * vec4), nullptr, GL_STREAM_READ);
+        gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+        check_gl(gl, "vfsd (glsl): gradient buffer allocation");
+      }
+      jacobian_timing_.dispatch = dispatch(ns, *jacobian_program_, true).wall;
+
+      Stopwatch phase;
+      std::vector<unsigned char> pos(ns * vec4), grad(ns * 3 * vec4);
+      std::vector<unsigned> st(ns * 4);
+      gl.BindBuffer(GL_COPY_READ_BUFFER, B.out_pos);
+      gl.GetBufferSubData(GL_COPY_READ_BUFFER, 0, static_cast<GLsizeiptr>(pos.size()), pos.data());
+      gl.BindBuffer(GL_COPY_READ_BUFFER, B.out_stats);
+      gl.GetBufferSubData(GL_COPY_READ_BUFFER, 0, static_cast<GLsizeiptr>(st.size() * sizeof(unsigned)), st.data());
+      gl.BindBuffer(GL_COPY_READ_BUFFER, B.out_grad);
+      gl.GetBufferSubData(GL_COPY_READ_BUFFER, 0, static_cast<GLsizeiptr>(grad.size()), grad.data());
+      gl.BindBuffer(GL_COPY_READ_BUFFER, 0);
+      check_gl(gl, "vfsd (glsl): gradient readback");
+      const auto read4 = [&](const std::vector<unsigned char>& buf, size_t slot, double* x) {
+        if (use_double_) {
+          std::memcpy(x, buf.data() + slot * vec4, 4 * sizeof(double));
+        } else {
+          float f[4];
+          std::memcpy(f, buf.data() + slot * vec4, sizeof f);
+          for (int c = 0; c < 4; ++c) x[c] = f[c];
+        }
+      };
+      const double c = gradient_scale();  // the state holds c·F, c = L/s as the shader's REAL
+      std::vector<PathStats> stats(ns);
+      std::vector<unsigned char> violation(ns, 0);
+      for (size_t i = 0; i < ns; ++i) {
+        stats[i] = PathStats{static_cast<int>(st[4 * i]), static_cast<int>(st[4 * i + 1]), static_cast<int>(st[4 * i + 2])};
+        const int v = support[i];
+        double x[4];
+        read4(pos, i, x);
+        const std::string failure = path_line_status_message(st[4 * i + 3], {x[3], v, x[0]}, P.integration);
+        if (!failure.empty()) throw IntegrationFailure(failure);
+        Eigen::Matrix3d& F = out.gradients[static_cast<std::size_t>(v)];
+        for (int col = 0; col < 3; ++col) {
+          read4(grad, 3 * i + static_cast<size_t>(col), x);
+          F.col(col) = Eigen::Vector3d(x[0], x[1], x[2]) / c;
+        }
+      }
+      jacobian_stats_ = reduce_path_stats(stats, violation);
+      jacobian_timing_.readback = phase.elapsed_ms();
+    }
+  }
+  Stopwatch transport;
+  out.normals = transport_normals(out.gradients, vertex_normals(P.rest.V, P.rest.F));
+  jacobian_timing_.transport = transport.elapsed_ms();
+  // The compile of this call (0 once the variant exists) is set-up, not the per-amount cost.
+  out.ms = watch.elapsed_ms() - jacobian_timing_.compile;
+  return out;
 }
 
 std::unique_ptr<Deformer> make_glsl_deformer(bool preflight, const std::string& precision) {

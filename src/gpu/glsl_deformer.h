@@ -8,6 +8,12 @@
 /// (context, program, buffers, parameter block, dispatch, readback). Failures are decoded by
 /// path_line_status.h into the wording of every integrator (path_line_failure).
 ///
+/// Jacobian normals (docs/method.md §4i): jacobian_normals() integrates the variational equation
+/// dF/dt = J_v F with each support path line in a second shader variant (JACOBIAN 1: state (x, c·F), the
+/// analytic J_v from the Hessians of the segment distances, the same DOPRI5 / RK4 and error norm as
+/// deform/flow_gradient.cpp) and transports the rest normals by n' ∝ F⁻ᵀ n on the host
+/// (transport_normals, the CPU's own code); H ∪ I get R_λ, O ∪ Fx the identity, as on the CPU.
+///
 /// Dispatch respects the driver limits: a 2-D grid of at most GL_MAX_COMPUTE_WORK_GROUP_COUNT groups
 /// in x (65535 on llvmpipe, where more is a silent no-op), several dispatches if even that is not
 /// enough, glGetError after each dispatch, and SSBO ranges of at most
@@ -19,6 +25,7 @@
 #include <vector>
 
 #include "deform/deformer.h"
+#include "deform/jacobian_normals.h"
 #include "deform/preflight.h"
 #include "deform/problem.h"
 #include "deform/vfsd_front.h"
@@ -74,6 +81,15 @@ struct GlslTiming {
   double rest_upload = 0.0;   ///< support rest positions (in prepare())
 };
 
+/// The time split of the last jacobian_normals(), in milliseconds (wall clock, glFinish'ed).
+struct GlslJacobianTiming {
+  double compile = 0.0;    ///< the JACOBIAN shader variant, compile + link (first call per motion kind only)
+  double upload = 0.0;     ///< parameter block
+  double dispatch = 0.0;   ///< all dispatches until glFinish returns
+  double readback = 0.0;   ///< F, positions and statistics back to the host
+  double transport = 0.0;  ///< rest vertex normals and n' ∝ F⁻ᵀ n on the host
+};
+
 class GlslDeformer final : public Deformer {
  public:
   /// Creates the GL context. \throw BackendUnavailable when no context can be created or double
@@ -89,6 +105,18 @@ class GlslDeformer final : public Deformer {
   /// \throw InvalidInput when the pre-flight check fails; SolverFailure when a path line cannot be
   ///        integrated (same messages as the CPU deformer); BackendUnavailable on a GL error.
   DeformResult deform(double amount) override;
+
+  /// The Jacobian normals of the prepared problem's vertices under amount λ, F of the support from the
+  /// JACOBIAN shader variant (class comment). JacobianNormals::ms is the wall time of the call without the
+  /// one-time compile of that variant (last_jacobian_timing().compile).
+  /// \throw InvalidInput before prepare() or for a non-finite amount; IntegrationFailure (SolverFailure) when
+  ///        a support path line cannot be integrated (path_line_failure's wording); BackendUnavailable on a
+  ///        GL error.
+  JacobianNormals jacobian_normals(double amount);
+  std::optional<JacobianNormals> backend_jacobian_normals(double amount) override { return jacobian_normals(amount); }
+  const GlslJacobianTiming& last_jacobian_timing() const { return jacobian_timing_; }
+  /// The path-line statistics of the last jacobian_normals() (12-component state; zero without support).
+  const IntegrationStats& last_jacobian_stats() const { return jacobian_stats_; }
 
   std::vector<std::pair<std::string, std::string>> backend_info() const override;
   std::vector<std::pair<std::string, double>> timing_split_ms() const override;
@@ -109,8 +137,18 @@ class GlslDeformer final : public Deformer {
 
  private:
   struct Buffers;
+  /// Wall and GPU time and the counts of one dispatch().
+  struct DispatchTimes {
+    double wall = 0.0, gpu = 0.0;
+    int chunks = 0, dispatches = 0;
+  };
   void release_buffers();
+  /// The shader variant for the kinds (and JACOBIAN 0/1), compiled; its compile time in `ms`.
+  std::unique_ptr<GlProgram> compile_variant(int field_kind, int motion_kind, bool jacobian, double& ms) const;
   void build_program(int field_kind, int motion_kind);
+  void build_jacobian_program(int field_kind, int motion_kind);
+  /// c = L/s of the JACOBIAN state as the shader's REAL holds it (L the bbox diagonal, s the frame scale).
+  double gradient_scale() const;
   /// Bytes of one vec4 of the shader's REAL.
   size_t vec4_bytes() const { return use_double_ ? 4 * sizeof(double) : 4 * sizeof(float); }
 
@@ -118,12 +156,15 @@ class GlslDeformer final : public Deformer {
   void integrate_support(const SupportPathLines& lines);
   /// The program for the field and motion kind and the std140 parameter block (timing_.upload).
   void upload_params(const RigidMotion& motion, const MotionField& field);
-  /// Support vertices per bound SSBO range (binding limit, offset alignment).
-  size_t chunk_vertices() const;
-  /// Every chunk bound and dispatched, until glFinish (timing_.dispatch, dispatch_gpu).
-  void dispatch(size_t support_count);
+  /// The std140 parameter block, uploaded and bound; returns its wall time.
+  double write_params(const RigidMotion& motion, const MotionField& field);
+  /// Support vertices per bound SSBO range (binding limit, offset alignment), for outputs of
+  /// `vec4s_per_vertex` vec4s per vertex.
+  size_t chunk_vertices(size_t vec4s_per_vertex = 1) const;
+  /// Every chunk bound and dispatched with `program`, until glFinish; `gradients` also binds OutGrad.
+  DispatchTimes dispatch(size_t support_count, const GlProgram& program, bool gradients);
   /// The dispatches of one bound chunk of `count` vertices.
-  void dispatch_chunk(size_t count);
+  void dispatch_chunk(size_t count, const GlProgram& program, DispatchTimes& times);
   /// End points and statistics back into `lines`. \throw IntegrationFailure for a failed path line.
   void read_back(const SupportPathLines& lines);
 
@@ -133,6 +174,10 @@ class GlslDeformer final : public Deformer {
   std::unique_ptr<GlContext> context_;
   std::unique_ptr<GlProgram> program_;
   int program_key_ = -1;
+  std::unique_ptr<GlProgram> jacobian_program_;  ///< the JACOBIAN variant, built on the first jacobian_normals()
+  int jacobian_program_key_ = -1;
+  GlslJacobianTiming jacobian_timing_;
+  IntegrationStats jacobian_stats_;
   std::unique_ptr<Buffers> buffers_;
   int max_seg_ = 0;
   ShaderFrame frame_;

@@ -7,18 +7,27 @@
 //   MOTION_KIND  0 translation | 1 rotation                       (how the inner polygon moves with t)
 //   WG_SIZE      work-group size in x
 //   INTEGRATOR   0 DOPRI5 | 1 classic RK4 (one variant each keeps the JIT-compiled code small)
+//   JACOBIAN     0 path lines | 1 path lines with the variational equation dF/dt = J_v F in one state
+//                (docs/method.md §4i, as deform/flow_gradient.cpp): the state is (x, c·F) with c = L/s
+//                (L the bbox diagonal, s the frame scale), so one atol in frame units holds both, exactly as
+//                the CPU's (x, L·F) against atol in mesh units; F itself is frame invariant (J_v' = J_v).
 // Every length (positions, polygons, centres, offsets, thresholds, atol) is in the host's ShaderFrame:
 // x' = (x − o)/s near both polygons (glsl_deformer.h), so float keeps its digits far from the origin.
+#ifndef JACOBIAN
+#define JACOBIAN 0
+#endif
 #if VFSD_DOUBLE
 #define REAL double
 #define VEC3 dvec3
 #define VEC4 dvec4
 #define MAT3 dmat3
+#define MAT4X3 dmat4x3
 #else
 #define REAL float
 #define VEC3 vec3
 #define VEC4 vec4
 #define MAT3 mat3
+#define MAT4X3 mat4x3
 #endif
 
 layout(local_size_x = WG_SIZE) in;
@@ -35,7 +44,8 @@ layout(std140, binding = 0) uniform Params {
   VEC4 motion_vec;     // xyz: rotation axis â or translation offset D of T_1
   VEC4 blend_params;   // t_i, t_o, ω_i, ω_o
   VEC4 integ;          // atol, h_initial, h_max, h_min
-  VEC4 integ2;         // x: 1 − 1e−14 (last-step threshold), y: RK4 step 1/N, z: on-curve floor
+  VEC4 integ2;         // x: 1 − 1e−14 (last-step threshold), y: RK4 step 1/N, z: on-curve floor,
+                       // w: c = L/s, the scale of F in the JACOBIAN state
   ivec4 counts;        // n_inner, n_outer, k, max_steps
   ivec4 modes;         // x: 0 DOPRI5 | 1 RK4 (as INTEGRATOR), y: RK4 steps
 };
@@ -43,6 +53,10 @@ layout(std140, binding = 0) uniform Params {
 layout(std430, binding = 0) readonly buffer InPos { VEC4 in_pos[]; };
 layout(std430, binding = 1) writeonly buffer OutPos { VEC4 out_pos[]; };
 layout(std430, binding = 2) writeonly buffer OutStats { uvec4 out_stats[]; };
+#if JACOBIAN
+// Per vertex three entries: the columns of c·F at t = 1 (the host divides by c).
+layout(std430, binding = 3) writeonly buffer OutGrad { VEC4 out_grad[]; };
+#endif
 
 uniform uint u_count;  // vertices in the bound chunk
 uniform uint u_base;   // first vertex of this dispatch within the chunk
@@ -166,6 +180,29 @@ MAT3 rotation_at(REAL t) {
   return MAT3(r00, r10, r20, r01, r11, r21, r02, r12, r22);  // column-major
 }
 
+// v from the blend b and ∇b: the closed forms of field/blended_velocity.cpp (translation, rotation) and the
+// expanded generic form (twist).
+VEC3 field_velocity(VEC3 x, REAL b, VEC3 gb) {
+  const VEC3 y = x - field_centre.xyz;
+  const VEC3 a = field_dir.xyz;
+  const REAL mag = field_dir.w;
+#if FIELD_KIND == 0
+  return mag * (b * b * a + b * cross(gb, cross(a, y)));  // L[b² d̂ + b ∇b × (d̂ × y)]
+#elif FIELD_KIND == 1
+  const REAL s = dot(a, y);
+  const VEC3 yp = y - s * a;
+  return mag * (b * b * cross(a, y) + REAL(0.5) * b * cross(gb, REAL(2) * s * yp - dot(yp, yp) * a));
+#else
+  const REAL s = dot(a, y);
+  const VEC3 yp = y - s * a;
+  const REAL e = mag * s * s;
+  const REAL f = dot(yp, yp);
+  const VEC3 ge = (REAL(2) * mag * s) * a;
+  const VEC3 gf = REAL(2) * yp;
+  return b * b * cross(ge, gf) + b * cross(gb, e * gf - f * ge);  // b²(∇e×∇f) + b∇b×(e∇f − f∇e)
+#endif
+}
+
 // v(x, t) (docs/method.md §4d–e) with δ_i(x,t) and δ_o(x).
 VEC3 velocity(VEC3 x, REAL t, out REAL delta_i, out REAL delta_o) {
   REAL di, dd;
@@ -210,30 +247,219 @@ VEC3 velocity(VEC3 x, REAL t, out REAL delta_i, out REAL delta_o) {
     }
     gb = REAL(3) * (bo * go - bi * gi);
   }
-  const VEC3 y = x - field_centre.xyz;
-  const VEC3 a = field_dir.xyz;
-  const REAL mag = field_dir.w;
-#if FIELD_KIND == 0
-  return mag * (b * b * a + b * cross(gb, cross(a, y)));  // L[b² d̂ + b ∇b × (d̂ × y)]
-#elif FIELD_KIND == 1
-  const REAL s = dot(a, y);
-  const VEC3 yp = y - s * a;
-  return mag * (b * b * cross(a, y) + REAL(0.5) * b * cross(gb, REAL(2) * s * yp - dot(yp, yp) * a));
-#else
-  const REAL s = dot(a, y);
-  const VEC3 yp = y - s * a;
-  const REAL e = mag * s * s;
-  const REAL f = dot(yp, yp);
-  const VEC3 ge = (REAL(2) * mag * s) * a;
-  const VEC3 gf = REAL(2) * yp;
-  return b * b * cross(ge, gf) + b * cross(gb, e * gf - f * ge);  // b²(∇e×∇f) + b∇b×(e∇f − f∇e)
-#endif
+  return field_velocity(x, b, gb);
 }
 
 VEC3 v_at(VEC3 x, REAL t) {
   REAL a, b;
   return velocity(x, t, a, b);
 }
+
+#if JACOBIAN
+// The smooth polygon distance with its Hessian (PolygonDistance::evaluate_with_hessian, docs/method.md §4b):
+//   H_d = Σ w_j (H_l_j − (k+1) ∇l_j ∇l_jᵀ / l_j) + (k+1) ∇d ∇dᵀ / d,   w_j = (d/l_j)^(k+1),
+// H_l_j = (I − ŝŝᵀ − n nᵀ)/l inside the segment's slab, (I − n nᵀ)/l in the end-cap zones (segment_distance.cpp).
+// The sum runs with weights (m/l_j)^(k+1) rescaled like G in polygon_distance, then times (d/m)^(k+1).
+bool polygon_distance_h(int base, int n, VEC3 x, out REAL d, out VEC3 grad, out MAT3 H) {
+  const int k = counts.z;
+  REAL m = REAL(0);
+  REAL S = REAL(0);
+  VEC3 G = VEC3(0);
+  MAT3 A = MAT3(0);
+  d = REAL(0);
+  grad = VEC3(0);
+  H = MAT3(0);
+  for (int j = 0; j < n; ++j) {
+    const VEC4 P = seg_p[base + j];
+    const VEC4 Sg = seg_s[base + j];
+    const VEC3 xp = x - P.xyz;
+    REAL tau = dot(xp, Sg.xyz) * P.w;
+    bool inside = true;
+    if (tau <= REAL(0)) {
+      tau = REAL(0);
+      inside = false;
+    } else if (tau >= REAL(1)) {
+      tau = REAL(1);
+      inside = false;
+    }
+    const VEC3 r = xp - tau * Sg.xyz;
+    const REAL l = length(r);
+    if (!(l > max(Sg.w, integ2.z))) return false;  // on the curve
+    const VEC3 nj = r / l;
+    // H_l − (k+1) n nᵀ/l = (I − [inside] ŝŝᵀ − (k+2) n nᵀ)/l, with ŝŝᵀ = (Q−P)(Q−P)ᵀ/|Q−P|².
+    MAT3 T = MAT3(REAL(1)) - REAL(k + 2) * outerProduct(nj, nj);
+    if (inside) T -= P.w * outerProduct(Sg.xyz, Sg.xyz);
+    T *= REAL(1) / l;
+    if (j == 0) {
+      m = l;
+    } else if (l < m) {
+      const REAL q = l / m;
+      const REAL qk = ratio_pow(q, k);
+      S *= qk;
+      G *= qk * q;
+      A *= qk * q;
+      m = l;
+    }
+    const REAL q = m / l;
+    const REAL qk = ratio_pow(q, k);
+    S += qk;
+    G += (qk * q) * nj;
+    A += (qk * q) * T;
+  }
+  d = k == 2 ? m / sqrt(S) : m * inv_root(S, k);
+  const REAL dm = d / m;
+  const REAL w = ratio_pow(dm, k) * dm;
+  grad = w * G;
+  H = w * A + (REAL(k + 1) / d) * outerProduct(grad, grad);
+  return true;
+}
+
+// β δ_i^(−a) δ_o^(−c) of field/blend.cpp ("scaled"), through the bounded ratio q = δ_i/δ_o.
+REAL blend_scaled(int a, int c, bool small, REAL r, REAL q, REAL denom, REAL di, REAL dd) {
+  if (small) {
+    REAL v = r / denom;
+    for (int i = 0; i < 3 - a; ++i) v *= q;
+    for (int i = 0; i < a + c; ++i) v /= dd;
+    return v;
+  }
+  const REAL qinv = dd / di;
+  REAL v = REAL(1) / (r * denom);
+  for (int i = 0; i < 3 - c; ++i) v *= qinv;
+  for (int i = 0; i < a + c; ++i) v /= di;
+  return v;
+}
+
+// b, ∇b and H_b = β[(1−2b)∇g∇gᵀ − H_g] (field/blend.cpp with the Hessian).
+void blend_h(REAL d_i, VEC3 gi, MAT3 Hi, REAL d_o, VEC3 go, MAT3 Ho, out REAL b, out VEC3 gb, out MAT3 Hb) {
+  const REAL di = d_i - blend_params.x;
+  const REAL dd = d_o - blend_params.y;
+  gb = VEC3(0);
+  Hb = MAT3(0);
+  if (di <= REAL(0)) {
+    b = REAL(1);
+    return;
+  }
+  if (dd <= REAL(0)) {
+    b = REAL(0);
+    return;
+  }
+  const REAL r = blend_params.w / blend_params.z;
+  const REAL q = di / dd;
+  const REAL rho = r * q * q * q;
+  const bool small = rho <= REAL(1);
+  const REAL sigma = small ? REAL(0) : REAL(1) / rho;
+  b = small ? REAL(1) / (REAL(1) + rho) : sigma / (REAL(1) + sigma);
+  const REAL denom = small ? (REAL(1) + rho) * (REAL(1) + rho) : (REAL(1) + sigma) * (REAL(1) + sigma);
+  const REAL bi = blend_scaled(1, 0, small, r, q, denom, di, dd), bo = blend_scaled(0, 1, small, r, q, denom, di, dd);
+  gb = REAL(3) * (bo * go - bi * gi);
+  const REAL bii = blend_scaled(2, 0, small, r, q, denom, di, dd);
+  const REAL bio = blend_scaled(1, 1, small, r, q, denom, di, dd);
+  const REAL boo = blend_scaled(0, 2, small, r, q, denom, di, dd);
+  const MAT3 gigi = outerProduct(gi, gi), gogo = outerProduct(go, go);
+  const MAT3 beta_gg = REAL(9) * (bii * gigi - bio * (outerProduct(gi, go) + outerProduct(go, gi)) + boo * gogo);
+  const MAT3 beta_Hg = REAL(3) * (bi * Hi - bii * gigi) - REAL(3) * (bo * Ho - boo * gogo);
+  Hb = (REAL(1) - REAL(2) * b) * beta_gg - beta_Hg;
+}
+
+// [a]×, column-major.
+MAT3 skew(VEC3 a) { return MAT3(REAL(0), a.z, -a.y, -a.z, REAL(0), a.x, a.y, -a.x, REAL(0)); }
+
+// J_v = [∇p]× H_q − [∇q]× H_p with p = b e, q = b f (field/blended_velocity.cpp, blended_jacobian) and the
+// scalar pair (e, f) of field/motion_fields.cpp in the frame (its magnitudes are the frame's, glsl_deformer.cpp).
+MAT3 field_jacobian(VEC3 x, REAL b, VEC3 gb, MAT3 Hb) {
+  const VEC3 y = x - field_centre.xyz;
+  const VEC3 a = field_dir.xyz;
+  const REAL mag = field_dir.w;
+  REAL e, f;
+  VEC3 ge, gf;
+  MAT3 He = MAT3(0), Hf = MAT3(0);
+#if FIELD_KIND == 0
+  // û ⟂ d̂ as MotionField::from_motion picks it (any_perpendicular), ŵ = d̂ × û; J_v does not depend on û.
+  const VEC3 helper = abs(a.x) < REAL(0.9) ? VEC3(1, 0, 0) : VEC3(0, 1, 0);
+  const VEC3 u = normalize(helper - dot(helper, a) * a);
+  const VEC3 w = cross(a, u);
+  e = mag * dot(u, y);
+  f = dot(w, y);
+  ge = mag * u;
+  gf = w;
+#else
+  const REAL s = dot(a, y);
+  const VEC3 yp = y - s * a;
+  f = dot(yp, yp);
+  gf = REAL(2) * yp;
+  Hf = REAL(2) * (MAT3(REAL(1)) - outerProduct(a, a));
+#if FIELD_KIND == 1
+  e = REAL(0.5) * mag * s;
+  ge = (REAL(0.5) * mag) * a;
+#else
+  e = mag * s * s;
+  ge = (REAL(2) * mag * s) * a;
+  He = (REAL(2) * mag) * outerProduct(a, a);
+#endif
+#endif
+  const VEC3 gp = b * ge + e * gb;
+  const VEC3 gq = b * gf + f * gb;
+  const MAT3 Hp = b * He + outerProduct(gb, ge) + outerProduct(ge, gb) + e * Hb;
+  const MAT3 Hq = b * Hf + outerProduct(gb, gf) + outerProduct(gf, gb) + f * Hb;
+  return skew(gp) * Hq - skew(gq) * Hp;
+}
+
+// v(x, t) and J_v(x, t) from one evaluation of both polygon distances with their Hessians.
+void velocity_jacobian(VEC3 x, REAL t, out VEC3 v, out MAT3 J) {
+  REAL di, dd;
+  VEC3 gi, go;
+  MAT3 Hi, Ho;
+#if MOTION_KIND == 0
+  polygon_distance_h(0, counts.x, x - t * motion_vec.xyz, di, gi, Hi);
+#else
+  const MAT3 R = rotation_at(t);
+  const VEC3 c = motion_centre.xyz;
+  polygon_distance_h(0, counts.x, transpose(R) * (x - c) + c, di, gi, Hi);
+  gi = R * gi;
+  Hi = R * Hi * transpose(R);
+#endif
+  polygon_distance_h(MAX_SEG, counts.y, x, dd, go, Ho);
+  REAL b;
+  VEC3 gb;
+  MAT3 Hb;
+  blend_h(di, gi, Hi, dd, go, Ho, b, gb, Hb);
+  v = field_velocity(x, b, gb);
+  J = field_jacobian(x, b, gb, Hb);
+}
+
+// The integrated state: column 0 the position, columns 1–3 the columns of c·F.
+#define STATE MAT4X3
+STATE rhs(STATE y, REAL t) {
+  VEC3 v;
+  MAT3 J;
+  velocity_jacobian(y[0], t, v, J);
+  const MAT3 M = J * MAT3(y[1], y[2], y[3]);
+  return MAT4X3(v, M[0], M[1], M[2]);
+}
+REAL max_abs(VEC3 e) {
+  const VEC3 a = abs(e);
+  return max(a.x, max(a.y, a.z));
+}
+REAL max_abs(STATE e) { return max(max(max_abs(e[0]), max_abs(e[1])), max(max_abs(e[2]), max_abs(e[3]))); }
+bool finite3(VEC3 v) { return !any(isnan(v)) && !any(isinf(v)); }
+bool finite_state(STATE y) { return finite3(y[0]) && finite3(y[1]) && finite3(y[2]) && finite3(y[3]); }
+VEC3 position(STATE y) { return y[0]; }
+STATE initial_state(VEC3 x) {
+  const REAL c = integ2.w;
+  return MAT4X3(x, VEC3(c, 0, 0), VEC3(0, c, 0), VEC3(0, 0, c));
+}
+#else
+#define STATE VEC3
+STATE rhs(STATE x, REAL t) { return v_at(x, t); }
+REAL max_abs(VEC3 e) {
+  const VEC3 a = abs(e);
+  return max(a.x, max(a.y, a.z));
+}
+bool finite3(VEC3 v) { return !any(isnan(v)) && !any(isinf(v)); }
+bool finite_state(STATE y) { return finite3(y); }
+VEC3 position(STATE y) { return y; }
+STATE initial_state(VEC3 x) { return x; }
+#endif
 
 // err^(−1/5) for err clamped to [1.8e−4, 1900], where the elementary factor's clamps saturate; double
 // refines the float estimate by Newton on y^−5 = err.
@@ -262,15 +488,13 @@ REAL next_step_factor(bool accepted, REAL y, REAL h, REAL h_acc, REAL y_acc, REA
   return min(min(elementary, predictive), cap);
 }
 
-bool finite3(VEC3 v) { return !any(isnan(v)) && !any(isinf(v)); }
-
 void main() {
   const uint lid = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * uint(WG_SIZE) +
                      gl_LocalInvocationIndex;
   const uint idx = u_base + lid;
   if (idx >= u_count) return;
 
-  VEC3 x = in_pos[idx].xyz;
+  STATE x = initial_state(in_pos[idx].xyz);
   uint status = STATUS_OK;
   REAL t = REAL(0);
   REAL h_failed = REAL(0);  // STATUS_HMIN: the shrunk step, for the message (path_line_status.h)
@@ -283,10 +507,10 @@ void main() {
     const REAL h = integ2.y;
     for (int i = 0; i < steps; ++i) {
       const REAL ti = REAL(i) * h;
-      const VEC3 k1 = v_at(x, ti);
-      const VEC3 k2 = v_at(x + REAL(0.5) * h * k1, ti + REAL(0.5) * h);
-      const VEC3 k3 = v_at(x + REAL(0.5) * h * k2, ti + REAL(0.5) * h);
-      const VEC3 k4 = v_at(x + h * k3, ti + h);
+      const STATE k1 = rhs(x, ti);
+      const STATE k2 = rhs(x + REAL(0.5) * h * k1, ti + REAL(0.5) * h);
+      const STATE k3 = rhs(x + REAL(0.5) * h * k2, ti + REAL(0.5) * h);
+      const STATE k4 = rhs(x + h * k3, ti + h);
       x += (h / REAL(6)) * (k1 + REAL(2) * k2 + REAL(2) * k3 + k4);
     }
     accepted = steps;
@@ -314,7 +538,7 @@ void main() {
     REAL h = min(integ.y, h_max);
     REAL h_acc = REAL(0), y_acc = REAL(1), cap = REAL(5);  // controller history (StepHistory)
     const REAL y_acc_max = inv_fifth_root(REAL(1) / REAL(100));  // err_acc ≥ 1e−2
-    VEC3 k1 = v_at(x, t);
+    STATE k1 = rhs(x, t);
     evaluations = 1;
     while (t < REAL(1)) {
       bool last = false;
@@ -322,17 +546,17 @@ void main() {
         h = REAL(1) - t;
         last = true;
       }
-      const VEC3 k2 = v_at(x + h * (a21 * k1), t + c2 * h);
-      const VEC3 k3 = v_at(x + h * (a31 * k1 + a32 * k2), t + c3 * h);
-      const VEC3 k4 = v_at(x + h * (a41 * k1 + a42 * k2 + a43 * k3), t + c4 * h);
-      const VEC3 k5 = v_at(x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4), t + c5 * h);
-      const VEC3 k6 = v_at(x + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5), t + h);
-      const VEC3 x_new = x + h * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
-      const VEC3 k7 = v_at(x_new, t + h);
+      const STATE k2 = rhs(x + h * (a21 * k1), t + c2 * h);
+      const STATE k3 = rhs(x + h * (a31 * k1 + a32 * k2), t + c3 * h);
+      const STATE k4 = rhs(x + h * (a41 * k1 + a42 * k2 + a43 * k3), t + c4 * h);
+      const STATE k5 = rhs(x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4), t + c5 * h);
+      const STATE k6 = rhs(x + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5), t + h);
+      const STATE x_new = x + h * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
+      const STATE k7 = rhs(x_new, t + h);
       evaluations += 6;
-      const VEC3 ev = abs(h * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7));
-      const REAL err = max(ev.x, max(ev.y, ev.z)) / atol;
-      if (isnan(err) || isinf(err) || !finite3(x_new)) {
+      // Max norm over every state component (integrate_dopri5_state).
+      const REAL err = max_abs(h * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7)) / atol;
+      if (isnan(err) || isinf(err) || !finite_state(x_new)) {
         status = STATUS_NONFINITE;
         break;
       }
@@ -369,10 +593,13 @@ void main() {
   uint violation = 0u;
   if (status == STATUS_OK) {
     REAL di, dd;
-    velocity(x, REAL(1), di, dd);
+    velocity(position(x), REAL(1), di, dd);
     violation = (di <= REAL(0) || dd <= REAL(0)) ? 1u : 0u;
   }
   // A failed path line reports (the shrunk step, 0, 0, the time it is stuck at) instead of its position.
-  out_pos[idx] = status == STATUS_OK ? VEC4(x, REAL(0)) : VEC4(h_failed, REAL(0), REAL(0), t);
+  out_pos[idx] = status == STATUS_OK ? VEC4(position(x), REAL(0)) : VEC4(h_failed, REAL(0), REAL(0), t);
+#if JACOBIAN
+  for (int c = 0; c < 3; ++c) out_grad[3u * idx + uint(c)] = VEC4(x[c + 1], REAL(0));
+#endif
   out_stats[idx] = uvec4(uint(accepted), uint(rejected), uint(evaluations), status | (violation << 8));
 }
