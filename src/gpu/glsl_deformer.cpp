@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 
 #include "core/errors.h"
 #include "core/timer.h"
+#include "deform/flow_gradient.h"
 #include "deform/problem_field.h"
 #include "field/motion_fields.h"
 #include "gpu/gl_context.h"
@@ -483,6 +485,7 @@ JacobianNormals GlslDeformer::jacobian_normals(double amount) {
   Stopwatch watch;
   jacobian_timing_ = {};
   jacobian_stats_ = {};
+  jacobian_fallbacks_ = 0;
   const Problem& P = front_.problem();
   const RigidMotion motion = P.motion.scaled(amount);
   const int n = P.rest.num_vertices();
@@ -511,7 +514,23 @@ JacobianNormals GlslDeformer::jacobian_normals(double amount) {
         gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
         check_gl(gl, "vfsd (glsl): gradient buffer allocation");
       }
-      jacobian_timing_.dispatch = dispatch(ns, *jacobian_program_, true).wall;
+      const auto read4 = [&](const std::vector<unsigned char>& buf, size_t slot, double* x) {
+        if (use_double_) {
+          std::memcpy(x, buf.data() + slot * vec4, 4 * sizeof(double));
+        } else {
+          float f[4];
+          std::memcpy(f, buf.data() + slot * vec4, sizeof f);
+          for (int c = 0; c < 4; ++c) x[c] = f[c];
+        }
+      };
+      // The plain path lines first (their end points check the JACOBIAN variant's, below; they share out_pos).
+      build_program(field_kind_of(mf), motion_kind_of(motion));
+      jacobian_timing_.dispatch = dispatch(ns, *program_, false).wall;
+      std::vector<unsigned char> plain(ns * vec4);
+      gl.BindBuffer(GL_COPY_READ_BUFFER, B.out_pos);
+      gl.GetBufferSubData(GL_COPY_READ_BUFFER, 0, static_cast<GLsizeiptr>(plain.size()), plain.data());
+      gl.BindBuffer(GL_COPY_READ_BUFFER, 0);
+      jacobian_timing_.dispatch += dispatch(ns, *jacobian_program_, true).wall;
 
       Stopwatch phase;
       std::vector<unsigned char> pos(ns * vec4), grad(ns * 3 * vec4);
@@ -524,16 +543,9 @@ JacobianNormals GlslDeformer::jacobian_normals(double amount) {
       gl.GetBufferSubData(GL_COPY_READ_BUFFER, 0, static_cast<GLsizeiptr>(grad.size()), grad.data());
       gl.BindBuffer(GL_COPY_READ_BUFFER, 0);
       check_gl(gl, "vfsd (glsl): gradient readback");
-      const auto read4 = [&](const std::vector<unsigned char>& buf, size_t slot, double* x) {
-        if (use_double_) {
-          std::memcpy(x, buf.data() + slot * vec4, 4 * sizeof(double));
-        } else {
-          float f[4];
-          std::memcpy(f, buf.data() + slot * vec4, sizeof f);
-          for (int c = 0; c < 4; ++c) x[c] = f[c];
-        }
-      };
       const double c = gradient_scale();  // the state holds c·F, c = L/s as the shader's REAL
+      const double length = P.bbox_diagonal > 0.0 ? P.bbox_diagonal : 1.0;
+      std::optional<DeformationField> field;  // for the CPU fallback, built on first use
       std::vector<PathStats> stats(ns);
       std::vector<unsigned char> violation(ns, 0);
       for (size_t i = 0; i < ns; ++i) {
@@ -543,7 +555,19 @@ JacobianNormals GlslDeformer::jacobian_normals(double amount) {
         read4(pos, i, x);
         const std::string failure = path_line_status_message(st[4 * i + 3], {x[3], v, x[0]}, P.integration);
         if (!failure.empty()) throw IntegrationFailure(failure);
+        double y[4];
+        read4(plain, i, y);
         Eigen::Matrix3d& F = out.gradients[static_cast<std::size_t>(v)];
+        // The two integrations of one path line must end together (to the float parity bound, 1e-4 ×
+        // diagonal). Some JACOBIAN path lines leave the plain one by up to 2 % of the diagonal (an unexplained
+        // defect, docs/method.md §4i); their F is the CPU's (flow_gradient.h), counted in jacobian_fallbacks.
+        if (!(frame_.scale * (Eigen::Vector3d(x[0], x[1], x[2]) - Eigen::Vector3d(y[0], y[1], y[2])).norm() <=
+              kJacobianEndPointTolerance * length)) {
+          if (!field) field.emplace(make_vfsd_field(P, motion));
+          integrate_flow_gradient(*field, P.integration, P.rest.V.row(v).transpose(), length, F);
+          ++jacobian_fallbacks_;
+          continue;
+        }
         for (int col = 0; col < 3; ++col) {
           read4(grad, 3 * i + static_cast<size_t>(col), x);
           F.col(col) = Eigen::Vector3d(x[0], x[1], x[2]) / c;

@@ -12,7 +12,10 @@
 /// dF/dt = J_v F with each support path line in a second shader variant (JACOBIAN 1: state (x, c·F), the
 /// analytic J_v from the Hessians of the segment distances, the same DOPRI5 / RK4 and error norm as
 /// deform/flow_gradient.cpp) and transports the rest normals by n' ∝ F⁻ᵀ n on the host
-/// (transport_normals, the CPU's own code); H ∪ I get R_λ, O ∪ Fx the identity, as on the CPU.
+/// (transport_normals, the CPU's own code); H ∪ I get R_λ, O ∪ Fx the identity, as on the CPU. The plain
+/// path lines run too and check the JACOBIAN ones' end points: where they part by more than
+/// kJacobianEndPointTolerance × diagonal (an open defect of the JACOBIAN variant on a few path lines,
+/// docs/method.md §4i), that vertex's F is integrated on the CPU instead (last_jacobian_fallbacks()).
 ///
 /// Dispatch respects the driver limits: a 2-D grid of at most GL_MAX_COMPUTE_WORK_GROUP_COUNT groups
 /// in x (65535 on llvmpipe, where more is a silent no-op), several dispatches if even that is not
@@ -117,6 +120,11 @@ class GlslDeformer final : public Deformer {
   const GlslJacobianTiming& last_jacobian_timing() const { return jacobian_timing_; }
   /// The path-line statistics of the last jacobian_normals() (12-component state; zero without support).
   const IntegrationStats& last_jacobian_stats() const { return jacobian_stats_; }
+  /// Support vertices of the last jacobian_normals() whose F came from the CPU because the JACOBIAN path line
+  /// ended more than kJacobianEndPointTolerance × diagonal from the plain one (class comment).
+  int last_jacobian_fallbacks() const { return jacobian_fallbacks_; }
+  /// The end-point check of jacobian_normals(), × bbox diagonal: the float parity bound of GlslParity.
+  static constexpr double kJacobianEndPointTolerance = 1e-4;
 
   std::vector<std::pair<std::string, std::string>> backend_info() const override;
   std::vector<std::pair<std::string, double>> timing_split_ms() const override;
@@ -178,6 +186,7 @@ class GlslDeformer final : public Deformer {
   int jacobian_program_key_ = -1;
   GlslJacobianTiming jacobian_timing_;
   IntegrationStats jacobian_stats_;
+  int jacobian_fallbacks_ = 0;
   std::unique_ptr<Buffers> buffers_;
   int max_seg_ = 0;
   ShaderFrame frame_;

@@ -67,13 +67,14 @@ Agreement agreement(const Problem& P, const JacobianNormals& gpu, const Jacobian
 
 /// The GLSL Jacobian normals of `P` at λ = 1; false (skip) where double precision lacks fp64.
 bool glsl_normals(const std::shared_ptr<Problem>& P, const std::string& precision, JacobianNormals& out,
-                  std::string& skip) {
+                  std::string& skip, int* fallbacks = nullptr) {
   GlslSettings s;
   s.precision = precision;
   try {
     GlslDeformer gpu(s);
     gpu.prepare(P);
     out = gpu.jacobian_normals(1.0);
+    if (fallbacks) *fallbacks = gpu.last_jacobian_fallbacks();
   } catch (const BackendUnavailable& e) {
     if (precision == "double" && std::string(e.what()).find("fp64") != std::string::npos) {
       skip = e.what();
@@ -115,15 +116,17 @@ TEST_P(GlslJacobianNormals, AgreeWithTheCpu) {
   const auto P = c.problem();
   JacobianNormals gpu;
   std::string skip;
-  if (!glsl_normals(P, precision, gpu, skip)) GTEST_SKIP() << skip;
+  int fallbacks = 0;
+  if (!glsl_normals(P, precision, gpu, skip, &fallbacks)) GTEST_SKIP() << skip;
   const JacobianNormals cpu = jacobian_normals(*P, 1.0);
   ASSERT_EQ(gpu.normals.rows(), P->rest.num_vertices());
   ASSERT_EQ(gpu.gradients.size(), cpu.gradients.size());
   const Agreement a = agreement(*P, gpu, cpu);
   const double bound = 1e-4;
   std::printf("[jacobian] %s %s: %d support vertices, angle gpu-cpu max %.3e rad, p95 %.3e rad; max |F_gpu - F_cpu|/|F_cpu| "
-              "%.3e; max |det F_gpu - 1| %.3e; ms gpu %.1f cpu %.1f\n",
-              c.name, precision.c_str(), a.support, a.angle_max, a.angle_p95, a.gradient_max, a.det_dev, gpu.ms, cpu.ms);
+              "%.3e; max |det F_gpu - 1| %.3e; CPU fallbacks %d; ms gpu %.1f cpu %.1f\n",
+              c.name, precision.c_str(), a.support, a.angle_max, a.angle_p95, a.gradient_max, a.det_dev, fallbacks, gpu.ms,
+              cpu.ms);
   ASSERT_GT(a.support, 0);
   EXPECT_LT(a.angle_max, bound) << c.name << " " << precision;
   EXPECT_LT(a.gradient_max, 2 * bound) << c.name << " " << precision;
@@ -209,6 +212,24 @@ TEST(GlslJacobianNormalsTest, InnerTubeFlowGivesTheRotation) {
       worst = std::max(worst, (j.gradients[static_cast<std::size_t>(v)] - R).norm());
   std::printf("[jacobian inner tube] %d vertices: max |F_gpu - R| = %.3e\n", relabelled, worst);
   EXPECT_LT(worst, 1e-5);  // float: the rotation integrated over t in steps, ~10 float ulps per entry
+}
+
+// At tolerance 1e-10 (double), 68 of the cylinder's 816 JACOBIAN path lines part from the plain ones (the open
+// defect of docs/method.md §4i); the end-point check hands them to the CPU, so the normals still agree.
+TEST(GlslJacobianNormalsTest, EndPointCheckKeepsTightTolerancesRight) {
+  REQUIRE_GL();
+  const auto P = test::cylinder_problem({.integration = R"({"method":"dopri5","tolerance":1e-10})"});
+  P->integration.h_min = 1e-12;
+  P->integration.max_steps = 1000000;
+  JacobianNormals gpu;
+  std::string skip;
+  int fallbacks = 0;
+  if (!glsl_normals(P, "double", gpu, skip, &fallbacks)) GTEST_SKIP() << skip;
+  const Agreement a = agreement(*P, gpu, jacobian_normals(*P, 1.0));
+  std::printf("[jacobian 1e-10] double: angle gpu-cpu max %.3e rad, F %.3e relative; CPU fallbacks %d of %d\n",
+              a.angle_max, a.gradient_max, fallbacks, a.support);
+  EXPECT_LT(a.angle_max, 1e-6);
+  EXPECT_LT(a.gradient_max, 1e-6);
 }
 
 TEST(GlslJacobianNormalsTest, IdentityAmountGivesTheRestNormals) {
