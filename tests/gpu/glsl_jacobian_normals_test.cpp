@@ -261,7 +261,13 @@ TEST(GlslJacobianNormalsTest, DeformerInterfaceAnswersOnTheBackend) {
   ASSERT_TRUE(j.has_value());
   const JacobianNormals cpu = jacobian_normals(*P, 0.5);
   EXPECT_LT(agreement(*P, *j, cpu).angle_max, 1e-4);
-  EXPECT_GT(gpu.last_jacobian_timing().dispatch, 0.0);
+  const GlslJacobianTiming& t = gpu.last_jacobian_timing();
+  std::printf("[jacobian timing] compile %.1f ms, dispatch %.1f ms (plain + JACOBIAN), readback %.2f ms, transport %.2f ms\n",
+              t.compile, t.dispatch, t.readback, t.transport);
+  EXPECT_GT(t.dispatch, 0.0);
+  EXPECT_GT(t.compile, 0.0);  // the first call builds the JACOBIAN variant
+  gpu.jacobian_normals(0.5);
+  EXPECT_EQ(gpu.last_jacobian_timing().compile, 0.0);  // and later calls reuse it
 }
 
 }  // namespace
