@@ -3,7 +3,7 @@
 # mesh_checks.cpp and slicing.cpp.
 vfsd_library(vfsd_datasets
   SOURCES shapes.cpp mesh_checks.cpp slicing.cpp boundary_placement.cpp generator_spec.cpp
-          scenario_generator.cpp real_meshes.cpp scaling_series.cpp refine_to_size.cpp
+          scenario_generator.cpp real_meshes.cpp scaling_series.cpp refine_to_size.cpp central_placement.cpp
   PUBLIC_DEPS vfsd_problem vfsd_mesh_io
   PRIVATE_DEPS CGAL::CGAL nlohmann_json::nlohmann_json)
 # Headers are included as "datasets_gen/...".

@@ -12,6 +12,12 @@ if(TARGET vfsd_render)
   list(APPEND app_defs VFSD_HAVE_RENDER)
 endif()
 
+# vfsd deform --central auto places a central boundary by the scenario generator's plane slicing.
+if(EXISTS ${PROJECT_SOURCE_DIR}/datasets_gen/CMakeLists.txt)
+  list(APPEND app_deps vfsd_datasets)
+  list(APPEND app_defs VFSD_HAVE_DATASETS)
+endif()
+
 add_library(vfsd_app_lib STATIC ${app_sources})
 target_include_directories(vfsd_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(vfsd_app_lib PUBLIC ${app_deps})

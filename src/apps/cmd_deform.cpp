@@ -1,7 +1,7 @@
 // vfsd deform SCENARIO [--method M] [--amount λ] [--threads N] [-o OUT.(off|ply|obj|stl)] [--report R.json]
 //             [--metrics a,b] [--field-distortion] [--space-map] [--stop-at-contact] [--no-contact-check]
 //             [--refine [EPS]] [--max-vertices N] [--jacobian-normals] [--export-normals N.csv]
-//             [--ply-quantities Q.ply]
+//             [--ply-quantities Q.ply] [--central scenario|auto|none]
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -13,6 +13,7 @@
 #include "deform/jacobian_normals.h"
 #include "deform/tube_fatness.h"
 #include "core/statistics.h"
+#include "deform/central_boundary.h"
 #include "sweep/deformation_report.h"
 #include "mesh/io.h"
 #include "methods/method_registry.h"
@@ -20,6 +21,9 @@
 #include "metrics/metric_registry.h"
 #include "metrics/static_contact.h"
 #include "scenario/problem_builder.h"
+#ifdef VFSD_HAVE_DATASETS
+#include "datasets_gen/central_placement.h"
+#endif
 
 namespace vfsd::app {
 
@@ -45,7 +49,33 @@ struct DeformOptions {
   long long max_vertices = -1;  // -1: not given
   bool jacobian_normals = false;
   std::string export_normals;
+  std::string central = "scenario";
 };
+
+/// The scenario's central boundary under --central (docs/method.md §4j): "scenario" keeps its
+/// boundaries.central ("auto" there places one), "auto" places one unless the scenario gives a polygon,
+/// "none" drops it. Returns the placement written to the report ("" for none).
+std::string resolve_central(Scenario& s, const std::string& mode, const std::string& file) {
+  if (mode == "none") {
+    s.central.reset();
+    s.central_auto = false;
+    s.central_fraction.reset();
+    return "";
+  }
+  if (s.central) return "scenario";
+  if (mode != "auto" && !s.central_auto) return "";
+#ifdef VFSD_HAVE_DATASETS
+  try {
+    s.central = datasets::place_central_boundary(load_scenario_mesh(s), s.inner, s.outer);
+  } catch (const InvalidInput& e) {
+    VFSD_THROW(InvalidInput, file, ": ", e.what());
+  }
+  s.central_auto = false;
+  return "auto";
+#else
+  VFSD_THROW(InvalidInput, file, ": --central auto: this build has no plane slicing (datasets_gen)");
+#endif
+}
 
 /// The report's "jacobian_normals" block and, with a path, the CSV of both normals (docs/design.md).
 nlohmann::json jacobian_normals_block(const Problem& problem, double amount, const DeformResult& result, int threads,
@@ -127,6 +157,11 @@ Command add_deform_command(CLI::App& root) {
   app->add_flag("--jacobian-normals", opt->jacobian_normals,
                 "vfsd: also transport the rest normals by the deformation gradient and report their angle to the "
                 "mesh normals");
+  app->add_option("--central", opt->central,
+                  "vfsd: central boundary (docs/method.md §4j): 'scenario' (its boundaries.central), 'auto' (place "
+                  "one halfway by plane slicing unless the scenario gives one) or 'none'")
+      ->check(CLI::IsMember({"scenario", "auto", "none"}))
+      ->capture_default_str();
   app->add_option("--export-normals", opt->export_normals,
                   "vfsd: write mesh and Jacobian normals per vertex as CSV (implies --jacobian-normals)");
   return {app, [opt, refine] {
@@ -137,8 +172,14 @@ Command add_deform_command(CLI::App& root) {
             std::vector<std::string> metrics = opt->metrics;
             require_known_metrics(metrics, "--metrics");
             if (opt->field_distortion) metrics.push_back("field_distortion");
-            const Scenario scenario = load_scenario(opt->scenario);
+            Scenario scenario = load_scenario(opt->scenario);
+            const std::string placement = resolve_central(scenario, opt->central, opt->scenario);
             auto problem = build_problem(scenario);
+            if (placement == "auto") {  // the same stages, with the placement the report names
+              auto stages = std::make_shared<CentralStages>(*problem->central);
+              stages->boundary.placement = "auto";
+              problem->central = std::move(stages);
+            }
             const auto& bd = problem->boundaries;
             const std::string fat = fat_tube_warning(bd.inner, bd.params.t_inner, bd.outer, bd.params.t_outer);
             if (!fat.empty()) std::cerr << "vfsd deform: " << opt->scenario << ": warning: " << fat << "\n";

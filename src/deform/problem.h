@@ -18,6 +18,8 @@
 
 namespace vfsd {
 
+struct CentralStages;  // deform/central_boundary.h
+
 /// The two implicit boundaries.
 struct Boundaries {
   PolygonDistance inner;   ///< inner polygon around the handle (moves with T_t)
@@ -38,6 +40,10 @@ struct Problem {
   /// The scenario's "refine" block, if any: `vfsd deform` then refines (deform/refinement.h), and
   /// vfsd-refined uses it unless given settings of its own.
   std::optional<RefineSettings> refine;
+  /// A third, central boundary between inner and outer (docs/method.md §4j), or null: the two stage
+  /// problems the vfsd method integrates (make_central_stages). The regions above stay those of inner
+  /// and outer, so every other method sees the same H, I, S, O, Fx.
+  std::shared_ptr<const CentralStages> central;
 
   /// Target of a vertex under amount λ: T_λ(x) for H ∪ I, x for O ∪ Fx (what constraint-based
   /// methods impose on their boundary vertices).

@@ -1,5 +1,7 @@
 #include "deform/problem_field.h"
 
+#include "core/errors.h"
+
 namespace vfsd {
 
 MotionField make_motion_field(const Problem& problem, const RigidMotion& motion) {
@@ -9,6 +11,9 @@ MotionField make_motion_field(const Problem& problem, const RigidMotion& motion)
 }
 
 DeformationField make_vfsd_field(const Problem& problem, const RigidMotion& motion) {
+  // One field cannot move a problem with a central boundary: its two stages do (docs/method.md §4j).
+  VFSD_CHECK(problem.central == nullptr, problem.name, ": the central boundary is supported by the vfsd method's "
+             "deformation and reference error only, not by this computation (docs/method.md §4j)");
   const Boundaries& b = problem.boundaries;
   return DeformationField(b.inner, b.outer, b.params, motion, make_motion_field(problem, motion));
 }

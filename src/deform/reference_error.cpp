@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "core/errors.h"
+#include "deform/central_boundary.h"
 #include "deform/integrator.h"
 #include "deform/problem_field.h"
 
@@ -31,15 +32,31 @@ ReferenceError vfsd_reference_error(const Problem& problem, double amount, const
   for (std::size_t i = 0; i < m; ++i) picked[i] = support[i * n / m];
   out.samples = static_cast<int>(picked.size());
   // The reference: the rest position for the identity, else the RK4 path line of the same field.
+  // With a central boundary (docs/method.md §4j) the reference integrates the world field u of the side the
+  // vertex starts on (not the deformer's moving frame of stage A): the central band moves by C in closed form.
+  const bool identity = problem.motion.scaled(amount).is_identity();
   std::optional<DeformationField> field;
-  if (!problem.motion.scaled(amount).is_identity()) field.emplace(make_vfsd_field(problem, amount));
-  const auto velocity = [&field](const Eigen::Vector3d& x, double t) { return field->velocity(x, t); };
+  std::optional<CentralField> central;
+  if (!identity && problem.central) central.emplace(make_central_field(problem, amount));
+  else if (!identity) field.emplace(make_vfsd_field(problem, amount));
+  const auto reference = [&](int v) -> Eigen::Vector3d {
+    const Eigen::Vector3d x0 = problem.rest.V.row(v).transpose();
+    if (central) {
+      if (problem.central->inner_stage->regions.labels[v] == Region::OuterBand)
+        return central->central_motion().apply(x0);
+      const CentralSide side = central_side(*problem.central, v);
+      return integrate_rk4([&](const Eigen::Vector3d& x, double t) { return central->velocity(x, t, side); }, x0, 0.0,
+                           1.0, settings.rk4_steps);
+    }
+    if (!field) return x0;
+    return integrate_rk4([&](const Eigen::Vector3d& x, double t) { return field->velocity(x, t); }, x0, 0.0, 1.0,
+                         settings.rk4_steps);
+  };
   out.max_relative = tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, picked.size(), 4), 0.0,
       [&](const tbb::blocked_range<std::size_t>& r, double worst) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          const Eigen::Vector3d x0 = problem.rest.V.row(picked[i]).transpose();
-          const Eigen::Vector3d ref = field ? integrate_rk4(velocity, x0, 0.0, 1.0, settings.rk4_steps) : x0;
+          const Eigen::Vector3d ref = reference(picked[i]);
           const double dev = (ref - deformed.row(picked[i]).transpose()).norm();
           worst = std::isfinite(dev) ? std::max(worst, dev) : INFINITY;
         }

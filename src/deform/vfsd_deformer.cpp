@@ -16,7 +16,7 @@
 namespace vfsd {
 
 VfsdDeformer::VfsdDeformer(VfsdSettings settings)
-    : settings_(settings), front_("vfsd", settings.preflight, settings.compute_normals) {
+    : settings_(settings), front_("vfsd", settings.preflight, settings.compute_normals, /*central_supported=*/true) {
   VFSD_CHECK(settings_.threads >= 0, "vfsd: threads must be >= 0, got ", settings_.threads);
 }
 
@@ -27,8 +27,9 @@ void VfsdDeformer::prepare(std::shared_ptr<const Problem> problem) {
 }
 
 std::vector<std::pair<std::string, std::string>> VfsdDeformer::backend_info() const {
-  if (kernel_code_.empty()) return {};
-  return {{"kernel", kernel_code_}};
+  auto info = front_.central_info();
+  if (!kernel_code_.empty()) info.insert(info.begin(), std::make_pair(std::string("kernel"), kernel_code_));
+  return info;
 }
 
 DeformResult VfsdDeformer::deform(double amount) {

@@ -4,11 +4,15 @@
 
 #include "core/errors.h"
 #include "core/timer.h"
+#include "deform/central_boundary.h"
 
 namespace vfsd {
 
-VfsdFront::VfsdFront(std::string who, bool preflight, bool compute_normals)
-    : who_(std::move(who)), preflight_on_(preflight), compute_normals_(compute_normals) {}
+VfsdFront::VfsdFront(std::string who, bool preflight, bool compute_normals, bool central_supported)
+    : who_(std::move(who)),
+      preflight_on_(preflight),
+      compute_normals_(compute_normals),
+      central_supported_(central_supported) {}
 
 void VfsdFront::prepare(std::shared_ptr<const Problem> problem) {
   VFSD_CHECK(problem != nullptr, who_, ": no problem given");
@@ -18,7 +22,61 @@ void VfsdFront::prepare(std::shared_ptr<const Problem> problem) {
   for (int v = 0; v < problem_->rest.num_vertices(); ++v)
     if (problem_->regions.is_rigid(v)) rigid_.push_back(v);
   const Boundaries& b = problem_->boundaries;
+  if (problem_->central) {
+    const CentralStages& c = *problem_->central;
+    VFSD_CHECK(central_supported_, who_, ": a central boundary (docs/method.md §4j) is not supported by this "
+               "backend; use method vfsd (the CPU backend)");
+    const auto same = [&](const Problem& s) {
+      return s.rest.V.rows() == problem_->rest.V.rows() && s.rest.V == problem_->rest.V;
+    };
+    VFSD_CHECK(same(*c.inner_stage) && same(*c.outer_stage), who_,
+               ": the central boundary's stages were built on another mesh (", c.inner_stage->rest.num_vertices(),
+               " vertices for ", problem_->rest.num_vertices(), ")");
+    return;  // the stages carry their own radii
+  }
   if (preflight_on_) radii_ = tube_radii(b.inner, b.params.t_inner, b.outer, b.params.t_outer);
+}
+
+std::vector<std::pair<std::string, std::string>> VfsdFront::central_info() const {
+  if (!problem_ || !problem_->central) return {};
+  const CentralStages& c = *problem_->central;
+  return {{"central_boundary", c.boundary.placement},
+          {"central_fraction", detail::concat(c.fraction, c.fraction_chosen ? " (chosen)" : " (given)")}};
+}
+
+IntegrationStats VfsdFront::integrate_central(double amount, Positions& positions, const IntegrateSupport& integrate) {
+  const Problem& P = *problem_;
+  const CentralStages& c = *P.central;
+  if (preflight_on_) {
+    const CentralPreflight pf = preflight_central(c, P.motion, amount);
+    const auto margin = [](const PreflightReport& r) { return r.min_gap - r.inner_radius - r.outer_radius; };
+    preflight_ = margin(pf.inner_stage) <= margin(pf.outer_stage) ? pf.inner_stage : pf.outer_stage;
+    if (!pf.ok) VFSD_THROW(InvalidInput, "pre-flight (amount ", amount, ", central boundary): ", pf.message);
+  }
+  const RigidMotion a = central_stage_inner_motion(P, amount), cm = central_motion(P, amount);
+  for (int v : c.central_band) positions.row(v) = cm.apply(P.rest.V.row(v).transpose()).transpose();
+  // Stage A: the paper's flow of A with the central polygon at rest, then carried by C (docs/method.md §4j).
+  const std::vector<int> s1 = c.inner_stage->regions.vertices(Region::Support);
+  const std::vector<int> s2 = c.outer_stage->regions.vertices(Region::Support);
+  std::vector<PathStats> stats(s1.size() + s2.size());
+  std::vector<unsigned char> violation(stats.size(), 0);
+  std::vector<PathStats> st1(s1.size()), st2(s2.size());
+  std::vector<unsigned char> vi1(s1.size(), 0), vi2(s2.size(), 0);
+  try {
+    integrate({*c.inner_stage, a, s1, positions, st1, vi1});
+    for (int v : s1) positions.row(v) = cm.apply(positions.row(v).transpose()).transpose();
+    integrate({*c.outer_stage, cm, s2, positions, st2, vi2});
+  } catch (const IntegrationFailure& e) {
+    VFSD_THROW(SolverFailure, "vfsd: ", e.what());
+  }
+  // Reduced in vertex order over S₁ ∪ S₂ (disjoint), independent of the thread count.
+  std::size_t i1 = 0, i2 = 0;
+  for (std::size_t k = 0; k < stats.size(); ++k) {
+    const bool first = i2 >= s2.size() || (i1 < s1.size() && s1[i1] < s2[i2]);
+    stats[k] = first ? st1[i1] : st2[i2];
+    violation[k] = first ? vi1[i1++] : vi2[i2++];
+  }
+  return reduce_path_stats(stats, violation);
 }
 
 DeformResult VfsdFront::deform(double amount, const IntegrateSupport& integrate_support) {
@@ -29,10 +87,17 @@ DeformResult VfsdFront::deform(double amount, const IntegrateSupport& integrate_
   result.positions = P.rest.V;  // O ∪ Fx (and everything, for the identity) stay bit-identical
   const RigidMotion motion = P.motion.scaled(amount);
   IntegrationStats stats;
-  if (!motion.is_identity()) {
+  if (!motion.is_identity() && P.central) {
+    for (int v : rigid_) result.positions.row(v) = motion.apply(P.rest.V.row(v).transpose()).transpose();
+    stats = integrate_central(amount, result.positions, integrate_support);
+  } else if (!motion.is_identity()) {
     if (preflight_on_) {
       preflight_ = preflight_tubes(P.boundaries.inner, P.boundaries.outer, radii_, motion);
-      if (!preflight_.ok) VFSD_THROW(InvalidInput, "pre-flight (amount ", amount, "): ", preflight_.message);
+      if (!preflight_.ok)
+        VFSD_THROW(InvalidInput, "pre-flight (amount ", amount, "): ", preflight_.message,
+                   central_supported_ ? "; or split the motion with a central boundary (scenario key "
+                                        "boundaries.central, or vfsd deform --central auto; docs/method.md §4j)"
+                                      : "");
     }
     for (int v : rigid_) result.positions.row(v) = motion.apply(P.rest.V.row(v).transpose()).transpose();
     stats = integrate(motion, result.positions, integrate_support);

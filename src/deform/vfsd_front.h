@@ -36,16 +36,21 @@ class VfsdFront {
   /// \param who names the deformer in messages ("vfsd", "vfsd (glsl)").
   /// \param preflight refuse motions during which the tubes touch (the radii are cached in prepare()).
   /// \param compute_normals recompute area-weighted vertex normals after each deformation.
-  VfsdFront(std::string who, bool preflight, bool compute_normals);
+  /// \param central_supported the backend integrates the two stages of a central boundary
+  ///        (docs/method.md §4j); otherwise prepare() refuses a problem with one.
+  VfsdFront(std::string who, bool preflight, bool compute_normals, bool central_supported = false);
 
   /// Regions' support and rigid (H ∪ I) lists and, with the pre-flight on, the tube radii.
-  /// \throw InvalidInput for a null problem.
+  /// \throw InvalidInput for a null problem, or a central boundary the backend does not support or whose
+  ///        stage problems were built on another mesh.
   void prepare(std::shared_ptr<const Problem> problem);
   bool prepared() const { return problem_ != nullptr; }
 
   /// positions = rest (O ∪ Fx, and everything for the identity, stay bit-identical); unless T_λ is the
   /// identity: pre-flight, T_λ on H ∪ I, `integrate` on S, statistics and band violations; then normals and
   /// require_finite_result. \pre prepared() and a finite amount (the deformer's require_deformable).
+  /// With a central boundary (docs/method.md §4j): both stages' pre-flight, T_λ on H ∪ I, C on the central
+  /// band, C ∘ (stage A's path lines) on S₁, stage B's path lines on S₂; `integrate` runs once per stage.
   /// \throw InvalidInput "pre-flight (amount λ): ..." when the tubes touch; SolverFailure "vfsd: ..." when a
   ///        path line fails; what `integrate` throws otherwise.
   DeformResult deform(double amount, const IntegrateSupport& integrate);
@@ -53,14 +58,20 @@ class VfsdFront {
   const Problem& problem() const { return *problem_; }
   const std::vector<int>& support() const { return support_; }
   /// The pre-flight report of the last deform() that was not the identity.
+  /// With a central boundary: the stage with the smaller margin.
   const PreflightReport& last_preflight() const { return preflight_; }
+  /// {"central_boundary", "scenario" | "auto"}, {"central_fraction", α} for a problem with a central
+  /// boundary (docs/design.md, report key backend_info); empty otherwise.
+  std::vector<std::pair<std::string, std::string>> central_info() const;
 
  private:
   IntegrationStats integrate(const RigidMotion& motion, Positions& positions, const IntegrateSupport& integrate) const;
+  IntegrationStats integrate_central(double amount, Positions& positions, const IntegrateSupport& integrate);
 
   std::string who_;
   bool preflight_on_;
   bool compute_normals_;
+  bool central_supported_;
   std::shared_ptr<const Problem> problem_;
   std::vector<int> support_;
   std::vector<int> rigid_;

@@ -1,7 +1,7 @@
 # Pure functions of the implicit-boundary field: no mesh, no threads; Eigen only.
 vfsd_library(vfsd_field
   SOURCES segment_distance.cpp polygon_distance.cpp blend.cpp rigid_motion.cpp motion_fields.cpp
-          blended_velocity.cpp deformation_field.cpp field_kernel.cpp segment_lanes_avx512.cpp
+          blended_velocity.cpp deformation_field.cpp central_field.cpp field_kernel.cpp segment_lanes_avx512.cpp
           segment_lanes_simd.cpp simd_target.cpp
   PUBLIC_DEPS vfsd_core Eigen3::Eigen
   PRIVATE_DEPS hwy::hwy)

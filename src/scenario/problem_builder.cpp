@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/errors.h"
+#include "deform/central_boundary.h"
 #include "deform/controls.h"
 #include "mesh/io.h"
 
@@ -59,6 +60,13 @@ std::shared_ptr<Problem> build_problem(const Scenario& s, Mesh rest) {
     const bool quadratic = s.motion.type == MotionType::Twist && s.motion.quadratic_twist;
     auto problem = make_problem(s.name, std::move(rest), std::move(b), s.knob, motion, is, quadratic);
     problem->refine = s.refine;
+    if (s.central_auto)
+      VFSD_THROW(InvalidInput, "key 'boundaries.central': 'auto' is placed by plane slicing, which only vfsd deform "
+                 "does (--central auto); give the polygon here");
+    if (s.central)
+      problem->central = make_central_stages(
+          *problem, CentralBoundary{s.central->points, s.central->threshold, s.central->weight, s.central_fraction,
+                                    "scenario"});
     return problem;
   } catch (const InvalidInput& e) {
     const std::string what = e.what();

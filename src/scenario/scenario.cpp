@@ -255,13 +255,28 @@ Scenario parse_scenario(const std::string& json_text, const std::filesystem::pat
   }
 
   const json& boundaries = r.object(r.require(root, "", "boundaries"), "boundaries");
-  r.only_keys(boundaries, "boundaries", {"k", "inner", "outer"});
+  r.only_keys(boundaries, "boundaries", {"k", "inner", "outer", "central", "central_fraction"});
   if (const json* k = r.optional(boundaries, "k")) {
     s.k = r.integer(*k, "boundaries.k");
     if (s.k < 1) r.fail("boundaries.k", detail::concat("must be >= 1, got ", s.k));
   }
   s.inner = parse_boundary(r, r.require(boundaries, "boundaries", "inner"), "boundaries.inner");
   s.outer = parse_boundary(r, r.require(boundaries, "boundaries", "outer"), "boundaries.outer");
+  if (const json* central = r.optional(boundaries, "central")) {
+    if (central->is_string()) {
+      const std::string v = central->get<std::string>();
+      if (v != "auto") r.fail("boundaries.central", "must be a boundary object or 'auto', got '" + v + "'");
+      s.central_auto = true;
+    } else {
+      s.central = parse_boundary(r, *central, "boundaries.central");
+    }
+  }
+  if (const json* f = r.optional(boundaries, "central_fraction")) {
+    if (!s.central && !s.central_auto) r.fail("boundaries.central_fraction", "needs 'boundaries.central'");
+    const double a = r.number(*f, "boundaries.central_fraction");
+    if (!(a > 0.0 && a < 1.0)) r.fail("boundaries.central_fraction", detail::concat("must be in (0, 1), got ", a));
+    s.central_fraction = a;
+  }
 
   const json& handle = r.object(r.require(root, "", "handle"), "handle");
   r.only_keys(handle, "handle", {"knob", "joint"});
@@ -304,6 +319,9 @@ std::string scenario_to_json(const Scenario& s) {
   }
   root["mesh"] = mesh;
   root["boundaries"] = {{"k", s.k}, {"inner", boundary_json(s.inner)}, {"outer", boundary_json(s.outer)}};
+  if (s.central) root["boundaries"]["central"] = boundary_json(*s.central);
+  else if (s.central_auto) root["boundaries"]["central"] = "auto";
+  if (s.central_fraction) root["boundaries"]["central_fraction"] = *s.central_fraction;
   json handle = {{"knob", vec_json(s.knob)}};
   if (s.joint) handle["joint"] = vec_json(*s.joint);
   root["handle"] = handle;

@@ -46,6 +46,14 @@ struct Scenario {
   std::filesystem::path source;           ///< the scenario file (empty when built in code)
   int k = 2;                              ///< exponent of the polygon distance (Eq. 6), ≥ 1
   BoundarySpec inner, outer;
+  /// "boundaries.central": a third, central boundary between inner and outer (docs/method.md §4j), given
+  /// like inner and outer; or the string "auto" (central_auto): placed halfway by plane slicing where
+  /// the caller can slice (vfsd deform; datasets_gen/central_placement.h).
+  std::optional<BoundarySpec> central;
+  bool central_auto = false;
+  /// "boundaries.central_fraction": the central tube's share α ∈ (0, 1) of the motion (docs/method.md
+  /// §4j); unset: chosen per problem by the pre-flight margins of both stages.
+  std::optional<double> central_fraction;
   Eigen::Vector3d knob = Eigen::Vector3d::Zero();
   std::optional<Eigen::Vector3d> joint;   ///< rotation centre; required by rotate and twist
   MotionSpec motion;
