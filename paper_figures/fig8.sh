@@ -12,16 +12,18 @@ render fig8_full.png --deformed "$WORK/fig8_full.off" --color labels --view 1,0.
 render fig8_distortion.png --deformed "$WORK/fig8_full.off" --color distortion --no-boundaries --view 1,0.35,-0.25 --up 0,0,1 \
   --title "Fig. 8: conformal distortion at the centre"
 
-# Past today's refusal (docs/method.md §4j): the same box bent 110°, which the pre-flight refuses with two
-# boundaries (the inner tube would reach the outer one); a central boundary placed halfway by plane slicing
-# (--central auto) splits the bend into two stages whose tubes stay apart.
+# Past today's refusal (docs/method.md §4j): the same box bent 85°, which the pre-flight refuses with two
+# boundaries (refused from about 78°: the inner tube would reach the outer one); a central boundary placed
+# halfway by plane slicing (--central auto) splits the bend into two stages whose tubes stay apart. The
+# squeezed support then meets the static outer band from about 77° on (static_contact) and folds on the
+# compressed side (new pairs in the caption): the figure shows what the split does, not a clean result.
 # Output: fig8_central.png (and $WORK/fig8_central_refused.txt, the refusal without it).
 SCEN="$ROOT/paper_figures/scenes/fig8_box_central.json"
 if "$VFSD" deform "$SCEN" -q --no-contact-check 2>"$WORK/fig8_central_refused.txt"; then
-  echo "fig8: the 110 deg bend was expected to be refused without a central boundary" >&2
+  echo "fig8: the 85 deg bend was expected to be refused without a central boundary" >&2
   exit 1
 fi
-deform fig8_central --central auto --metrics volume,self_intersections
+deform fig8_central --central auto --no-contact-check --metrics volume,self_intersections,static_contact
 render fig8_central.png --deformed "$WORK/fig8_central.off" --color labels --view 1,0.35,-0.25 --up 0,0,1 \
-  --title "Fig. 8 past the refusal: 110 deg with a central boundary" \
-  --caption "dV/V = $(metric "$WORK/fig8_central.json" volume_change_pct) %, new pairs $(metric "$WORK/fig8_central.json" self_intersections_new)"
+  --title "Fig. 8 past the pre-flight: 85 deg with a central boundary" \
+  --caption "dV/V = $(metric "$WORK/fig8_central.json" volume_change_pct) %, new pairs $(metric "$WORK/fig8_central.json" self_intersections_new), static contact from amount $(metric "$WORK/fig8_central.json" contact_lambda)"
