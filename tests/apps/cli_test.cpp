@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -87,6 +88,46 @@ TEST(Cli, DeformRefusesAMotionThroughTheStaticPart) {
   EXPECT_THAT(r.out, HasSubstr("--stop-at-contact deforms to amount"));
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   EXPECT_FALSE(fs::exists(mesh));
+}
+
+TEST(Cli, CentralBoundaryRunsPastThePreflightRefusal) {
+  // Fig. 8's box (paper_figures/scenes/fig8_box_central.json) bent 85°: refused with two boundaries, run
+  // with a central boundary placed halfway (docs/method.md §4j).
+  std::string sq[3];
+  const double zs[3] = {2.5, 1.5, 2.0};
+  for (int k = 0; k < 3; ++k) {
+    const std::string z = std::to_string(zs[k]);
+    sq[k] = "[[0,0," + z + "],[0.5,0," + z + "],[1,0," + z + "],[1,0.5," + z + "],[1,1," + z + "],[0.5,1," + z + "],[0,1," + z +
+            "],[0,0.5," + z + "]]";
+  }
+  const auto scenario = [&](const std::string& central) {
+    return R"({"mesh":"builtin:box?size_x=1&size_y=1&size_z=4&nx=16&ny=16&nz=64","boundaries":{"inner":{"points":)" + sq[0] +
+           R"(,"threshold":0.05},"outer":{"points":)" + sq[1] + R"(,"threshold":0.05})" + central +
+           R"(},"handle":{"knob":[0.5,0.5,4],"joint":[0.5,0.5,2]},"motion":{"type":"rotate","axis":[1,0,0],"angle_deg":85}})";
+  };
+  const fs::path plain = write("fig8_85.json", scenario(""));
+  CliRun r = run_vfsd("deform " + plain.string() + " -q --no-contact-check");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("pre-flight (amount 1)"));
+  EXPECT_THAT(r.out, HasSubstr("--central auto"));
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  const fs::path report = temp_dir() / "fig8_85_central.json";
+  r = run_vfsd("deform " + plain.string() + " -q --no-contact-check --central auto --metrics volume --report " +
+               report.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(std::ifstream(report));
+  EXPECT_EQ(j["backend_info"]["central_boundary"], "auto");
+  EXPECT_EQ(j["backend_info"]["central_fraction"], "0.5 (chosen)");
+  EXPECT_LT(std::abs(j["metrics"]["volume_change_pct"].get<double>()), 0.5);
+  // The scenario's own central boundary, given or "auto"; --central none drops it again.
+  const fs::path given = write("fig8_85_given.json", scenario(R"(,"central":{"points":)" + sq[2] + R"(,"threshold":0.05})"));
+  EXPECT_EQ(run_vfsd("deform " + given.string() + " -q --no-contact-check").code, 0);
+  EXPECT_EQ(run_vfsd("deform " + given.string() + " -q --no-contact-check --central none").code, 2);
+  const fs::path automatic = write("fig8_85_auto.json", scenario(R"(,"central":"auto")"));
+  EXPECT_EQ(run_vfsd("deform " + automatic.string() + " -q --no-contact-check").code, 0);
+  // The GLSL backend refuses it with one line (or has no GL context: also exit 2 or 1, never a crash).
+  r = run_vfsd("deform " + given.string() + " -q --no-contact-check --method vfsd-glsl");
+  EXPECT_NE(r.code, 0) << r.out;
 }
 
 TEST(Cli, StopAtContactDeformsJustBeforeTheFirstContact) {

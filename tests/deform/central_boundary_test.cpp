@@ -11,6 +11,8 @@
 
 #include "core/errors.h"
 #include "deform/central_boundary.h"
+#include "deform/problem_field.h"
+#include "deform/vfsd_front.h"
 #include "deform/reference_error.h"
 #include "deform/vfsd_deformer.h"
 #include "metrics/volume.h"
@@ -230,6 +232,22 @@ TEST(CentralBoundary, BadCentralBoundaryRefused) {
   std::string f = fig8_box(kAngle, true);
   f.insert(f.find(R"(},"handle")"), R"(,"central_fraction":1.5)");
   EXPECT_THROW(parse_scenario(f, ""), InvalidInput);
+}
+
+TEST(CentralBoundary, OneFieldComputationsAndOtherBackendsRefuse) {
+  auto P = problem(kAngle, true, 32);
+  // A backend front that does not integrate the stages (the GLSL deformer's) refuses at prepare().
+  VfsdFront glsl_like("vfsd (glsl)", true, false);
+  try {
+    glsl_like.prepare(P);
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("central boundary"), std::string::npos) << e.what();
+  }
+  // One field (refinement, Jacobian normals, space map) cannot move it.
+  EXPECT_THROW(make_vfsd_field(*P, 1.0), InvalidInput);
+  // The stages' own fields can.
+  EXPECT_NO_THROW(make_central_field(*P, 1.0));
 }
 
 }  // namespace

@@ -340,3 +340,56 @@ TEST(ScenarioErrors, Motions) {
 
 }  // namespace
 }  // namespace vfsd
+
+namespace vfsd {
+namespace {
+
+TEST(ScenarioTest, CentralBoundaryParsesAndRoundTrips) {
+  json j = valid_json();
+  j["boundaries"]["central"] = json::parse(R"({"points": [[1, 0, 2], [0, 1, 2], [-1, 0, 2]], "threshold": 0.05, "weight": 1.5})");
+  j["boundaries"]["central_fraction"] = 0.4;
+  const Scenario s = parse_scenario(j.dump(), "/tmp/a.json");
+  ASSERT_TRUE(s.central.has_value());
+  EXPECT_EQ(s.central->points.size(), 3u);
+  EXPECT_EQ(s.central->threshold, 0.05);
+  EXPECT_EQ(s.central->weight, 1.5);
+  ASSERT_TRUE(s.central_fraction.has_value());
+  EXPECT_EQ(*s.central_fraction, 0.4);
+  const Scenario t = parse_scenario(scenario_to_json(s), s.source);
+  ASSERT_TRUE(t.central.has_value());
+  expect_equal(*s.central, *t.central);
+  EXPECT_EQ(t.central_fraction, s.central_fraction);
+  // "auto" and its round trip.
+  j["boundaries"]["central"] = "auto";
+  const Scenario a = parse_scenario(j.dump(), "/tmp/a.json");
+  EXPECT_TRUE(a.central_auto);
+  EXPECT_FALSE(a.central.has_value());
+  EXPECT_TRUE(parse_scenario(scenario_to_json(a), a.source).central_auto);
+}
+
+void expect_refused(const json& j, const std::string& key) {
+  try {
+    parse_scenario(j.dump(), "s.json");
+    ADD_FAILURE() << "accepted: " << j["boundaries"].dump();
+  } catch (const InvalidInput& e) {
+    EXPECT_THAT(e.what(), HasSubstr(key));
+  }
+}
+
+TEST(ScenarioErrors, CentralBoundaryKeys) {
+  json j = valid_json();
+  j["boundaries"]["central"] = "halfway";
+  expect_refused(j, "boundaries.central");
+  j["boundaries"]["central"] = "auto";
+  j["boundaries"]["central_fraction"] = 0.0;
+  expect_refused(j, "boundaries.central_fraction");
+  j["boundaries"].erase("central");
+  j["boundaries"]["central_fraction"] = 0.5;
+  expect_refused(j, "needs 'boundaries.central'");
+  j["boundaries"].erase("central_fraction");
+  j["boundaries"]["central"] = json::parse(R"({"points": [[1, 0, 2], [0, 1, 2]], "threshold": 0.05})");
+  expect_refused(j, "boundaries.central.points");
+}
+
+}  // namespace
+}  // namespace vfsd
