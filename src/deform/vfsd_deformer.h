@@ -39,7 +39,9 @@ class VfsdDeformer final : public Deformer {
   /// {"kernel", "<target>-single" | "<target>-double" | "portable" | "scalar"}: the code the last deform() ran
   /// (FieldKernel::code_name(); target: the dispatched SIMD target, e.g. avx3 = AVX-512, avx2)
   /// ("scalar": DeformationField per vertex, for RK4, the quadratic twist or vectorized = false); empty
-  /// before the first deform() and after an identity motion (nothing is integrated).
+  /// before the first deform() and after an identity motion (nothing is integrated). With a central boundary
+  /// also {"central_boundary", "scenario" | "auto"} and {"central_fraction", "α (chosen)" | "α (given)"}
+  /// (docs/method.md §4j).
   std::vector<std::pair<std::string, std::string>> backend_info() const override;
 
  private:
