@@ -15,6 +15,7 @@ PACKAGES=(
   libcgal-demo
   python3-matplotlib python3-numpy
   pybind11-dev python3-pybind11 python3-dev python3-pytest
+  slurm-wlm munge
 )
 PACKAGES+=("$@")
 

@@ -3,3 +3,10 @@
 add_test(NAME scripts_run_then_test_order
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/script_order_test.sh" "${PROJECT_SOURCE_DIR}")
 set_tests_properties(scripts_run_then_test_order PROPERTIES LABELS scripts TIMEOUT 120)
+
+# scripts/slurm/submit.sh on a single-node Slurm cluster the test starts (issue 22): a 4-shard run with
+# one task cancelled midway and finished by --resume equals a one-process run. Skipped (exit 77) when
+# not root or without Debian's slurm-wlm and munge. About 25 s.
+add_test(NAME scripts_slurm_submit
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/slurm_submit_test.sh" "${PROJECT_SOURCE_DIR}" "$<TARGET_FILE:vfsd>")
+set_tests_properties(scripts_slurm_submit PROPERTIES LABELS scripts TIMEOUT 180 SKIP_RETURN_CODE 77)
