@@ -46,9 +46,23 @@ have_compare=0
 "$VFSD" compare --help > /dev/null 2>&1 && [ "${FIGURES_SKIP_COMPARE:-0}" != 1 ] && have_compare=1
 want() { [ -z "${FIGURES_ONLY:-}" ] || [[ " $FIGURES_ONLY " == *" $1 "* ]]; }
 
+# Progress with an ETA (from the mean time of the steps so far) on a terminal only: CI logs and pipes
+# get the step lines alone (the same rule as the tool's progress line, src/core/progress.h).
+steps=0
+for n in 1 2 3 4 5 6 7 8; do want "$n" && steps=$((steps + 1)); done
+{ want table1 || want 4; } && steps=$((steps + 1))
+step=0
+progress() {  # before step k of $steps
+  [ -t 2 ] && [ -z "${CI:-}" ] && [ -z "${VFSD_NO_PROGRESS:-}" ] || return 0
+  local el=$(( $(date +%s) - start )) eta="?"
+  [ "$step" -gt 0 ] && eta="$(( el * (steps - step) / step )) s"
+  echo "figures: [$((step + 1))/$steps] elapsed $el s, ETA $eta" >&2
+}
+
 failed=()
 for n in 1 2 3 4 5 6 7 8; do
   want "$n" || continue
+  progress
   echo "figures: Fig. $n"
   t0=$(date +%s)
   if [ "$n" = 4 ] && [ "$have_compare" = 0 ]; then
@@ -71,9 +85,11 @@ for n in 1 2 3 4 5 6 7 8; do
     ( source "$ROOT/paper_figures/fig$n.sh" ) || failed+=("$n")
   fi
   echo "figures: Fig. $n done in $(( $(date +%s) - t0 )) s"
+  step=$((step + 1))
 done
 
 if want table1 || want 4; then
+  progress
   echo "figures: comparison plots and Table 1"
   if [ "$have_compare" = 1 ]; then
     # Volume change vs bend angle: a sweep of amounts on the finger (Fig. 4 / Table 1 finger).

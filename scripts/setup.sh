@@ -13,7 +13,7 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev libhwy-dev
   libgtest-dev libgmock-dev libbenchmark-dev libpng-dev
   libcgal-demo
-  python3-matplotlib python3-numpy
+  python3-matplotlib python3-numpy python3-scipy
   pybind11-dev python3-pybind11 python3-dev python3-pytest
   slurm-wlm munge
 )

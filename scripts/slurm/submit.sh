@@ -20,10 +20,11 @@
 # Files: OUTDIR/shards/<i>/ (shard outputs), OUTDIR/slurm/ (submission record, job scripts, done/<i>
 # markers, logs/). Prints the job ids; `squeue -j ID` follows them. OUTDIR, EXPERIMENT.json and the
 # tool must be on a file system that the compute nodes share.
+# Exit codes: 0 submitted (or nothing left to submit), 2 bad usage or input, 1 sbatch failed.
 set -euo pipefail
 
-die() { echo "submit.sh: $*" >&2; exit 1; }
-usage() { sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'; }
+die() { echo "submit.sh: $*" >&2; exit 2; }   # bad usage or input: exit 2, as the tool
+usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 
 [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ] && { usage; exit 0; }
 [ $# -ge 2 ] || { usage >&2; exit 2; }

@@ -13,6 +13,7 @@
 
 #include "apps/command.h"
 #include "core/errors.h"
+#include "core/progress.h"
 #include "core/json_path.h"
 #include "sweep/reports.h"
 #include "sweep/runner.h"
@@ -143,6 +144,11 @@ Command add_compare_command(CLI::App& root) {
               write_mesh(dir / name, Mesh{result.positions, problem.rest.F});
             };
             rs.build_type = sweep::compiled_build_type();
+            // The cell count and ETA on a terminal only; the table below is the command's output.
+            if (progress_on_terminal()) {
+              rs.log = &std::cerr;
+              rs.tty_progress = true;
+            }
             const sweep::RunResult r = sweep::run_experiment(spec, rs);
             const auto records = sweep::load_records(spec, dir);
             sweep::write_reports(spec, dir, r.total + r.resumed);

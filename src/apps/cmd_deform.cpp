@@ -10,6 +10,7 @@
 #include "apps/command.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/progress.h"
 #include "deform/jacobian_normals.h"
 #include "deform/tube_fatness.h"
 #include "core/statistics.h"
@@ -130,6 +131,9 @@ Command add_deform_command(CLI::App& root) {
   app->add_option("--export-normals", opt->export_normals,
                   "vfsd: write mesh and Jacobian normals per vertex as CSV (implies --jacobian-normals)");
   return {app, [opt, refine] {
+            // Path lines, normals and field samples report on a terminal's stderr only (core/progress.h).
+            ProgressReporter progress(ProgressSettings{nullptr, progress_on_terminal()});
+            ProgressScope progress_scope(progress);
             if (!opt->output.empty() && !is_supported_mesh_extension(opt->output))
               VFSD_THROW(InvalidInput, "--output '", opt->output, "': unknown mesh extension (use .off .ply .obj .stl)");
             VFSD_CHECK(std::isfinite(opt->amount), "--amount: must be finite, got ", opt->amount);

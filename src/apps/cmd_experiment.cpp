@@ -13,6 +13,7 @@
 #include "apps/command.h"
 #include "apps/stop_signal.h"
 #include "core/errors.h"
+#include "core/progress.h"
 #include "sweep/cells.h"
 #include "sweep/experiment_spec.h"
 #include "sweep/reports.h"
@@ -102,7 +103,7 @@ Command add_experiment_command(CLI::App& root) {
             rs.make_method = make_method;
             rs.cancelled = [] { return stop_signal() != 0; };
             rs.log = opt->quiet ? nullptr : &std::cerr;
-            rs.tty_progress = ::isatty(STDERR_FILENO) && std::getenv("CI") == nullptr;
+            rs.tty_progress = progress_on_terminal();
             rs.build_type = build;
             const RunResult r = run_experiment(spec, rs);
             // Unavailable cells (optional method or file missing) are not expected in the summary.

@@ -8,6 +8,7 @@
 #include "apps/command.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/progress.h"
 #include "sweep/deformation_report.h"
 #include "mesh/io.h"
 #include "methods/method_registry.h"
@@ -66,6 +67,9 @@ Command add_metrics_command(CLI::App& root) {
                   "deformed mesh as binary PLY with per-vertex/face quantities (docs/design.md, PLY quantities)");
   app->add_flag("--quiet,-q", opt->quiet, "print nothing on success");
   return {app, [opt] {
+            // Path lines, normals and field samples report on a terminal's stderr only (core/progress.h).
+            ProgressReporter progress(ProgressSettings{nullptr, progress_on_terminal()});
+            ProgressScope progress_scope(progress);
             if (!opt->export_ply.empty())
               VFSD_CHECK(std::filesystem::path(opt->export_ply).extension() == ".ply", "--export-intersections '",
                          opt->export_ply, "': must end in .ply");

@@ -16,6 +16,7 @@
 #include "apps/stop_signal.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/progress.h"
 #include "core/json_path.h"
 #include "methods/method_registry.h"
 #include "sweep/cells.h"
@@ -113,7 +114,7 @@ int run_regress(const RegressOptions& opt) {
   };
   rs.cancelled = [] { return stop_signal() != 0; };
   rs.log = opt.quiet ? nullptr : &std::cerr;
-  rs.tty_progress = ::isatty(STDERR_FILENO) && std::getenv("CI") == nullptr;
+  rs.tty_progress = progress_on_terminal();
   rs.build_type = compiled_build_type();
   const RunResult run = run_experiment(spec, rs);
   if (run.interrupted || stop_signal() != 0) {

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/errors.h"
+#include "core/progress.h"
 #include "core/timer.h"
 #include "deform/flow_gradient.h"
 #include "deform/problem_field.h"
@@ -34,8 +35,10 @@ std::vector<Eigen::Matrix3d> deformation_gradients(const Problem& P, const Rigid
       const int i = support[k];
       integrate_flow_gradient(field, P.integration, points.row(i).transpose(), length, F[i]);
     }
+    progress_advance(r.size());
   };
   const tbb::blocked_range<int> all(0, static_cast<int>(support.size()), 32);
+  const ProgressPhase phase("Jacobian normals", static_cast<std::int64_t>(support.size()));
   if (threads > 0) {
     tbb::task_arena arena(threads);
     arena.execute([&] { tbb::parallel_for(all, work); });

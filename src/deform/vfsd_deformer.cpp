@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "core/errors.h"
+#include "core/progress.h"
 #include "core/timer.h"
 #include "deform/lane_driver.h"
 #include "deform/problem_field.h"
@@ -57,6 +58,7 @@ std::string integrate_vfsd_path_lines(const Problem& P, const RigidMotion& motio
   auto work = [&](const tbb::blocked_range<int>& range) {
     if (batched) {
       integrate_path_lines(*kernel, is, starts, support, range.begin(), range.end(), out, stats, violation);
+      progress_advance(range.size());
       return;
     }
     for (int i = range.begin(); i != range.end(); ++i) {
@@ -69,8 +71,10 @@ std::string integrate_vfsd_path_lines(const Problem& P, const RigidMotion& motio
       const FieldState end = field.evaluate(x1, 1.0);
       violation[i] = end.delta_inner <= 0.0 || end.delta_outer <= 0.0;
     }
+    progress_advance(range.size());
   };
   const tbb::blocked_range<int> all(0, static_cast<int>(support.size()), 64);
+  const ProgressPhase phase("path lines", static_cast<std::int64_t>(support.size()));  // a terminal's line (core/progress.h)
   if (settings.threads > 0) {
     tbb::task_arena arena(settings.threads);
     arena.execute([&] { tbb::parallel_for(all, work); });

@@ -21,6 +21,7 @@
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/progress.h"
 #include "core/statistics.h"
 #include "metrics/singular_values.h"
 
@@ -207,6 +208,7 @@ struct VoxelFields {
 /// Runs `map_one(i)` over the samples in parallel; a voxel whose map throws or is not finite is failed.
 template <class MapOne>
 void for_each_mapped(Samples& s, std::size_t grain, const MapOne& map_one) {
+  const ProgressPhase phase("field samples", static_cast<std::int64_t>(s.size()));  // a terminal's line (core/progress.h)
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.size(), grain), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       try {
@@ -215,6 +217,7 @@ void for_each_mapped(Samples& s, std::size_t grain, const MapOne& map_one) {
         s.failed[i] = 1;
       }
     }
+    progress_advance(static_cast<std::int64_t>(r.size()));
   });
 }
 
@@ -435,6 +438,7 @@ void solve_harmonic(const FieldDistortionSettings& settings, Samples& s, FieldDi
     openvdb::tree::ValueAccessor<openvdb::DoubleTree> acc(source);
     for (const Coord& c : s.coord) acc.setValue(c, 0.0);
   }
+  const ProgressPhase phase("harmonic extension", 3);  // one Poisson solve per coordinate (core/progress.h)
   for (int k = 0; k < 3; ++k) {
     openvdb::math::pcg::State state = openvdb::math::pcg::terminationDefaults<double>();
     state.iterations = settings.poisson_max_iterations;
@@ -447,6 +451,7 @@ void solve_harmonic(const FieldDistortionSettings& settings, Samples& s, FieldDi
     out.poisson_residual = std::max(out.poisson_residual, state.relativeError);
     openvdb::tree::ValueAccessor<const openvdb::DoubleTree> acc(*sol);
     for (std::size_t i = 0; i < s.size(); ++i) s.u[i](k) = acc.getValue(s.coord[i]);
+    progress_advance(1);
   }
   for (std::size_t i = 0; i < s.size(); ++i) s.u[i] += s.affine(s.centre(i));
 }

@@ -5,6 +5,7 @@
 
 #include "core/errors.h"
 #include "core/json_path.h"
+#include "core/progress.h"
 #include "core/timer.h"
 #include "mesh/validate.h"
 
@@ -84,6 +85,9 @@ nlohmann::json compute_metrics(const std::vector<std::string>& names, const Metr
   nlohmann::json block = nlohmann::json::object();
   nlohmann::json timing = nlohmann::json::object();
   double total = 0.0;
+  std::int64_t selected = 0;
+  for (const Metric& m : metric_registry()) selected += m.selected_by(names) ? 1 : 0;
+  const ProgressPhase phase("metrics", selected);  // a terminal's progress line (core/progress.h)
   for (const Metric& m : metric_registry()) {
     if (!m.selected_by(names)) {
       for (const auto& k : m.keys) block[k] = nullptr;
@@ -91,7 +95,11 @@ nlohmann::json compute_metrics(const std::vector<std::string>& names, const Metr
       continue;
     }
     Stopwatch watch;
-    m.compute(input, options, block);
+    {
+      const ProgressPhase one(m.name, 1);
+      m.compute(input, options, block);
+    }
+    progress_advance(1);
     const double ms = watch.elapsed_ms();
     timing[m.name] = ms;
     total += ms;

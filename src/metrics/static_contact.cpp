@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/progress.h"
 #include "core/timer.h"
 
 namespace vfsd {
@@ -183,9 +184,11 @@ ContactSearch search_first_contact(const StaticContactChecker& checker, const Po
     w.restart();
     auto c = checker.contacts(P);
     out.check_ms += w.elapsed_ms();
+    progress_advance(1);
     return c;
   };
   const int n = std::max(1, static_cast<int>(std::ceil(1.0 / settings.step - 1e-9)));
+  const ProgressPhase phase("contact check", n);  // samples (bisections count past n); core/progress.h
   double clean = 0.0;
   for (int i = 1; i <= n; ++i) {
     const double s = std::min(1.0, i * settings.step);

@@ -17,6 +17,7 @@
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "core/json_path.h"
+#include "core/progress.h"
 #include "core/statistics.h"
 #include "core/timer.h"
 #include "sweep/deformation_report.h"
@@ -72,16 +73,6 @@ json stats(const std::vector<double>& v) {
           {"min", *std::min_element(v.begin(), v.end())},
           {"max", *std::max_element(v.begin(), v.end())},
           {"all", v}};
-}
-
-std::string format_duration(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  char buf[32];
-  const long t = std::lround(s);
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t / 60) % 60);
-  else if (t >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
-  else std::snprintf(buf, sizeof buf, "%.1fs", s);
-  return buf;
 }
 
 std::string csv_escape(const std::string& s) {
@@ -145,73 +136,65 @@ std::string csv_header() {
   return h + "\n";
 }
 
+/// The sweep's progress: on a terminal (tty) one redrawn line with the cell count, the ETA and the
+/// running cell (core/progress.h); otherwise one log line per finished cell, without an ETA, so
+/// that CI logs and pipes get results, not progress.
 class Progress {
  public:
   Progress(std::ostream* log, bool tty, int total, int already)
-      : log_(log), tty_(tty), total_(total), done_(already), already_(already) {}
+      : log_(log), tty_(tty && log != nullptr), total_(total), done_(already), already_(already),
+        line_(ProgressSettings{log, tty_, 0.0, 0.0}) {
+    line_.phase("cells", total_ - already_);
+  }
 
-  void skip(int n) { total_ -= n; }
+  void skip(int n) {
+    total_ -= n;
+    line_.phase("cells", total_ - already_);
+    line_.advance(done_ - already_);
+  }
 
   void warn(const std::string& msg) {
     if (!log_) return;
-    clear_line();
+    line_.clear();
     *log_ << "warning: " << msg << "\n";
     log_->flush();
   }
 
-  void start_cell(const Cell& c, const std::string& what) {
-    if (log_ && tty_) {
-      line(detail::concat(what, " ..."));
+  void start_cell(const Cell&, const std::string& what) {
+    if (tty_) {
+      line_.status(detail::concat(what, " ..."));
+      line_.draw();
     }
-    (void)c;
   }
 
   void finish_cell(const std::string& what, const std::string& status, double cell_s) {
     ++done_;
     if (!log_) return;
     if (tty_) {
-      line(detail::concat(what, " ", status));
+      line_.status(detail::concat(what, " ", status));
+      line_.advance(1);
+      line_.draw();
     } else {
       *log_ << "[" << done_ << "/" << total_ << "] " << status << " " << what << " (" << format_duration(cell_s)
-            << "; elapsed " << format_duration(clock_.elapsed_ms() / 1000) << ", ETA " << eta() << ")\n";
+            << ")\n";
       log_->flush();
     }
   }
 
   void end() {
-    if (log_ && tty_ && shown_) {
-      *log_ << "\n";
-      log_->flush();
-      shown_ = false;
+    if (tty_ && line_.done() > 0) {  // the last line stays on the terminal
+      line_.draw();
+      line_.keep();
     }
   }
 
   double elapsed_s() const { return clock_.elapsed_ms() / 1000; }
 
  private:
-  std::string eta() const {
-    const int ran = done_ - already_;
-    if (ran <= 0) return "?";
-    return format_duration(elapsed_s() / ran * (total_ - done_));
-  }
-  void clear_line() {
-    if (tty_ && shown_) {
-      *log_ << "\r\033[K";
-      shown_ = false;
-    }
-  }
-  void line(const std::string& what) {
-    const int pct = total_ ? 100 * done_ / total_ : 100;
-    *log_ << "\r\033[K[" << done_ << "/" << total_ << " " << pct << "%] elapsed "
-          << format_duration(elapsed_s()) << ", ETA " << eta() << "  " << what;
-    log_->flush();
-    shown_ = true;
-  }
-
   std::ostream* log_;
   bool tty_;
   int total_, done_, already_;
-  bool shown_ = false;
+  ProgressReporter line_;
   Stopwatch clock_;
 };
 

@@ -10,3 +10,9 @@ set_tests_properties(scripts_run_then_test_order PROPERTIES LABELS scripts TIMEO
 add_test(NAME scripts_slurm_submit
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/slurm_submit_test.sh" "${PROJECT_SOURCE_DIR}" "$<TARGET_FILE:vfsd>")
 set_tests_properties(scripts_slurm_submit PROPERTIES LABELS scripts TIMEOUT 180 SKIP_RETURN_CODE 77)
+
+# Progress lines on a terminal only (issue 22): piped `vfsd experiment` / `vfsd deform` write none,
+# the same experiment on a pseudo-terminal does. A few seconds.
+add_test(NAME scripts_progress_pipe
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/progress_pipe_test.sh" "${PROJECT_SOURCE_DIR}" "$<TARGET_FILE:vfsd>")
+set_tests_properties(scripts_progress_pipe PROPERTIES LABELS scripts TIMEOUT 120)
