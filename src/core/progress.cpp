@@ -51,7 +51,7 @@ void ProgressReporter::push(const std::string& label, std::int64_t total) {
   p.total.store(std::max<std::int64_t>(total, 0), std::memory_order_relaxed);
   p.done.store(0, std::memory_order_relaxed);
   depth_.store(d + 1, std::memory_order_release);
-  if (settings_.enabled && d > 0) draw_locked(false);  // name the inner phase now: it may run long without advancing
+  if (settings_.enabled && d > 0) draw_locked(true);  // name the inner phase now: it may run long without advancing
 }
 
 void ProgressReporter::pop() {

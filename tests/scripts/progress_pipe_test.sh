@@ -23,7 +23,12 @@ env -u CI -u VFSD_NO_PROGRESS "$vfsd" experiment "$tmp/exp.json" -o "$tmp/piped"
 ! has_progress "$tmp/piped.err" || { cat -A "$tmp/piped.err" | head; fail "progress on a pipe (vfsd experiment)"; }
 grep -q "^\[4/4\] ok box membrane" "$tmp/piped.err" || { cat "$tmp/piped.err"; fail "no per-cell log line on the pipe"; }
 
-env -u CI -u VFSD_NO_PROGRESS "$vfsd" deform "$repo/experiments/scenarios/box_bend90.json" --field-distortion \
+# The box bend on a coarse box (290 vertices): the same phases (path lines, contact search, metrics with
+# the harmonic extension), a second instead of ten.
+sed 's/"builtin:box?[^"]*"/"builtin:box?size_x=1\&size_y=1\&size_z=4\&nx=4\&ny=4\&nz=16"/' \
+  "$repo/experiments/scenarios/box_bend90.json" > "$tmp/box.json"
+grep -q 'nx=4&' "$tmp/box.json" || fail "could not coarsen the box scenario"
+env -u CI -u VFSD_NO_PROGRESS "$vfsd" deform "$tmp/box.json" --field-distortion \
   -o "$tmp/d.off" 2> "$tmp/deform.err" | cat > /dev/null || fail "vfsd deform --field-distortion (piped)"
 ! has_progress "$tmp/deform.err" || { cat -A "$tmp/deform.err" | head; fail "progress on a pipe (vfsd deform)"; }
 
