@@ -10,10 +10,6 @@ void IntegratorSettings::validate() const {
   VFSD_CHECK(std::isfinite(h_min) && h_min > 0 && h_min <= h_max, "integration: h_min must be in (0, h_max], got ",
              h_min);
   VFSD_CHECK(max_steps >= 1, "integration: max_steps must be >= 1, got ", max_steps);
-  VFSD_CHECK(std::isfinite(kink_weight) && kink_weight >= 0 && kink_weight <= 1,
-             "integration: kink_weight must be in [0, 1], got ", kink_weight);
-  VFSD_CHECK(std::isfinite(kink_theta_min) && kink_theta_min >= 0 && kink_theta_min < 1,
-             "integration: kink_theta_min must be in [0, 1), got ", kink_theta_min);
 }
 
 std::string path_line_failure(PathLineFailure kind, const PathLineFailurePoint& at, const IntegratorSettings& s) {

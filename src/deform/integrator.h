@@ -25,13 +25,6 @@ struct IntegratorSettings {
   double h_max = 0.25;        ///< DOPRI5 largest step
   double h_min = 1e-6;        ///< DOPRI5: below this step the integration fails loudly
   int max_steps = 10000;      ///< DOPRI5: accepted + rejected steps before failing
-  /// Lane driver (integrate_path_lines): a step that would cross an end-cap plane of a dominant segment
-  /// (a kink of v, docs/method.md §4h) ends at the crossing instead. A segment is dominant when its
-  /// kink weighs at least kink_weight of the nearest segment's, (l_min/l_j)⁴; 0 switches the split off.
-  double kink_weight = 0.1;
-  /// Crossings closer to the step's start than this fraction of the step are not split off (the kink
-  /// error of a step vanishes linearly as its kink nears either end; the previous split lands there).
-  double kink_theta_min = 0.02;
 
   /// \throw InvalidInput naming the field for non-positive or non-finite values.
   void validate() const;

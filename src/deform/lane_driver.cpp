@@ -80,10 +80,8 @@ class Lanes {
   Lanes(const FieldKernel& kernel, const IntegratorSettings& s, const Positions& rest,
         const std::vector<int>& vertices, int begin, int end)
       : kernel_(kernel), s_(s), rest_(rest), vertices_(vertices), next_(begin), begin_(begin), end_(end),
-        h0_(std::min(s.h_initial, s.h_max)), split_(s.kink_weight > 0.0),
-        start_velocity_(start_velocities(kernel, rest, vertices, begin, end)) {
+        h0_(std::min(s.h_initial, s.h_max)), start_velocity_(start_velocities(kernel, rest, vertices, begin, end)) {
     for (int l = 0; l < kLanes; ++l) {
-      theta[l] = 1.0;
       t[l] = 0.0, h_next[l] = h0_;
       x.x[l] = x.y[l] = x.z[l] = 0.0;  // idle lanes evaluate a harmless point
       k1.x[l] = k1.y[l] = k1.z[l] = 0.0;
@@ -106,17 +104,6 @@ class Lanes {
       const bool ends = live[l] != 0.0 && t[l] + hl >= 1.0 - 1e-14;
       h[l] = ends ? 1.0 - t[l] : hl;
       last[l] = ends ? 1.0 : 0.0;
-      planned[l] = h[l];
-    }
-    if (split_) {
-      // End the step at the first kink it crosses (docs/method.md §4h): the step is then smooth up to its
-      // end, where DOPRI5's estimate holds, and the next one starts at the kink.
-      kernel_.kink_fraction(x, t, k1, h, s_.kink_weight, s_.kink_theta_min, theta);
-      VFSD_LANES {
-        const bool cut = theta[l] < 1.0;
-        h[l] = cut ? theta[l] * h[l] : h[l];
-        last[l] = cut ? 0.0 : last[l];
-      }
     }
     combine(x, h, {a21}, {&k1}, xs);
     stage(c2, k2);
@@ -167,10 +154,7 @@ class Lanes {
       const double hl = h[l], tl = t[l], hn = hl * factor[l], lv = live[l], tn = last[l] != 0.0 ? 1.0 : tl + hl;
       const double nx = xn.x[l], ny = xn.y[l], nz = xn.z[l], vx = k7.x[l], vy = k7.y[l], vz = k7.z[l];
       const double ox = x.x[l], oy = x.y[l], oz = x.z[l], wx = k1.x[l], wy = k1.y[l], wz = k1.z[l];
-      // An accepted step cut at a kink gives the next step at least the size it was planned with.
-      const double pl = planned[l], hg = hn > pl ? hn : pl;
-      const double ha = theta[l] < 1.0 ? hg : hn;
-      h_next[l] = ok ? (h_max < ha ? h_max : ha) : hn;  // std::min(hn, h_max) once accepted
+      h_next[l] = ok ? (h_max < hn ? h_max : hn) : hn;  // std::min(hn, h_max) once accepted
       t[l] = ok ? tn : tl;
       x.x[l] = ok ? nx : ox, x.y[l] = ok ? ny : oy, x.z[l] = ok ? nz : oz;
       k1.x[l] = ok ? vx : wx, k1.y[l] = ok ? vy : wy, k1.z[l] = ok ? vz : wz;
@@ -233,13 +217,11 @@ class Lanes {
   const std::vector<int>& vertices_;
   int next_, begin_, end_;
   double h0_;
-  bool split_;  // cut steps at kinks (IntegratorSettings::kink_weight > 0)
   std::vector<double> start_velocity_;
 
   int slot[kLanes];  // index into `vertices` of each lane's path line, −1 when idle
   LanePoints x, k1, k2, k3, k4, k5, k6, k7, xs, xn;
   LaneArray t, h, h_next, ts, di, dd;  // per lane: time, step, next step; stage time; δ
-  LaneArray planned, theta;            // per lane: the step before a kink cut; the cut's fraction (1: none)
   // Plain arrays: GCC 12 vectorises over these. live: 1 for a lane with a path line, 0 when idle;
   // last: 1 for a step that ends at t = 1; accepted/rejected: step counts of the lane's path line.
   alignas(64) double err[kLanes], y[kLanes], factor[kLanes], finite[kLanes];

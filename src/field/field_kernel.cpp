@@ -333,10 +333,12 @@ FieldKernel::FieldKernel(const DeformationField& field, KernelPath path, std::st
 
 namespace {
 
-// q = T_t⁻¹ p: the points in the inner polygon's rest frame (sn, cs: sin and cos of t·φ for a rotation).
-__attribute__((always_inline)) inline void inner_frame(const KernelContext& c, const double* px, const double* py,
-                                                       const double* pz, const double* tt, double* qx, double* qy,
-                                                       double* qz, double* sn, double* cs) {
+VFSD_LANE_CLONES
+void distances_lanes(const KernelContext& c, const LanePoints& p, const LaneArray& t, DistanceLanes& di,
+                     DistanceLanes& dd) {
+  // Inner polygon at time t: evaluate d_i⁰ at T_t⁻¹x, rotate the gradient back by R_t.
+  alignas(64) Lanes qx, qy, qz, sn, cs;
+  const double *px = p.x.v.data(), *py = p.y.v.data(), *pz = p.z.v.data(), *tt = t.v.data();
   if (c.rotation) {
     VFSD_LANES { sincos_lane(tt[l] * c.angle, sn[l], cs[l]); }
     VFSD_LANES {
@@ -355,15 +357,6 @@ __attribute__((always_inline)) inline void inner_frame(const KernelContext& c, c
       qz[l] = pz[l] - tt[l] * c.oz;
     }
   }
-}
-
-VFSD_LANE_CLONES
-void distances_lanes(const KernelContext& c, const LanePoints& p, const LaneArray& t, DistanceLanes& di,
-                     DistanceLanes& dd) {
-  // Inner polygon at time t: evaluate d_i⁰ at T_t⁻¹x, rotate the gradient back by R_t.
-  alignas(64) Lanes qx, qy, qz, sn, cs;
-  const double *px = p.x.v.data(), *py = p.y.v.data(), *pz = p.z.v.data(), *tt = t.v.data();
-  inner_frame(c, px, py, pz, tt, qx, qy, qz, sn, cs);
   if (c.code != KernelCode::Portable) {
     detail::PolygonLanes oi{di.d, di.gx, di.gy, di.gz}, oo{dd.d, dd.gx, dd.gy, dd.gz};
     const detail::PointLanes pq{qx, qy, qz}, pp{px, py, pz};
@@ -390,74 +383,6 @@ void distances_lanes(const KernelContext& c, const LanePoints& p, const LaneArra
       di.gz[l] = gz * cs[l] + kz * sn[l] + c.az * ad;
     }
   }
-}
-
-// The first crossing, along the segment a → b (one lane per point pair), of an end-cap plane of a
-// dominant segment of one polygon: a segment whose distance at a is within 1/√w of the nearest one's
-// (its kink weighs (l_min/l_j)⁴ ≥ w of the nearest's in Eq. 6's Hessian, docs/method.md §4h). theta
-// keeps, per lane, the smallest crossing fraction in (theta_min, theta).
-__attribute__((always_inline)) inline void first_kink(const double* __restrict px, const double* __restrict py,
-                                                      const double* __restrict pz, const double* __restrict sx,
-                                                      const double* __restrict sy, const double* __restrict sz,
-                                                      const double* __restrict il, int n, double ratio2,
-                                                      double theta_min, const double* ax, const double* ay,
-                                                      const double* az, const double* bx, const double* by,
-                                                      const double* bz, double* theta) {
-  alignas(64) Lanes r2min;
-  VFSD_LANES { r2min[l] = std::numeric_limits<double>::max(); }
-  for (int j = 0; j < n; ++j) {
-    const double pxj = px[j], pyj = py[j], pzj = pz[j], sxj = sx[j], syj = sy[j], szj = sz[j], ilj = il[j];
-#pragma omp simd
-    for (int l = 0; l < kLanes; ++l) {
-      const double xp = ax[l] - pxj, yp = ay[l] - pyj, zp = az[l] - pzj;
-      const double tau0 = (xp * sxj + yp * syj + zp * szj) * ilj;
-      const double tau = tau0 < 0.0 ? 0.0 : (tau0 > 1.0 ? 1.0 : tau0);
-      const double rx = xp - tau * sxj, ry = yp - tau * syj, rz = zp - tau * szj;
-      const double r2 = rx * rx + ry * ry + rz * rz;
-      r2min[l] = r2 < r2min[l] ? r2 : r2min[l];
-    }
-  }
-  for (int j = 0; j < n; ++j) {
-    const double pxj = px[j], pyj = py[j], pzj = pz[j], sxj = sx[j], syj = sy[j], szj = sz[j], ilj = il[j];
-#pragma omp simd
-    for (int l = 0; l < kLanes; ++l) {
-      const double xp = ax[l] - pxj, yp = ay[l] - pyj, zp = az[l] - pzj;
-      const double ta = (xp * sxj + yp * syj + zp * szj) * ilj;
-      const double tb = ((bx[l] - pxj) * sxj + (by[l] - pyj) * syj + (bz[l] - pzj) * szj) * ilj;
-      const double tau = ta < 0.0 ? 0.0 : (ta > 1.0 ? 1.0 : ta);
-      const double rx = xp - tau * sxj, ry = yp - tau * syj, rz = zp - tau * szj;
-      const double r2 = rx * rx + ry * ry + rz * rz;
-      const bool dominant = r2 <= ratio2 * r2min[l];
-      const double dt = ta - tb;
-      const double inv = 1.0 / (dt != 0.0 ? dt : 1.0);
-      const double f0 = ta * inv, f1 = (ta - 1.0) * inv;  // where τ crosses 0 and 1 (linear in the fraction)
-      const bool c0 = dominant && ((ta > 0.0) != (tb > 0.0)) && f0 > theta_min;
-      const bool c1 = dominant && ((ta > 1.0) != (tb > 1.0)) && f1 > theta_min;
-      const double t0 = c0 && f0 < theta[l] ? f0 : theta[l];
-      theta[l] = c1 && f1 < t0 ? f1 : t0;
-    }
-  }
-}
-
-VFSD_LANE_CLONES
-void kink_fraction_lanes(const KernelContext& c, const LanePoints& p, const LaneArray& t, const LanePoints& v,
-                         const LaneArray& h, double weight, double theta_min, LaneArray& theta) {
-  alignas(64) Lanes ex, ey, ez, te, q0x, q0y, q0z, q1x, q1y, q1z, sn, cs;
-  const double *px = p.x.v.data(), *py = p.y.v.data(), *pz = p.z.v.data(), *tt = t.v.data();
-  VFSD_LANES {
-    ex[l] = px[l] + h[l] * v.x[l];
-    ey[l] = py[l] + h[l] * v.y[l];
-    ez[l] = pz[l] + h[l] * v.z[l];
-    te[l] = tt[l] + h[l];
-    theta[l] = 1.0;
-  }
-  inner_frame(c, px, py, pz, tt, q0x, q0y, q0z, sn, cs);
-  inner_frame(c, ex, ey, ez, te, q1x, q1y, q1z, sn, cs);
-  const double ratio2 = 1.0 / std::sqrt(weight);
-  first_kink(c.ipx, c.ipy, c.ipz, c.isx, c.isy, c.isz, c.iil, c.ni, ratio2, theta_min, q0x, q0y, q0z, q1x, q1y, q1z,
-             theta.v.data());
-  first_kink(c.opx, c.opy, c.opz, c.osx, c.osy, c.osz, c.oil, c.no, ratio2, theta_min, px, py, pz, ex, ey, ez,
-             theta.v.data());
 }
 
 VFSD_LANE_CLONES
@@ -522,11 +447,6 @@ void velocity_lanes(const KernelContext& c, const BlendParams& bp, double magnit
 }
 
 }  // namespace
-
-void FieldKernel::kink_fraction(const LanePoints& p, const LaneArray& t, const LanePoints& v, const LaneArray& h,
-                                double weight, double theta_min, LaneArray& theta) const {
-  kink_fraction_lanes(state_->context, p, t, v, h, weight, theta_min, theta);
-}
 
 void FieldKernel::velocity(const LanePoints& p, const LaneArray& t, LanePoints& v, LaneArray* delta_inner,
                            LaneArray* delta_outer) const {

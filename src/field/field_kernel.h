@@ -89,14 +89,6 @@ class FieldKernel {
   void velocity(const LanePoints& p, const LaneArray& t, LanePoints& v, LaneArray* delta_inner = nullptr,
                 LaneArray* delta_outer = nullptr) const;
 
-  /// Where the step of each lane first crosses a kink of v (docs/method.md §4h): the fraction θ ∈ (θ_min, 1]
-  /// of the step from (p_l, t_l) to (p_l + h_l·v_l, t_l + h_l), the path taken as that straight line,
-  /// at which it crosses an end-cap plane of a dominant segment of either polygon (the inner polygon's
-  /// planes move with it: they are crossed by T_t⁻¹ of the path). A segment is dominant when its kink
-  /// weighs at least `weight` of the nearest segment's, (l_min/l_j)⁴ ≥ weight at p_l. θ = 1: no crossing.
-  void kink_fraction(const LanePoints& p, const LaneArray& t, const LanePoints& v, const LaneArray& h, double weight,
-                     double theta_min, LaneArray& theta) const;
-
  private:
   // Segment arrays, motion and the pointers into them the lane code reads, built once per problem and
   // shared by copies (immutable), so an evaluation only passes one pointer.
