@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """caption.py CELLS_CSV METHOD [AMOUNT]: the caption under a comparison image, from the cells.csv that
 `vfsd compare` (like `vfsd experiment`) writes: the volume change and the new self-intersection count
-of METHOD at AMOUNT (default 1)."""
+of METHOD at AMOUNT (default 1), and its flipped faces where the distortion metric ran."""
 import csv
 import sys
 
@@ -15,7 +15,8 @@ for row in csv.DictReader(open(path)):
         dv = row.get("volume_change_pct", "")
         si = row.get("self_intersections_new", "")
         dv = f"{float(dv):+.3f}%" if dv else "n/a"
-        print(f"DV/V {dv}  NEW SI {si or 'n/a'}")
+        flipped = row.get("flipped_faces", "")
+        print(f"DV/V {dv}  NEW SI {si or 'n/a'}" + (f"  FLIPPED {flipped}" if flipped else ""))
         break
 else:
     print("n/a")

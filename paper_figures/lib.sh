@@ -62,3 +62,38 @@ else:
     print(m.get("type", "moved"))
 PYEOF
 }
+
+# method_row LABEL TITLE [render options...]: `vfsd compare` of $SCEN at amount 1 with the methods
+# FIG_ROW_METHODS (default vfsd, vfsd-refined and the Laplacian and ARAP baselines) and the volume,
+# self-intersection and distortion metrics; one image per method, all from the camera of VFSD's mesh,
+# with the volume change, new self-intersections and flipped faces under each; and the row
+# $OUT/LABEL_comparison.png. vfsd-refined's mesh has more vertices than the scenario's rest mesh, so it is
+# drawn as a plain mesh (no region colours). FIGURES_SKIP_COMPARE=1 skips it.
+method_row() {
+  local label="$1" title="$2"
+  shift 2
+  [ "${FIGURES_SKIP_COMPARE:-0}" = 1 ] && return 0
+  local cmp="$WORK/compare_$label"
+  rm -rf "$cmp"  # compare refuses a folder that holds its records (the runner's rule)
+  "$VFSD" compare "$SCEN" --methods "${FIG_ROW_METHODS:-vfsd,vfsd-refined,membrane,thin-plate,lse,arap}" --amounts 1 \
+    --metrics volume,self_intersections,distortion -o "$cmp" > "$cmp.log" 2>&1 \
+    || echo "  compare $label: some methods failed (see $cmp.log)"
+  local methods m caption images=()
+  methods=$(tail -n +2 "$cmp/cells.csv" 2>/dev/null | cut -d, -f4 | awk '!seen[$0]++')
+  for m in $methods; do
+    [ -f "$cmp/${m}_1.off" ] || continue
+    caption=$("$PY" "$ROOT/paper_figures/caption.py" "$cmp/cells.csv" "$m")
+    if [ "$m" = vfsd-refined ]; then
+      "$VFSD" render "$cmp/${m}_1.off" -W 480 -H 400 -o "$OUT/${label}_row_${m}.png" -q --color none \
+        --fit-mesh "$cmp/vfsd_1.off" --zoom 0.9 --title "$m" --caption "$caption" "$@"
+      echo "  ${label}_row_${m}.png"
+    else
+      RW=480 RH=400 render "${label}_row_${m}.png" --deformed "$cmp/${m}_1.off" --color labels \
+        --fit-mesh "$cmp/vfsd_1.off" --zoom 0.9 --title "$m" --caption "$caption" "$@"
+    fi
+    images+=("$OUT/${label}_row_${m}.png")
+  done
+  [ "${#images[@]}" -gt 0 ] && "$PY" "$ROOT/paper_figures/montage.py" "$OUT/${label}_comparison.png" --columns 3 \
+    "$title (under each: volume change, new self-intersections, flipped faces)$SUBST" "${images[@]}"
+  return 0
+}

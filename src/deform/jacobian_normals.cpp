@@ -13,9 +13,13 @@
 
 namespace vfsd {
 
-std::vector<Eigen::Matrix3d> deformation_gradients(const Problem& P, const RigidMotion& motion,
-                                                   const Positions& points, const std::vector<Region>& labels,
-                                                   int threads) {
+namespace {
+
+/// F of `points` with the closed forms on H ∪ I ∪ O ∪ Fx and `integrate(i, F[i])` for each support point,
+/// in parallel.
+template <class Integrate>
+std::vector<Eigen::Matrix3d> gradients(const RigidMotion& motion, const Positions& points,
+                                       const std::vector<Region>& labels, int threads, Integrate&& integrate) {
   VFSD_ASSERT(static_cast<Eigen::Index>(labels.size()) == points.rows());
   const int n = static_cast<int>(points.rows());
   std::vector<Eigen::Matrix3d> F(n, Eigen::Matrix3d::Identity());
@@ -27,13 +31,8 @@ std::vector<Eigen::Matrix3d> deformation_gradients(const Problem& P, const Rigid
     else if (labels[i] == Region::Support) support.push_back(i);
   }
   if (support.empty()) return F;
-  const DeformationField field = make_vfsd_field(P, motion);
-  const double length = P.bbox_diagonal > 0.0 ? P.bbox_diagonal : 1.0;
   auto work = [&](const tbb::blocked_range<int>& r) {
-    for (int k = r.begin(); k != r.end(); ++k) {
-      const int i = support[k];
-      integrate_flow_gradient(field, P.integration, points.row(i).transpose(), length, F[i]);
-    }
+    for (int k = r.begin(); k != r.end(); ++k) integrate(support[k], F[support[k]]);
   };
   const tbb::blocked_range<int> all(0, static_cast<int>(support.size()), 32);
   if (threads > 0) {
@@ -41,6 +40,65 @@ std::vector<Eigen::Matrix3d> deformation_gradients(const Problem& P, const Rigid
     arena.execute([&] { tbb::parallel_for(all, work); });
   } else {
     tbb::parallel_for(all, work);
+  }
+  return F;
+}
+
+}  // namespace
+
+std::vector<Eigen::Matrix3d> deformation_gradients(const Problem& P, const RigidMotion& motion,
+                                                   const Positions& points, const std::vector<Region>& labels,
+                                                   int threads) {
+  if (motion.is_identity()) return gradients(motion, points, labels, threads, [](int, Eigen::Matrix3d&) {});
+  const DeformationField field = make_vfsd_field(P, motion);
+  const double length = P.bbox_diagonal > 0.0 ? P.bbox_diagonal : 1.0;
+  return gradients(motion, points, labels, threads, [&](int i, Eigen::Matrix3d& F) {
+    integrate_flow_gradient(field, P.integration, points.row(i).transpose(), length, F);
+  });
+}
+
+std::vector<Eigen::Matrix3d> deformation_gradients_or_fail(const Problem& P, const RigidMotion& motion,
+                                                           const Positions& points,
+                                                           const std::vector<Region>& labels, int threads,
+                                                           GradientFailures* failures) {
+  VFSD_ASSERT(failures != nullptr);
+  const int n = static_cast<int>(points.rows());
+  std::vector<unsigned char> retried(static_cast<std::size_t>(n), 0), failed(static_cast<std::size_t>(n), 0);
+  std::vector<std::string> reason(static_cast<std::size_t>(n));
+  std::vector<Eigen::Matrix3d> F;
+  if (motion.is_identity()) {
+    F = gradients(motion, points, labels, threads, [](int, Eigen::Matrix3d&) {});
+  } else {
+    const DeformationField field = make_vfsd_field(P, motion);
+    const double length = P.bbox_diagonal > 0.0 ? P.bbox_diagonal : 1.0;
+    IntegratorSettings retry = P.integration;
+    retry.h_min = P.integration.h_min * 1e-3;
+    retry.max_steps = 10 * P.integration.max_steps;
+    F = gradients(motion, points, labels, threads, [&](int i, Eigen::Matrix3d& Fi) {
+      const Eigen::Vector3d x0 = points.row(i).transpose();
+      try {
+        integrate_flow_gradient(field, P.integration, x0, length, Fi);
+        return;
+      } catch (const IntegrationFailure&) {
+        retried[i] = 1;
+      }
+      try {
+        integrate_flow_gradient(field, retry, x0, length, Fi);
+      } catch (const IntegrationFailure& e) {
+        failed[i] = 1;
+        reason[i] = e.what();
+        Fi.setIdentity();
+      }
+    });
+  }
+  failures->failed.assign(failed.begin(), failed.end());
+  failures->retried = 0;
+  failures->count = 0;
+  failures->first_reason.clear();
+  for (int i = 0; i < n; ++i) {
+    failures->retried += retried[i];
+    failures->count += failed[i];
+    if (failed[i] && failures->first_reason.empty()) failures->first_reason = reason[i];
   }
   return F;
 }

@@ -9,6 +9,7 @@
 /// (deform/refinement.h).
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "deform/problem.h"
@@ -22,6 +23,24 @@ namespace vfsd {
 std::vector<Eigen::Matrix3d> deformation_gradients(const Problem& problem, const RigidMotion& motion,
                                                    const Positions& points, const std::vector<Region>& labels,
                                                    int threads = 0);
+
+/// Where deformation_gradients_or_fail could not integrate F.
+struct GradientFailures {
+  std::vector<unsigned char> failed;  ///< per point: 1 where F could not be integrated (F left = I)
+  long long retried = 0;              ///< points that failed at the problem's settings and were retried
+  long long count = 0;                ///< points that failed the retry too (failed[i] = 1)
+  std::string first_reason;           ///< the retry's failure message of the lowest such point; "" when none
+};
+
+/// deformation_gradients that never throws for a path line: a support point whose variational
+/// integration fails at the problem's settings is retried once with the step floor h_min lowered 1000×
+/// and 10× max_steps (where J_v jumps across a segment's end-cap plane, §4b, the F components of the
+/// error estimate ask for steps far below the position's); if that fails too, failures->failed[i] = 1
+/// and F[i] = I. \pre failures != nullptr.
+std::vector<Eigen::Matrix3d> deformation_gradients_or_fail(const Problem& problem, const RigidMotion& motion,
+                                                           const Positions& points,
+                                                           const std::vector<Region>& labels, int threads,
+                                                           GradientFailures* failures);
 
 /// n'_v = F_v⁻ᵀ n_v normalised (zero where n_v is zero). \pre F.size() == rest_normals.rows().
 Positions transport_normals(const std::vector<Eigen::Matrix3d>& F, const Positions& rest_normals);

@@ -38,6 +38,13 @@ struct Problem {
   /// The scenario's "refine" block, if any: `vfsd deform` then refines (deform/refinement.h), and
   /// vfsd-refined uses it unless given settings of its own.
   std::optional<RefineSettings> refine;
+  /// A refined problem (deform/refinement.h): face_origin[f] is the face of the unrefined rest mesh that
+  /// face f of `rest` lies in, and origin_faces are those unrefined faces (over the first rows of rest.V,
+  /// whose vertices keep their indices). Both empty for an unrefined problem. The self-intersection count
+  /// and the fold attribution compare faces through them, so that a refined and an unrefined run count
+  /// alike (metrics/self_intersections.h).
+  std::vector<int> face_origin;
+  Faces origin_faces;
 
   /// Target of a vertex under amount λ: T_λ(x) for H ∪ I, x for O ∪ Fx (what constraint-based
   /// methods impose on their boundary vertices).

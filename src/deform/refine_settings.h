@@ -43,6 +43,8 @@ struct RefineRound {
   double normal_angle_max_deg = 0.0;  ///< largest Jacobian-vs-mesh normal angle this round
   long long faces_over_angle = 0;     ///< faces whose normal is farther than normal_angle_deg from cof(F̄) n
   long long added = 0;           ///< vertices added by the split (marked edges and their closure)
+  long long unsplittable = 0;    ///< edges found unsplittable this round (midpoint not integrable)
+  long long blocked = 0;         ///< marked edges left unsplit because splitting them needs an unsplittable edge
 };
 
 struct RefineReport {
@@ -53,9 +55,21 @@ struct RefineReport {
   double epsilon_reached = 0.0;       ///< the largest chord deviation left, × 1/diagonal
   double normal_angle_p95_deg = 0.0;  ///< Jacobian-vs-mesh normal angle left (0 when the criterion is off)
   double normal_angle_max_deg = 0.0;
-  /// "converged" (no edge over a criterion), "budget" (max_vertices), "rounds" (max_rounds) or
-  /// "min_edge" (only edges shorter than min_edge exceed a criterion).
+  /// "converged" (no edge over a criterion), "budget" (max_vertices), "rounds" (max_rounds),
+  /// "min_edge" (only edges shorter than min_edge exceed a criterion) or "unsplittable" (only edges that
+  /// are unsplittable, or whose split needs one by the longest-edge rule, exceed a criterion).
   std::string stop_reason;
+  /// Edges whose rest midpoint's path line cannot be integrated at the problem's integration settings
+  /// (DOPRI5 step below h_min, too many steps, non-finite) or ends inside a tube: never split (a new
+  /// vertex there would fail every deformation of the refined mesh), counted here, not a failure.
+  long long unsplittable_edges = 0;
+  std::string unsplittable_reason;    ///< the first such failure ("" when none)
+  long long blocked_edges = 0;        ///< marked edges left unsplit because of them, all rounds
+  /// Vertices whose deformation gradient F (normal criterion) failed at the settings and was retried
+  /// with a lower step floor (deformation_gradients_or_fail), and those that failed the retry too: the
+  /// normal criterion skips them (and their faces); they are still deformed like any vertex.
+  long long gradient_retried = 0, gradient_failed = 0;
+  std::string gradient_reason;        ///< the first retry failure ("" when none)
   long long path_lines = 0;           ///< midpoints integrated (support midpoints; others are closed form)
   double ms = 0.0;                    ///< wall time of the refinement (λ = 1 deformation included)
 };

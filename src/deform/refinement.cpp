@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "core/errors.h"
 #include "core/statistics.h"
@@ -36,7 +37,18 @@ struct EdgeEval {
   double length = 0.0;     ///< |φ(a) − φ(b)|
   Region label = Region::Support;
   Eigen::Vector3d image = Eigen::Vector3d::Zero();  ///< φ(m)
+  bool failed = false;  ///< φ(m) could not be integrated at the settings: the edge is unsplittable
 };
+
+/// The message of an IntegrationFailure without its " for vertex N" (N is a row of a batch of midpoints,
+/// not a mesh vertex).
+std::string without_vertex(std::string m) {
+  const std::size_t at = m.find(" for vertex ");
+  if (at == std::string::npos) return m;
+  std::size_t end = at + 12;
+  while (end < m.size() && m[end] >= '0' && m[end] <= '9') ++end;
+  return m.erase(at, end - at);
+}
 
 class Refiner {
  public:
@@ -46,6 +58,9 @@ class Refiner {
     diag_ = P_->bbox_diagonal > 0.0 ? P_->bbox_diagonal : 1.0;
     mesh_ = P_->rest;
     labels_ = P_->regions.labels;
+    origin_.resize(static_cast<std::size_t>(mesh_.num_faces()));
+    for (int f = 0; f < mesh_.num_faces(); ++f)
+      origin_[f] = P_->face_origin.empty() ? f : P_->face_origin[static_cast<std::size_t>(f)];
     s_.validate();
     if (s_.max_vertices == 0) s_.max_vertices = 8LL * mesh_.num_vertices();
   }
@@ -60,18 +75,21 @@ class Refiner {
     X_ = deformer.deform(1.0).positions;
     report_.stop_reason = "converged";
     if (!motion_.is_identity()) {
-      if (normals_on()) F_ = deformation_gradients(*P_, motion_, mesh_.V, labels_, vfsd_.threads);
+      if (normals_on()) append_gradients(mesh_.V, labels_);
       rounds();
     }
     Refinement out;
     auto Q = std::make_shared<Problem>(*P_);
     Q->rest = mesh_;
+    Q->face_origin = origin_;
+    if (P_->face_origin.empty()) Q->origin_faces = P_->rest.F;
     Q->adjacency = vertex_adjacency(Q->rest.F, Q->rest.num_vertices());
     Q->regions.labels = labels_;
     Q->regions.counts = {};
     for (Region r : labels_) ++Q->regions.counts[static_cast<int>(r)];
     out.problem = std::move(Q);
     out.deformed = std::move(X_);
+    report_.unsplittable_edges = static_cast<long long>(unsplittable_.size());
     report_.vertices_after = mesh_.num_vertices();
     report_.faces_after = mesh_.num_faces();
     report_.ms = watch.elapsed_ms();
@@ -90,26 +108,105 @@ class Refiner {
       std::vector<std::pair<double, std::uint64_t>> marks;
       const bool too_short = mark(edges, r, marks);
       report_.epsilon_reached = r.max_deviation;
+      const long long wanted = static_cast<long long>(marks.size());
+      drop_blocked(edges, marks);
+      r.blocked = wanted - static_cast<long long>(marks.size());
       if (marks.empty()) {
         report_.rounds.push_back(r);
-        report_.stop_reason = too_short ? "min_edge" : "converged";
+        report_.blocked_edges += r.blocked;
+        report_.stop_reason = r.blocked > 0 ? "unsplittable" : too_short ? "min_edge" : "converged";
         return;
       }
       if (round >= s_.max_rounds) {
         report_.rounds.push_back(r);
+        report_.blocked_edges += r.blocked;
         report_.stop_reason = "rounds";
         return;
       }
-      const std::vector<std::uint64_t> closed = within_budget(edges, marks);
+      // The closure may need edges that were no candidates (e.g. between band vertices, a support
+      // midpoint): map them first; one that fails is unsplittable too, and the marks are closed again.
+      std::vector<std::uint64_t> closed;
+      for (;;) {
+        closed = within_budget(edges, marks);
+        if (closed.empty() || map_closure(edges, closed, r)) break;
+        const long long before = static_cast<long long>(marks.size());
+        drop_blocked(edges, marks);
+        r.blocked += before - static_cast<long long>(marks.size());
+        if (marks.empty()) {
+          closed.clear();
+          break;
+        }
+      }
+      report_.blocked_edges += r.blocked;
       if (closed.empty()) {
         report_.rounds.push_back(r);
-        report_.stop_reason = "budget";
+        report_.stop_reason = marks.empty() ? "unsplittable" : "budget";
         return;
       }
-      split(edges, closed);
+      split(closed);
       r.added = static_cast<long long>(closed.size());
       report_.rounds.push_back(r);
     }
+  }
+
+  /// Removes the marks that cannot be split: unsplittable edges and, by the longest-edge rule, every
+  /// edge of a face whose longest edge cannot be split (the closure would have to split it). The closure
+  /// of the remaining marks then contains no unsplittable edge: a face reached through an edge that is
+  /// not blocked has a longest edge that is not blocked.
+  void drop_blocked(const EdgeFaces& edges, std::vector<std::pair<double, std::uint64_t>>& marks) const {
+    if (unsplittable_.empty()) return;
+    std::unordered_set<std::uint64_t> blocked;
+    std::vector<std::uint64_t> work;
+    for (std::uint64_t k : unsplittable_)
+      if (edges.count(k) && blocked.insert(k).second) work.push_back(k);
+    while (!work.empty()) {
+      const std::uint64_t k = work.back();
+      work.pop_back();
+      const auto it = edges.find(k);
+      if (it == edges.end()) continue;
+      for (int f : it->second) {
+        const int c = longest_edge_corner(mesh_.V, mesh_.F, f);
+        if (MeshEdge::of(mesh_.F(f, c), mesh_.F(f, (c + 1) % 3)).key() != k) continue;
+        for (int o = 1; o < 3; ++o) {
+          const std::uint64_t e = MeshEdge::of(mesh_.F(f, (c + o) % 3), mesh_.F(f, (c + o + 1) % 3)).key();
+          if (blocked.insert(e).second) work.push_back(e);
+        }
+      }
+    }
+    marks.erase(std::remove_if(marks.begin(), marks.end(), [&](const auto& m) { return blocked.count(m.second) > 0; }),
+                marks.end());
+  }
+
+  /// Maps the midpoints of the closure edges that are not cached yet (no candidates); false when one of
+  /// them cannot be integrated (it joins the unsplittable edges).
+  bool map_closure(const EdgeFaces& edges, const std::vector<std::uint64_t>& closed, RefineRound& r) {
+    std::vector<std::uint64_t> todo;
+    for (std::uint64_t k : closed)
+      if (!cache_.count(k) && !extra_.count(k)) todo.push_back(k);
+    if (todo.empty()) return true;
+    Positions pts(static_cast<Eigen::Index>(todo.size()), 3);
+    std::vector<Region> lab(todo.size());
+    for (std::size_t i = 0; i < todo.size(); ++i) {
+      const MeshEdge e = MeshEdge::from_key(todo[i]);
+      pts.row(static_cast<Eigen::Index>(i)) = 0.5 * (mesh_.V.row(e.a) + mesh_.V.row(e.b));
+      lab[i] = midpoint_label(edges, e);
+    }
+    std::vector<unsigned char> failed;
+    const Positions img = map_points(pts, lab, failed, todo);
+    bool ok = true;
+    for (std::size_t i = 0; i < todo.size(); ++i) {
+      if (failed[i]) {
+        unsplittable_.insert(todo[i]);
+        ++r.unsplittable;
+        ok = false;
+        continue;
+      }
+      EdgeEval ev;
+      ev.image = img.row(static_cast<Eigen::Index>(i)).transpose();
+      ev.label = lab[i];
+      extra_.emplace(todo[i], ev);
+    }
+    return ok;
   }
 
   /// The continuous region function at the rest midpoint of e (refinement.h).
@@ -141,24 +238,67 @@ class Refiner {
   }
 
   /// φ at λ = 1 of points with their labels: T on H ∪ I, the identity on O ∪ Fx, path lines on S.
-  Positions map_points(const Positions& pts, const std::vector<Region>& labels) {
+  /// failed[i] = 1 where point i's path line cannot be integrated at the settings or ends inside a tube
+  /// (its row is then meaningless); keys[i] is its edge, named in the first failure's message.
+  Positions map_points(const Positions& pts, const std::vector<Region>& labels, std::vector<unsigned char>& failed,
+                       const std::vector<std::uint64_t>& keys) {
     Positions out = pts;
+    failed.assign(static_cast<std::size_t>(pts.rows()), 0);
     std::vector<int> rows;
     for (int i = 0; i < static_cast<int>(pts.rows()); ++i) {
       if (is_rigid(labels[i])) out.row(i) = motion_.apply(pts.row(i).transpose()).transpose();
       else if (labels[i] == Region::Support) rows.push_back(i);
     }
     if (!rows.empty()) {
-      std::vector<PathStats> stats(rows.size());
-      std::vector<unsigned char> violation(rows.size(), 0);
-      try {
-        integrate_vfsd_path_lines(*P_, motion_, pts, rows, out, stats, violation, vfsd_);
-      } catch (const IntegrationFailure& e) {
-        VFSD_THROW(SolverFailure, "vfsd refinement: ", e.what());
-      }
+      integrate_rows(pts, rows, out, failed, keys);
       report_.path_lines += static_cast<long long>(rows.size());
     }
     return out;
+  }
+
+  /// The path lines of `rows` in one batch; when the batch fails, its halves, down to the single path
+  /// lines that fail (each failing midpoint costs about two re-integrations of its batch, log₂ of it deep).
+  void integrate_rows(const Positions& pts, const std::vector<int>& rows, Positions& out,
+                      std::vector<unsigned char>& failed, const std::vector<std::uint64_t>& keys) {
+    std::vector<PathStats> stats(rows.size());
+    std::vector<unsigned char> violation(rows.size(), 0);
+    std::string reason;
+    try {
+      integrate_vfsd_path_lines(*P_, motion_, pts, rows, out, stats, violation, vfsd_);
+      for (std::size_t k = 0; k < rows.size(); ++k)
+        if (violation[k]) fail(rows[k], failed, keys, pts, "its path line ends inside a tube at t = 1");
+      return;
+    } catch (const IntegrationFailure& e) {
+      reason = without_vertex(e.what());
+    }
+    if (rows.size() == 1) {
+      fail(rows[0], failed, keys, pts, reason);
+      return;
+    }
+    const auto mid = rows.begin() + static_cast<std::ptrdiff_t>(rows.size() / 2);
+    integrate_rows(pts, std::vector<int>(rows.begin(), mid), out, failed, keys);
+    integrate_rows(pts, std::vector<int>(mid, rows.end()), out, failed, keys);
+  }
+
+  void fail(int i, std::vector<unsigned char>& failed, const std::vector<std::uint64_t>& keys, const Positions& pts,
+            const std::string& why) {
+    failed[i] = 1;
+    if (!report_.unsplittable_reason.empty()) return;
+    const MeshEdge e = MeshEdge::from_key(keys[i]);
+    report_.unsplittable_reason = detail::concat("midpoint of edge ", e.a, "-", e.b, " at (", pts(i, 0), ", ",
+                                                 pts(i, 1), ", ", pts(i, 2), "): ", why);
+  }
+
+  /// F of new vertices (normal criterion), appended to F_; a point whose F cannot be integrated even with
+  /// the retry (deformation_gradients_or_fail) gets F_ok_ = 0 and is left out of the criterion.
+  void append_gradients(const Positions& pts, const std::vector<Region>& lab) {
+    GradientFailures gf;
+    const std::vector<Eigen::Matrix3d> Fn = deformation_gradients_or_fail(*P_, motion_, pts, lab, vfsd_.threads, &gf);
+    F_.insert(F_.end(), Fn.begin(), Fn.end());
+    for (unsigned char f : gf.failed) F_ok_.push_back(f ? 0 : 1);
+    report_.gradient_retried += gf.retried;
+    report_.gradient_failed += gf.count;
+    if (report_.gradient_reason.empty() && !gf.first_reason.empty()) report_.gradient_reason = gf.first_reason;
   }
 
   /// Maps the midpoints of the candidate edges not yet evaluated.
@@ -177,12 +317,20 @@ class Refiner {
       pts.row(static_cast<Eigen::Index>(i)) = 0.5 * (mesh_.V.row(e.a) + mesh_.V.row(e.b));
       lab[i] = midpoint_label(edges, e);
     }
-    const Positions img = map_points(pts, lab);
+    std::vector<unsigned char> failed;
+    const Positions img = map_points(pts, lab, failed, todo);
     for (std::size_t i = 0; i < todo.size(); ++i) {
       const MeshEdge e = MeshEdge::from_key(todo[i]);
       EdgeEval ev;
-      ev.image = img.row(static_cast<Eigen::Index>(i)).transpose();
       ev.label = lab[i];
+      if (failed[i]) {
+        ev.failed = true;
+        unsplittable_.insert(todo[i]);
+        ++r.unsplittable;
+        cache_.emplace(todo[i], ev);
+        continue;
+      }
+      ev.image = img.row(static_cast<Eigen::Index>(i)).transpose();
       const Eigen::Vector3d xa = X_.row(e.a).transpose(), xb = X_.row(e.b).transpose();
       ev.deviation = (ev.image - 0.5 * (xa + xb)).norm();
       ev.length = (xa - xb).norm();
@@ -206,6 +354,7 @@ class Refiner {
       const auto it = cache_.find(key);
       if (it == cache_.end()) continue;  // not a candidate
       const EdgeEval& ev = it->second;
+      if (ev.failed) continue;  // unsplittable: no deviation known
       r.max_deviation = std::max(r.max_deviation, ev.deviation / diag_);
       if (ev.deviation > abs_tol) raise(key, ev.deviation / abs_tol, 1);
       else if (s_.relative > 0.0 && ev.deviation > floor && ev.deviation > s_.relative * ev.length)
@@ -218,6 +367,7 @@ class Refiner {
       std::vector<double> support_angles;
       double amax = 0.0;
       for (std::size_t v = 0; v < angle.size(); ++v) {
+        if (!F_ok_[v]) continue;  // no deformation gradient: left out of the criterion
         amax = std::max(amax, angle[v]);
         if (labels_[v] == Region::Support) support_angles.push_back(angle[v]);
       }
@@ -227,7 +377,7 @@ class Refiner {
       for (const auto& [key, faces] : edges) {
         if (!cache_.count(key)) continue;
         const MeshEdge e = MeshEdge::from_key(key);
-        const double a = std::max(angle[e.a], angle[e.b]);
+        const double a = std::max(F_ok_[e.a] ? angle[e.a] : 0.0, F_ok_[e.b] ? angle[e.b] : 0.0);
         if (a > theta) raise(key, a / theta, 3);
       }
       // Faces: the deformed face normal against the rest face normal carried by the mean F of its corners;
@@ -237,6 +387,7 @@ class Refiner {
         if (!is_candidate(labels_[i], labels_[j]) && !is_candidate(labels_[j], labels_[k]) &&
             !is_candidate(labels_[k], labels_[i]))
           continue;
+        if (!F_ok_[i] || !F_ok_[j] || !F_ok_[k]) continue;
         const Eigen::Vector3d n0 = (mesh_.V.row(j) - mesh_.V.row(i)).cross(mesh_.V.row(k) - mesh_.V.row(i)).transpose();
         const Eigen::Vector3d n1 = (X_.row(j) - X_.row(i)).cross(X_.row(k) - X_.row(i)).transpose();
         if (n0.squaredNorm() == 0.0) continue;
@@ -297,47 +448,34 @@ class Refiner {
     return best;
   }
 
-  void split(const EdgeFaces& edges, const std::vector<std::uint64_t>& closed) {
+  /// Splits the closure `closed`, every midpoint of which is mapped (cache_ or extra_, map_closure).
+  void split(const std::vector<std::uint64_t>& closed) {
     const int n = mesh_.num_vertices();
     const int m = static_cast<int>(closed.size());
     std::vector<Region> lab(m);
     Positions img(m, 3), pts(m, 3);
-    std::vector<int> unmapped;
     for (int i = 0; i < m; ++i) {
       const MeshEdge e = MeshEdge::from_key(closed[i]);
       pts.row(i) = 0.5 * (mesh_.V.row(e.a) + mesh_.V.row(e.b));
-      const auto it = cache_.find(closed[i]);
-      if (it != cache_.end()) {
-        lab[i] = it->second.label;
-        img.row(i) = it->second.image.transpose();
-        cache_.erase(it);
-      } else {  // a closure edge that was no candidate (e.g. rigid at both ends)
-        lab[i] = midpoint_label(edges, e);
-        unmapped.push_back(i);
-      }
-    }
-    if (!unmapped.empty()) {
-      Positions up(static_cast<Eigen::Index>(unmapped.size()), 3);
-      std::vector<Region> ul(unmapped.size());
-      for (std::size_t k = 0; k < unmapped.size(); ++k) {
-        up.row(static_cast<Eigen::Index>(k)) = pts.row(unmapped[k]);
-        ul[k] = lab[unmapped[k]];
-      }
-      const Positions mapped = map_points(up, ul);
-      for (std::size_t k = 0; k < unmapped.size(); ++k) img.row(unmapped[k]) = mapped.row(static_cast<Eigen::Index>(k));
+      auto& map = cache_.count(closed[i]) ? cache_ : extra_;
+      const auto it = map.find(closed[i]);
+      VFSD_ASSERT(it != map.end() && !it->second.failed);
+      lab[i] = it->second.label;
+      img.row(i) = it->second.image.transpose();
+      map.erase(it);
     }
     Bisection b = bisect_edges(mesh_, closed);
     mesh_ = std::move(b.mesh);
+    std::vector<int> origin(b.face_parents.size());
+    for (std::size_t j = 0; j < origin.size(); ++j) origin[j] = origin_[static_cast<std::size_t>(b.face_parents[j])];
+    origin_ = std::move(origin);
     VFSD_ASSERT(mesh_.num_vertices() == n + m);
     Positions X(n + m, 3);
     X.topRows(n) = X_;
     X.bottomRows(m) = img;
     X_ = std::move(X);
     labels_.insert(labels_.end(), lab.begin(), lab.end());
-    if (normals_on()) {
-      const std::vector<Eigen::Matrix3d> Fn = deformation_gradients(*P_, motion_, pts, lab, vfsd_.threads);
-      F_.insert(F_.end(), Fn.begin(), Fn.end());
-    }
+    if (normals_on()) append_gradients(pts, lab);
   }
 
   std::shared_ptr<const Problem> P_;
@@ -349,7 +487,11 @@ class Refiner {
   std::vector<Region> labels_;
   Positions X_;
   std::vector<Eigen::Matrix3d> F_;
-  std::unordered_map<std::uint64_t, EdgeEval> cache_;
+  std::vector<int> origin_;          ///< per face of mesh_: the face of the unrefined rest mesh it lies in
+  std::vector<unsigned char> F_ok_;  ///< per vertex: 1 where F_ was integrated
+  std::unordered_map<std::uint64_t, EdgeEval> cache_;  ///< evaluated candidate edges (failed ones too)
+  std::unordered_map<std::uint64_t, EdgeEval> extra_;  ///< mapped closure edges that are no candidates
+  std::unordered_set<std::uint64_t> unsplittable_;     ///< edges whose midpoint cannot be integrated
   RefineReport report_;
 };
 

@@ -76,6 +76,11 @@ Bisection bisect_edges(const Mesh& mesh, const std::vector<std::uint64_t>& close
   };
   std::vector<Eigen::Vector3i> faces;
   faces.reserve(static_cast<std::size_t>(mesh.num_faces()) + 2 * closed.size());
+  const auto emit = [&](int f, int i, int j, int k) {
+    faces.emplace_back(i, j, k);
+    out.face_parents.push_back(f);
+  };
+  out.face_parents.reserve(faces.capacity());
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const int c = longest_edge_corner(mesh.V, mesh.F, f);
     const int p = mesh.F(f, c), q = mesh.F(f, (c + 1) % 3), o = mesh.F(f, (c + 2) % 3);
@@ -84,21 +89,21 @@ Bisection bisect_edges(const Mesh& mesh, const std::vector<std::uint64_t>& close
     if (m < 0) {
       VFSD_CHECK(m_qo < 0 && m_op < 0, "bisect_edges: face ", f, " has a marked edge but its longest edge (", p,
                  ", ", q, ") is not marked (the set is not closed)");
-      faces.emplace_back(mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
+      emit(f, mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
       continue;
     }
     // (p, m, o) and (m, q, o) keep the orientation of (p, q, o); each is cut again along its marked side.
     if (m_op >= 0) {
-      faces.emplace_back(p, m, m_op);
-      faces.emplace_back(m, o, m_op);
+      emit(f, p, m, m_op);
+      emit(f, m, o, m_op);
     } else {
-      faces.emplace_back(p, m, o);
+      emit(f, p, m, o);
     }
     if (m_qo >= 0) {
-      faces.emplace_back(m, q, m_qo);
-      faces.emplace_back(m, m_qo, o);
+      emit(f, m, q, m_qo);
+      emit(f, m, m_qo, o);
     } else {
-      faces.emplace_back(m, q, o);
+      emit(f, m, q, o);
     }
   }
   out.mesh.F.resize(static_cast<Eigen::Index>(faces.size()), 3);

@@ -38,6 +38,7 @@ std::vector<std::uint64_t> longest_edge_closure(const Positions& V, const Faces&
 struct Bisection {
   Mesh mesh;                       ///< original vertices first (same indices), new midpoints appended
   std::vector<MeshEdge> parents;   ///< parents[i]: the edge whose midpoint is vertex #V_old + i
+  std::vector<int> face_parents;   ///< face_parents[j]: the input face that output face j lies in
 };
 
 /// Splits the edges `closed` (a longest_edge_closure() result; sorted keys) at their midpoints, new vertex

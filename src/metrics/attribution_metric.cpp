@@ -18,7 +18,7 @@ constexpr const char* kKeys[] = {"attribution_pairs",        "attribution_flippe
 void compute_attribution(const MetricInput& in, const MetricOptions& o, nlohmann::json& m) {
   SelfIntersectionSettings keep = o.intersections;
   keep.keep_pairs = true;
-  const SelfIntersectionMetrics si = evaluate_self_intersections(*in.rest, *in.deformed, keep);
+  const SelfIntersectionMetrics si = evaluate_self_intersections(*in.rest, *in.deformed, keep, in.face_origin());
   if (!si.available) {
     for (const char* k : kKeys) m[k] = nullptr;
     m["attribution_null_reason"] = si.null_reason;

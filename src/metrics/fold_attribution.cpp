@@ -51,9 +51,22 @@ class Attributor {
     const Mesh& rest = *in.rest;
     diag_ = bounding_box_diagonal(rest.V);
     touches_rest_vertex_.assign(static_cast<std::size_t>(rest.num_vertices()), 0);
-    for (const auto& [f, g] : *in.rest_pairs)
-      for (int h : {f, g})
-        for (int k = 0; k < 3; ++k) touches_rest_vertex_[rest.F(h, k)] = 1;
+    const Problem* p = in.problem;
+    if (p && !p->face_origin.empty() && p->origin_faces.rows() > 0 &&
+        static_cast<Eigen::Index>(p->face_origin.size()) == rest.F.rows()) {
+      // A refined mesh (Problem::face_origin): adjacency as on the unrefined mesh. An unrefined face that
+      // holds a rest pair marks its unrefined corners, and a face touches the rest pairs when the
+      // unrefined face it lies in has a marked corner, so the touching zone does not shrink with the faces.
+      origin_ = &p->face_origin;
+      origin_faces_ = &p->origin_faces;
+      for (const auto& [f, g] : *in.rest_pairs)
+        for (int h : {f, g})
+          for (int k = 0; k < 3; ++k) touches_rest_vertex_[(*origin_faces_)((*origin_)[h], k)] = 1;
+    } else {
+      for (const auto& [f, g] : *in.rest_pairs)
+        for (int h : {f, g})
+          for (int k = 0; k < 3; ++k) touches_rest_vertex_[rest.F(h, k)] = 1;
+    }
     if (in.problem && in.space_deformation && in.amount) {
       map_ = make_vfsd_space_map(*in.problem, *in.amount);
       motion_ = in.problem->motion.scaled(*in.amount);
@@ -79,7 +92,8 @@ class Attributor {
     std::vector<int> faces = {f};
     if (g >= 0) faces.push_back(g);
     for (int h : faces)
-      for (int k = 0; k < 3; ++k) a.touches_rest |= touches_rest_vertex_[F(h, k)] != 0;
+      for (int k = 0; k < 3; ++k)
+        a.touches_rest |= touches_rest_vertex_[origin_ ? (*origin_faces_)((*origin_)[h], k) : F(h, k)] != 0;
     if (g >= 0)
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) a.shares_vertex |= F(f, i) == F(g, j);
@@ -201,6 +215,8 @@ class Attributor {
   const AttributionSettings& s_;
   double diag_ = 1.0;
   std::vector<unsigned char> touches_rest_vertex_;
+  const std::vector<int>* origin_ = nullptr;  ///< Problem::face_origin of a refined mesh
+  const Faces* origin_faces_ = nullptr;       ///< Problem::origin_faces
   SpaceMap map_;
   RigidMotion motion_;
   std::string chord_null_reason_;

@@ -6,7 +6,9 @@
 /// the fatness (threshold / loop radius) of the nearer tube and the chord deviation of its edges, and
 /// gets one cause, tested in this order:
 ///   rest_adjacent   a face of it shares a vertex with a face that intersects at rest (the rest mesh
-///                   already touches itself there; nothing a deformation method can remove);
+///                   already touches itself there; nothing a deformation method can remove); on a
+///                   refined mesh (Problem::face_origin) through the unrefined faces: an unrefined face
+///                   it lies in shares a corner with an unrefined face that intersects at rest;
 ///   collision       a pair of a moving face (a vertex in H ∪ I ∪ S) and a static face (all vertices in
 ///                   O ∪ Fx) without a shared vertex: the moving part went through the static part
 ///                   (static_contact.h), which the flow of a space deformation does not prevent;

@@ -125,7 +125,9 @@ const std::vector<unsigned char>& QuantityContext::new_intersection_faces() {
   if (!new_faces_) {
     SelfIntersectionSettings keep;
     keep.keep_pairs = true;
-    const SelfIntersectionMetrics si = evaluate_self_intersections(*input_.rest, *input_.deformed, keep);
+    const SelfIntersectionMetrics si = evaluate_self_intersections(
+        *input_.rest, *input_.deformed, keep,
+        input_.problem && !input_.problem->face_origin.empty() ? &input_.problem->face_origin : nullptr);
     new_faces_.emplace();
     if (si.available) {
       new_faces_->assign(static_cast<std::size_t>(input_.rest->num_faces()), 0);

@@ -38,6 +38,10 @@ struct MetricInput {
   /// metric samples the motion with it. Empty without a method (`vfsd metrics` of two files).
   PositionsAt positions_at;
 
+  /// The problem's face_origin (a refined problem, Problem::face_origin); nullptr when there is none.
+  const std::vector<int>* face_origin() const {
+    return problem && !problem->face_origin.empty() ? &problem->face_origin : nullptr;
+  }
   /// 1 for every face of rest->F with a support vertex; empty without regions.
   std::vector<unsigned char> support_faces() const;
 };

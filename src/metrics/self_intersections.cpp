@@ -49,7 +49,8 @@ bool share_vertex(const Faces& F, int f, int g) {
 }  // namespace
 
 SelfIntersectionMetrics evaluate_self_intersections(const Mesh& rest, const Positions& deformed,
-                                                    const SelfIntersectionSettings& settings) {
+                                                    const SelfIntersectionSettings& settings,
+                                                    const std::vector<int>* face_origin) {
   settings.validate();
   VFSD_CHECK(deformed.rows() == rest.V.rows(), "evaluate_self_intersections: ", deformed.rows(),
              " deformed positions for ", rest.V.rows(), " rest vertices");
@@ -74,13 +75,29 @@ SelfIntersectionMetrics evaluate_self_intersections(const Mesh& rest, const Posi
     ++out.rest_pairs;
     if (!share_vertex(rest.F, f, g)) ++out.rest_strict;
   }
+  const bool by_origin = face_origin != nullptr && !face_origin->empty();
+  VFSD_CHECK(!by_origin || static_cast<Eigen::Index>(face_origin->size()) == rest.F.rows(),
+             "evaluate_self_intersections: ", face_origin ? face_origin->size() : 0, " face origins for ",
+             rest.F.rows(), " faces");
+  const auto origin_pair = [&](int f, int g) {
+    const int a = (*face_origin)[static_cast<std::size_t>(f)], b = (*face_origin)[static_cast<std::size_t>(g)];
+    return a < b ? FacePair{a, b} : FacePair{b, a};
+  };
+  std::vector<FacePair> rest_origin_pairs;
+  if (by_origin) {
+    for (const auto& [f, g] : rest_pairs)
+      if (f != g) rest_origin_pairs.push_back(origin_pair(f, g));
+    std::sort(rest_origin_pairs.begin(), rest_origin_pairs.end());
+  }
   for (const auto& [f, g] : def_pairs) {
     if (f == g) {
       ++out.deformed_degenerate;
       continue;
     }
     const bool strict = !share_vertex(rest.F, f, g);
-    const bool is_new = !std::binary_search(rest_pairs.begin(), rest_pairs.end(), FacePair{f, g});
+    const bool is_new =
+        by_origin ? !std::binary_search(rest_origin_pairs.begin(), rest_origin_pairs.end(), origin_pair(f, g))
+                  : !std::binary_search(rest_pairs.begin(), rest_pairs.end(), FacePair{f, g});
     ++out.deformed_pairs;
     out.deformed_strict += strict;
     out.new_pairs += is_new;

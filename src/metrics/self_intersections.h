@@ -51,8 +51,14 @@ std::vector<FacePair> self_intersecting_pairs(const Positions& V, const Faces& F
 
 /// Rest and deformed pairs and their difference. Never throws for a non-manifold mesh: the result is
 /// then unavailable with a reason. \pre deformed.rows() == rest.V.rows(), finite.
+/// \param face_origin for a refined mesh (Problem::face_origin): the unrefined face of every face. A
+///        deformed pair is then new only if the unrefined faces it lies in did not intersect at rest
+///        (some rest pair lies in the same two unrefined faces): an intersection present at rest that
+///        moves across the small faces of a refined mesh is the same intersection, as on the unrefined
+///        mesh (docs/method.md §4k). Null or empty: faces compared as they are.
 SelfIntersectionMetrics evaluate_self_intersections(const Mesh& rest, const Positions& deformed,
-                                                    const SelfIntersectionSettings& settings = {});
+                                                    const SelfIntersectionSettings& settings = {},
+                                                    const std::vector<int>* face_origin = nullptr);
 
 /// A mesh for inspecting intersections: the deformed mesh with vertices split per face (3·#F vertices)
 /// so each face carries its own colour: new pairs red (230,30,30), pairs present at rest orange

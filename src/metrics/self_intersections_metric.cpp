@@ -15,7 +15,7 @@ constexpr const char* kKeys[] = {"self_intersections_rest",         "self_inters
                                  "degenerate_faces_rest",           "degenerate_faces_deformed"};
 
 void compute_self_intersections(const MetricInput& in, const MetricOptions& o, nlohmann::json& m) {
-  const SelfIntersectionMetrics s = evaluate_self_intersections(*in.rest, *in.deformed, o.intersections);
+  const SelfIntersectionMetrics s = evaluate_self_intersections(*in.rest, *in.deformed, o.intersections, in.face_origin());
   if (!s.available) {
     for (const char* k : kKeys) m[k] = nullptr;
     m["self_intersections_capped"] = nullptr;

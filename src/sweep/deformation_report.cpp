@@ -21,7 +21,9 @@ json refinement_json(const RefineReport& rr) {
                       {"marked_normal", x.marked_normal},
                       {"normal_angle_max_deg", x.normal_angle_max_deg},
                       {"faces_over_angle", x.faces_over_angle},
-                      {"added", x.added}});
+                      {"added", x.added},
+                      {"unsplittable", x.unsplittable},
+                      {"blocked", x.blocked}});
   return {{"epsilon", rr.settings.epsilon},
           {"max_vertices", rr.settings.max_vertices},
           {"relative", rr.settings.relative},
@@ -34,6 +36,12 @@ json refinement_json(const RefineReport& rr) {
           {"normal_angle_p95_deg", rr.normal_angle_p95_deg},
           {"normal_angle_max_deg", rr.normal_angle_max_deg},
           {"stop_reason", rr.stop_reason},
+          {"unsplittable_edges", rr.unsplittable_edges},
+          {"unsplittable_reason", rr.unsplittable_reason.empty() ? json(nullptr) : json(rr.unsplittable_reason)},
+          {"blocked_edges", rr.blocked_edges},
+          {"gradient_retried", rr.gradient_retried},
+          {"gradient_failed", rr.gradient_failed},
+          {"gradient_reason", rr.gradient_reason.empty() ? json(nullptr) : json(rr.gradient_reason)},
           {"path_lines", rr.path_lines},
           {"ms", rr.ms},
           {"rounds", rounds}};
@@ -184,6 +192,13 @@ std::string summarize_report(const json& r) {
        << " (target " << std::scientific << f["epsilon"].get<double>() << std::fixed << "), normal angle p95 "
        << f["normal_angle_p95_deg"].get<double>() << " max " << f["normal_angle_max_deg"].get<double>()
        << " deg, stop " << f["stop_reason"].get<std::string>() << ", " << f["ms"].get<double>() << " ms\n";
+    if (f.value("unsplittable_edges", 0LL) > 0)
+      os << "  refine    " << f["unsplittable_edges"] << " unsplittable edges (" << f["blocked_edges"]
+         << " marks left unsplit): " << f["unsplittable_reason"].get<std::string>() << "\n";
+    if (f.value("gradient_retried", 0LL) > 0)
+      os << "  refine    deformation gradient retried at " << f["gradient_retried"] << " vertices (h_min / 1000), "
+         << f["gradient_failed"] << " left out of the normal criterion"
+         << (f["gradient_reason"].is_string() ? ": " + f["gradient_reason"].get<std::string>() : std::string()) << "\n";
   }
   if (r.contains("metrics")) os << summarize_metrics(r["metrics"]);
   return os.str();
