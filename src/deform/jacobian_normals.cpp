@@ -73,7 +73,6 @@ std::vector<Eigen::Matrix3d> deformation_gradients_or_fail(const Problem& P, con
     const double length = P.bbox_diagonal > 0.0 ? P.bbox_diagonal : 1.0;
     IntegratorSettings retry = P.integration;
     retry.h_min = P.integration.h_min * 1e-3;
-    retry.max_steps = 10 * P.integration.max_steps;
     F = gradients(motion, points, labels, threads, [&](int i, Eigen::Matrix3d& Fi) {
       const Eigen::Vector3d x0 = points.row(i).transpose();
       try {

@@ -34,7 +34,7 @@ struct GradientFailures {
 
 /// deformation_gradients that never throws for a path line: a support point whose variational
 /// integration fails at the problem's settings is retried once with the step floor h_min lowered 1000×
-/// and 10× max_steps (where J_v jumps across a segment's end-cap plane, §4b, the F components of the
+/// (max_steps unchanged, which bounds the retry's cost; where J_v jumps across a segment's end-cap plane, §4b, the F components of the
 /// error estimate ask for steps far below the position's); if that fails too, failures->failed[i] = 1
 /// and F[i] = I. \pre failures != nullptr.
 std::vector<Eigen::Matrix3d> deformation_gradients_or_fail(const Problem& problem, const RigidMotion& motion,
