@@ -1,7 +1,8 @@
 set(metrics_test_sources
   volume_test.cpp self_intersections_test.cpp region_checks_test.cpp surface_distortion_test.cpp
   field_distortion_test.cpp vfsd_space_map_test.cpp metric_registry_test.cpp hausdorff_metric_test.cpp
-  static_contact_test.cpp fold_attribution_test.cpp mesh_quantities_test.cpp)
+  static_contact_test.cpp fold_attribution_test.cpp mesh_quantities_test.cpp
+  refined_folds_test.cpp)
 set(metrics_test_deps vfsd_metrics vfsd_problem CGAL::CGAL)
 if(TARGET OpenVDB::openvdb)
   # Reads the .vdb export back with OpenVDB: the tests' only OpenVDB translation unit (~40 s to compile).
