@@ -184,15 +184,9 @@ class Refiner {
     for (std::uint64_t k : closed)
       if (!cache_.count(k) && !extra_.count(k)) todo.push_back(k);
     if (todo.empty()) return true;
-    Positions pts(static_cast<Eigen::Index>(todo.size()), 3);
-    std::vector<Region> lab(todo.size());
-    for (std::size_t i = 0; i < todo.size(); ++i) {
-      const MeshEdge e = MeshEdge::from_key(todo[i]);
-      pts.row(static_cast<Eigen::Index>(i)) = 0.5 * (mesh_.V.row(e.a) + mesh_.V.row(e.b));
-      lab[i] = midpoint_label(edges, e);
-    }
+    std::vector<Region> lab;
     std::vector<unsigned char> failed;
-    const Positions img = map_points(pts, lab, failed, todo);
+    const Positions img = map_midpoints(edges, todo, lab, failed);
     bool ok = true;
     for (std::size_t i = 0; i < todo.size(); ++i) {
       if (failed[i]) {
@@ -235,6 +229,20 @@ class Refiner {
       }
     }
     return best;
+  }
+
+  /// φ at λ = 1 of the rest midpoints of the edges `keys`, with their labels (midpoint_label) in `lab`
+  /// and the failures of map_points in `failed`.
+  Positions map_midpoints(const EdgeFaces& edges, const std::vector<std::uint64_t>& keys, std::vector<Region>& lab,
+                          std::vector<unsigned char>& failed) {
+    Positions pts(static_cast<Eigen::Index>(keys.size()), 3);
+    lab.resize(keys.size());
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      const MeshEdge e = MeshEdge::from_key(keys[i]);
+      pts.row(static_cast<Eigen::Index>(i)) = 0.5 * (mesh_.V.row(e.a) + mesh_.V.row(e.b));
+      lab[i] = midpoint_label(edges, e);
+    }
+    return map_points(pts, lab, failed, keys);
   }
 
   /// φ at λ = 1 of points with their labels: T on H ∪ I, the identity on O ∪ Fx, path lines on S.
@@ -310,15 +318,9 @@ class Refiner {
       if (is_candidate(labels_[e.a], labels_[e.b])) todo.push_back(key);
     }
     std::sort(todo.begin(), todo.end());
-    Positions pts(static_cast<Eigen::Index>(todo.size()), 3);
-    std::vector<Region> lab(todo.size());
-    for (std::size_t i = 0; i < todo.size(); ++i) {
-      const MeshEdge e = MeshEdge::from_key(todo[i]);
-      pts.row(static_cast<Eigen::Index>(i)) = 0.5 * (mesh_.V.row(e.a) + mesh_.V.row(e.b));
-      lab[i] = midpoint_label(edges, e);
-    }
+    std::vector<Region> lab;
     std::vector<unsigned char> failed;
-    const Positions img = map_points(pts, lab, failed, todo);
+    const Positions img = map_midpoints(edges, todo, lab, failed);
     for (std::size_t i = 0; i < todo.size(); ++i) {
       const MeshEdge e = MeshEdge::from_key(todo[i]);
       EdgeEval ev;
