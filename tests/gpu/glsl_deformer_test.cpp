@@ -132,21 +132,6 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, GlslParity,
                            return std::string(kCases[std::get<0>(info.param)].name) + "_" + std::get<1>(info.param);
                          });
 
-// The problem moved by `offset`: mesh, polygons and the motion's centre (the regions do not change).
-std::shared_ptr<Problem> translated(const Problem& P, const Eigen::Vector3d& offset) {
-  auto Q = std::make_shared<Problem>(P);
-  Q->rest.V.rowwise() += offset.transpose();
-  const auto shift = [&](const PolygonDistance& poly) {
-    std::vector<Eigen::Vector3d> pts = poly.points();
-    for (auto& p : pts) p += offset;
-    return PolygonDistance(pts, poly.k());
-  };
-  Q->boundaries.inner = shift(P.boundaries.inner);
-  Q->boundaries.outer = shift(P.boundaries.outer);
-  Q->motion.centre += offset;
-  return Q;
-}
-
 // Issue 20: the same scenes 1,000 bounding-box diagonals from the origin (along (1,1,1)/√3) hold the
 // near-origin float bound of GlslParity, 1e-4 × diagonal: the shader works in a frame near the polygons
 // (ShaderFrame), so absolute coordinates of ~1000 diagonals cost no digits. In absolute coordinates,
@@ -159,7 +144,7 @@ TEST_P(GlslFarFromOrigin, HoldsTheNearOriginFloatBound) {
   const ParityCase& c = kCases[GetParam()];
   const auto near = c.problem();
   const Eigen::Vector3d offset = 1000.0 * near->bbox_diagonal * Eigen::Vector3d::Ones().normalized();
-  const auto far = translated(*near, offset);
+  const auto far = test::translated(*near, offset);
   GlslSettings s;  // float
   const Parity p = compare(far, s);
   const double tol = 1e-4 * p.diag;
@@ -182,7 +167,7 @@ TEST(GlslDeformerTest, FrameSitsAtThePolygonsInPowersOfTwo) {
   REQUIRE_GL();
   const auto near = test::cylinder_problem();
   const Eigen::Vector3d offset(0.0, 0.0, -937.0);
-  const auto far = translated(*near, offset);
+  const auto far = test::translated(*near, offset);
   GlslDeformer gpu;
   gpu.prepare(far);
   const ShaderFrame& f = gpu.frame();

@@ -141,21 +141,6 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, GlslJacobianNormals,
                            return std::string(kCases[std::get<0>(info.param)].name) + "_" + std::get<1>(info.param);
                          });
 
-// The problem moved by `offset`: mesh, polygons and the motion's centre (the regions do not change).
-std::shared_ptr<Problem> translated(const Problem& P, const Eigen::Vector3d& offset) {
-  auto Q = std::make_shared<Problem>(P);
-  Q->rest.V.rowwise() += offset.transpose();
-  const auto shift = [&](const PolygonDistance& poly) {
-    std::vector<Eigen::Vector3d> pts = poly.points();
-    for (auto& p : pts) p += offset;
-    return PolygonDistance(pts, poly.k());
-  };
-  Q->boundaries.inner = shift(P.boundaries.inner);
-  Q->boundaries.outer = shift(P.boundaries.outer);
-  Q->motion.centre += offset;
-  return Q;
-}
-
 // 1,000 bounding-box diagonals from the origin (as GlslFarFromOrigin): the frame keeps float's digits, so the
 // near-origin float bound holds; F itself does not change under the translation (CPU, double).
 class GlslJacobianFarFromOrigin : public ::testing::TestWithParam<int> {};
@@ -165,7 +150,7 @@ TEST_P(GlslJacobianFarFromOrigin, HoldsTheNearOriginFloatBound) {
   const Case& c = kCases[GetParam()];
   const auto near = c.problem();
   const Eigen::Vector3d offset = 1000.0 * near->bbox_diagonal * Eigen::Vector3d::Ones().normalized();
-  const auto far = translated(*near, offset);
+  const auto far = test::translated(*near, offset);
   JacobianNormals gpu;
   std::string skip;
   ASSERT_TRUE(glsl_normals(far, "float", gpu, skip));

@@ -2,6 +2,7 @@
 // Scenario fixtures shared by the tests: the paper-style cylinder with two octagon rings.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "scenario/paper_cylinder.h"
 #include "scenario/problem_builder.h"
@@ -35,6 +36,21 @@ inline std::string cylinder_json(const CylinderCase& c) {
 
 inline std::shared_ptr<Problem> cylinder_problem(const CylinderCase& c = {}) {
   return build_problem(parse_scenario(cylinder_json(c), ""));
+}
+
+/// The problem moved by `offset`: mesh, polygons and the motion's centre (the regions do not change).
+inline std::shared_ptr<Problem> translated(const Problem& P, const Eigen::Vector3d& offset) {
+  auto Q = std::make_shared<Problem>(P);
+  Q->rest.V.rowwise() += offset.transpose();
+  const auto shift = [&](const PolygonDistance& poly) {
+    std::vector<Eigen::Vector3d> pts = poly.points();
+    for (auto& p : pts) p += offset;
+    return PolygonDistance(pts, poly.k());
+  };
+  Q->boundaries.inner = shift(P.boundaries.inner);
+  Q->boundaries.outer = shift(P.boundaries.outer);
+  Q->motion.centre += offset;
+  return Q;
 }
 
 }  // namespace vfsd::test
