@@ -16,28 +16,11 @@
 #include "gpu/gl_program.h"
 #include "scenario/problem_builder.h"
 #include "scenario/scenario.h"
+#include "support/gl.h"
 #include "support/scenarios.h"
 
 namespace vfsd::gpu {
 namespace {
-
-// Why no context can be created ("" when one can); probed once per process.
-const std::string& gl_unavailable() {
-  static const std::string why = [] {
-    try {
-      make_gl_context("");
-      return std::string();
-    } catch (const BackendUnavailable& e) {
-      return std::string(e.what());
-    }
-  }();
-  return why;
-}
-
-#define REQUIRE_GL()                                                              \
-  do {                                                                            \
-    if (!gl_unavailable().empty()) GTEST_SKIP() << "no GL context: " << gl_unavailable(); \
-  } while (false)
 
 struct Parity {
   double max_diff = 0.0;  ///< max over vertices of |x_gpu − x_cpu|

@@ -12,27 +12,11 @@
 #include "deform/jacobian_normals.h"
 #include "gpu/gl_context.h"
 #include "gpu/glsl_deformer.h"
+#include "support/gl.h"
 #include "support/scenarios.h"
 
 namespace vfsd::gpu {
 namespace {
-
-const std::string& gl_unavailable() {
-  static const std::string why = [] {
-    try {
-      make_gl_context("");
-      return std::string();
-    } catch (const BackendUnavailable& e) {
-      return std::string(e.what());
-    }
-  }();
-  return why;
-}
-
-#define REQUIRE_GL()                                                                      \
-  do {                                                                                    \
-    if (!gl_unavailable().empty()) GTEST_SKIP() << "no GL context: " << gl_unavailable(); \
-  } while (false)
 
 /// Max and 95th percentile of the per-vertex angle between two normal fields, and the largest relative
 /// difference ‖F_a − F_b‖/‖F_b‖ of the gradients, over the support vertices.
