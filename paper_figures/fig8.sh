@@ -12,6 +12,10 @@ render fig8_full.png --deformed "$WORK/fig8_full.off" --color labels --view 1,0.
 render fig8_distortion.png --deformed "$WORK/fig8_full.off" --color distortion --no-boundaries --view 1,0.35,-0.25 --up 0,0,1 \
   --title "Fig. 8: conformal distortion at the centre"
 
+# VFSD with flow-adaptive refinement (vfsd-refined, docs/method.md §4k) beside VFSD and the baselines, on
+# this scene (before SCEN names the central-boundary scene below).
+method_row fig8 "Fig. 8: boundaries approaching - VFSD, VFSD refined (eps 1e-3) and baselines" --view 1,0.35,-0.25 --up 0,0,1
+
 # Past today's refusal (docs/method.md §4j): the same box bent 85°, which the pre-flight refuses with two
 # boundaries (refused from about 78°: the inner tube would reach the outer one); a central boundary placed
 # halfway by plane slicing (--central auto) splits the bend into two stages whose tubes stay apart. The
@@ -27,6 +31,3 @@ deform fig8_central --central auto --no-contact-check --metrics volume,self_inte
 render fig8_central.png --deformed "$WORK/fig8_central.off" --color labels --view 1,0.35,-0.25 --up 0,0,1 \
   --title "Fig. 8 past the pre-flight: 85 deg with a central boundary" \
   --caption "dV/V = $(metric "$WORK/fig8_central.json" volume_change_pct) %, new pairs $(metric "$WORK/fig8_central.json" self_intersections_new), static contact from amount $(metric "$WORK/fig8_central.json" contact_lambda)"
-
-# VFSD with flow-adaptive refinement (vfsd-refined, docs/method.md §4k) beside VFSD and the baselines.
-method_row fig8 "Fig. 8: boundaries approaching - VFSD, VFSD refined (eps 1e-3) and baselines" --view 1,0.35,-0.25 --up 0,0,1
