@@ -47,17 +47,27 @@ std::vector<Eigen::Matrix3d> gradients(const RigidMotion& motion, const Position
   return F;
 }
 
+/// gradients() of the VFSD flow of `motion`: `integrate(field, x0, length, i, F[i])` for each support point
+/// i (none for the identity, whose F is I everywhere), length the bbox diagonal that scales F's error.
+template <class Integrate>
+std::vector<Eigen::Matrix3d> flow_gradients(const Problem& P, const RigidMotion& motion, const Positions& points,
+                                            const std::vector<Region>& labels, int threads, Integrate&& integrate) {
+  if (motion.is_identity()) return gradients(motion, points, labels, threads, [](int, Eigen::Matrix3d&) {});
+  const DeformationField field = make_vfsd_field(P, motion);
+  const double length = P.bbox_diagonal > 0.0 ? P.bbox_diagonal : 1.0;
+  return gradients(motion, points, labels, threads, [&](int i, Eigen::Matrix3d& F) {
+    integrate(field, Eigen::Vector3d(points.row(i).transpose()), length, i, F);
+  });
+}
+
 }  // namespace
 
 std::vector<Eigen::Matrix3d> deformation_gradients(const Problem& P, const RigidMotion& motion,
                                                    const Positions& points, const std::vector<Region>& labels,
                                                    int threads) {
-  if (motion.is_identity()) return gradients(motion, points, labels, threads, [](int, Eigen::Matrix3d&) {});
-  const DeformationField field = make_vfsd_field(P, motion);
-  const double length = P.bbox_diagonal > 0.0 ? P.bbox_diagonal : 1.0;
-  return gradients(motion, points, labels, threads, [&](int i, Eigen::Matrix3d& F) {
-    integrate_flow_gradient(field, P.integration, points.row(i).transpose(), length, F);
-  });
+  return flow_gradients(P, motion, points, labels, threads,
+                        [&](const DeformationField& field, const Eigen::Vector3d& x0, double length, int,
+                            Eigen::Matrix3d& F) { integrate_flow_gradient(field, P.integration, x0, length, F); });
 }
 
 std::vector<Eigen::Matrix3d> deformation_gradients_or_fail(const Problem& P, const RigidMotion& motion,
@@ -68,31 +78,25 @@ std::vector<Eigen::Matrix3d> deformation_gradients_or_fail(const Problem& P, con
   const int n = static_cast<int>(points.rows());
   std::vector<unsigned char> retried(static_cast<std::size_t>(n), 0), failed(static_cast<std::size_t>(n), 0);
   std::vector<std::string> reason(static_cast<std::size_t>(n));
-  std::vector<Eigen::Matrix3d> F;
-  if (motion.is_identity()) {
-    F = gradients(motion, points, labels, threads, [](int, Eigen::Matrix3d&) {});
-  } else {
-    const DeformationField field = make_vfsd_field(P, motion);
-    const double length = P.bbox_diagonal > 0.0 ? P.bbox_diagonal : 1.0;
-    IntegratorSettings retry = P.integration;
-    retry.h_min = P.integration.h_min * 1e-3;
-    F = gradients(motion, points, labels, threads, [&](int i, Eigen::Matrix3d& Fi) {
-      const Eigen::Vector3d x0 = points.row(i).transpose();
-      try {
-        integrate_flow_gradient(field, P.integration, x0, length, Fi);
-        return;
-      } catch (const IntegrationFailure&) {
-        retried[i] = 1;
-      }
-      try {
-        integrate_flow_gradient(field, retry, x0, length, Fi);
-      } catch (const IntegrationFailure& e) {
-        failed[i] = 1;
-        reason[i] = e.what();
-        Fi.setIdentity();
-      }
-    });
-  }
+  IntegratorSettings retry = P.integration;
+  retry.h_min = P.integration.h_min * 1e-3;
+  std::vector<Eigen::Matrix3d> F = flow_gradients(
+      P, motion, points, labels, threads,
+      [&](const DeformationField& field, const Eigen::Vector3d& x0, double length, int i, Eigen::Matrix3d& Fi) {
+        try {
+          integrate_flow_gradient(field, P.integration, x0, length, Fi);
+          return;
+        } catch (const IntegrationFailure&) {
+          retried[i] = 1;
+        }
+        try {
+          integrate_flow_gradient(field, retry, x0, length, Fi);
+        } catch (const IntegrationFailure& e) {
+          failed[i] = 1;
+          reason[i] = e.what();
+          Fi.setIdentity();
+        }
+      });
   failures->failed.assign(failed.begin(), failed.end());
   failures->retried = 0;
   failures->count = 0;

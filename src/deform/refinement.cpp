@@ -108,9 +108,7 @@ class Refiner {
       std::vector<std::pair<double, std::uint64_t>> marks;
       const bool too_short = mark(edges, r, marks);
       report_.epsilon_reached = r.max_deviation;
-      const long long wanted = static_cast<long long>(marks.size());
-      drop_blocked(edges, marks);
-      r.blocked = wanted - static_cast<long long>(marks.size());
+      r.blocked = drop_blocked(edges, marks);
       if (marks.empty()) {
         report_.rounds.push_back(r);
         report_.blocked_edges += r.blocked;
@@ -129,9 +127,7 @@ class Refiner {
       for (;;) {
         closed = within_budget(edges, marks);
         if (closed.empty() || map_closure(edges, closed, r)) break;
-        const long long before = static_cast<long long>(marks.size());
-        drop_blocked(edges, marks);
-        r.blocked += before - static_cast<long long>(marks.size());
+        r.blocked += drop_blocked(edges, marks);
         if (marks.empty()) {
           closed.clear();
           break;
@@ -152,9 +148,9 @@ class Refiner {
   /// Removes the marks that cannot be split: unsplittable edges and, by the longest-edge rule, every
   /// edge of a face whose longest edge cannot be split (the closure would have to split it). The closure
   /// of the remaining marks then contains no unsplittable edge: a face reached through an edge that is
-  /// not blocked has a longest edge that is not blocked.
-  void drop_blocked(const EdgeFaces& edges, std::vector<std::pair<double, std::uint64_t>>& marks) const {
-    if (unsplittable_.empty()) return;
+  /// not blocked has a longest edge that is not blocked. Returns the number of marks removed.
+  long long drop_blocked(const EdgeFaces& edges, std::vector<std::pair<double, std::uint64_t>>& marks) const {
+    if (unsplittable_.empty()) return 0;
     std::unordered_set<std::uint64_t> blocked;
     std::vector<std::uint64_t> work;
     for (std::uint64_t k : unsplittable_)
@@ -173,8 +169,11 @@ class Refiner {
         }
       }
     }
-    marks.erase(std::remove_if(marks.begin(), marks.end(), [&](const auto& m) { return blocked.count(m.second) > 0; }),
-                marks.end());
+    const auto kept =
+        std::remove_if(marks.begin(), marks.end(), [&](const auto& m) { return blocked.count(m.second) > 0; });
+    const long long removed = static_cast<long long>(marks.end() - kept);
+    marks.erase(kept, marks.end());
+    return removed;
   }
 
   /// Maps the midpoints of the closure edges that are not cached yet (no candidates); false when one of
