@@ -24,6 +24,18 @@ struct RefineSettings {
   /// from its rest normal carried by the mean F of its corners, in degrees; 0 = off. Default 20 (scenario
   /// "refine.normal_angle_deg").
   double normal_angle_deg = 20.0;
+  /// Noise floor of the relative and normal criteria: an edge whose deformed length is below this many times the measured integration error (RefineReport::integration_noise) is
+  /// not split by them. Below that size the mapped vertices' own errors turn chords and normals, so those
+  /// criteria would split on noise, and the tiny faces flip (docs/method.md "Flow-adaptive refinement").
+  /// The chord criterion is not floored (ε × diagonal is far above the noise). 0 = no floor. Default 20
+  /// (scenario "refine.noise_factor").
+  double noise_factor = 20.0;
+  /// Longest-edge bisection ranks a face's edges by their deformed length (true) or their rest length.
+  /// Where the flow squeezes the surface in one direction and stretches it in the other, rest-shaped
+  /// faces become deformed slivers as thin as the integration noise, whatever the refinement depth, and
+  /// flip; cut along the deformed length, faces become well shaped where it matters, the deformed mesh
+  /// (docs/method.md "Flow-adaptive refinement"). Default true (scenario "refine.split_deformed").
+  bool split_deformed = true;
   /// Edges shorter than this fraction of the diagonal at rest are never split. Default 1e-6.
   double min_edge = 1e-6;
   /// At most this many rounds. Default 40.
@@ -45,6 +57,7 @@ struct RefineRound {
   long long added = 0;           ///< vertices added by the split (marked edges and their closure)
   long long unsplittable = 0;    ///< edges found unsplittable this round (midpoint not integrable)
   long long blocked = 0;         ///< marked edges left unsplit because splitting them needs an unsplittable edge
+  long long floored = 0;         ///< edges over the relative or normal criterion left unsplit: shorter than the noise floor
 };
 
 struct RefineReport {
@@ -56,8 +69,9 @@ struct RefineReport {
   double normal_angle_p95_deg = 0.0;  ///< Jacobian-vs-mesh normal angle left (0 when the criterion is off)
   double normal_angle_max_deg = 0.0;
   /// "converged" (no edge over a criterion), "budget" (max_vertices), "rounds" (max_rounds),
-  /// "min_edge" (only edges shorter than min_edge exceed a criterion) or "unsplittable" (only edges that
-  /// are unsplittable, or whose split needs one by the longest-edge rule, exceed a criterion).
+  /// "min_edge" (only edges shorter than min_edge exceed a criterion), "noise_floor" (only edges below the
+  /// noise floor exceed the relative or normal criterion) or "unsplittable" (only edges that are
+  /// unsplittable, or whose split needs one by the longest-edge rule, exceed a criterion).
   std::string stop_reason;
   /// Edges whose rest midpoint's path line cannot be integrated at the problem's integration settings
   /// (DOPRI5 step below h_min, too many steps, non-finite) or ends inside a tube: never split (a new
@@ -70,6 +84,12 @@ struct RefineReport {
   /// normal criterion skips them (and their faces); they are still deformed like any vertex.
   long long gradient_retried = 0, gradient_failed = 0;
   std::string gradient_reason;        ///< the first retry failure ("" when none)
+  /// The integration error of the λ = 1 map, measured before the first round: the largest distance between
+  /// the deformed position of up to 256 support vertices (evenly by index) and their path lines integrated
+  /// again at atol / 100, × 1/diagonal. 0 without support vertices.
+  double integration_noise = 0.0;
+  double noise_floor = 0.0;           ///< noise_factor × integration_noise (× diagonal), the floor applied
+  long long floored_edges = 0;        ///< RefineRound::floored of the last round
   long long path_lines = 0;           ///< midpoints integrated (support midpoints; others are closed form)
   double ms = 0.0;                    ///< wall time of the refinement (λ = 1 deformation included)
 };

@@ -20,6 +20,8 @@ void RefineSettings::validate() const {
   VFSD_CHECK(std::isfinite(relative) && relative >= 0.0, "refine: relative must be >= 0 (0: off), got ", relative);
   VFSD_CHECK(std::isfinite(normal_angle_deg) && normal_angle_deg >= 0.0 && normal_angle_deg < 180.0,
              "refine: normal_angle_deg must be in [0, 180) (0: off), got ", normal_angle_deg);
+  VFSD_CHECK(std::isfinite(noise_factor) && noise_factor >= 0.0, "refine: noise_factor must be >= 0 (0: no floor), got ",
+             noise_factor);
   VFSD_CHECK(std::isfinite(min_edge) && min_edge >= 0.0, "refine: min_edge must be >= 0, got ", min_edge);
   VFSD_CHECK(max_rounds >= 1, "refine: max_rounds must be >= 1, got ", max_rounds);
 }
@@ -76,6 +78,7 @@ class Refiner {
     report_.stop_reason = "converged";
     if (!motion_.is_identity()) {
       if (normals_on()) append_gradients(mesh_.V, labels_);
+      measure_noise();
       rounds();
     }
     Refinement out;
@@ -99,6 +102,8 @@ class Refiner {
 
  private:
   bool normals_on() const { return s_.normal_angle_deg > 0.0; }
+  /// The positions whose edge lengths pick a face's longest edge (RefineSettings::split_deformed).
+  const Positions& split_lengths() const { return s_.split_deformed ? X_ : mesh_.V; }
 
   void rounds() {
     for (int round = 0;; ++round) {
@@ -108,11 +113,15 @@ class Refiner {
       std::vector<std::pair<double, std::uint64_t>> marks;
       const bool too_short = mark(edges, r, marks);
       report_.epsilon_reached = r.max_deviation;
-      r.blocked = drop_blocked(edges, marks);
+      r.blocked = drop_blocked(edges, marks, unsplittable_);
+      report_.floored_edges = r.floored;
       if (marks.empty()) {
         report_.rounds.push_back(r);
         report_.blocked_edges += r.blocked;
-        report_.stop_reason = r.blocked > 0 ? "unsplittable" : too_short ? "min_edge" : "converged";
+        report_.stop_reason = r.blocked > 0       ? "unsplittable"
+                              : too_short         ? "min_edge"
+                              : r.floored > 0     ? "noise_floor"
+                                                  : "converged";
         return;
       }
       if (round >= s_.max_rounds) {
@@ -127,7 +136,7 @@ class Refiner {
       for (;;) {
         closed = within_budget(edges, marks);
         if (closed.empty() || map_closure(edges, closed, r)) break;
-        r.blocked += drop_blocked(edges, marks);
+        r.blocked += drop_blocked(edges, marks, unsplittable_);
         if (marks.empty()) {
           closed.clear();
           break;
@@ -145,15 +154,16 @@ class Refiner {
     }
   }
 
-  /// Removes the marks that cannot be split: unsplittable edges and, by the longest-edge rule, every
-  /// edge of a face whose longest edge cannot be split (the closure would have to split it). The closure
-  /// of the remaining marks then contains no unsplittable edge: a face reached through an edge that is
-  /// not blocked has a longest edge that is not blocked. Returns the number of marks removed.
-  long long drop_blocked(const EdgeFaces& edges, std::vector<std::pair<double, std::uint64_t>>& marks) const {
-    if (unsplittable_.empty()) return 0;
+  /// Removes the marks that cannot be split: the edges `seeds` (unsplittable or thin) and, by the
+  /// longest-edge rule, every edge of a face whose longest edge cannot be split (the closure would have to
+  /// split it). The closure of the remaining marks then contains no seed edge: a face reached through an
+  /// edge that is not blocked has a longest edge that is not blocked. Returns the number of marks removed.
+  long long drop_blocked(const EdgeFaces& edges, std::vector<std::pair<double, std::uint64_t>>& marks,
+                         const std::unordered_set<std::uint64_t>& seeds) const {
+    if (seeds.empty()) return 0;
     std::unordered_set<std::uint64_t> blocked;
     std::vector<std::uint64_t> work;
-    for (std::uint64_t k : unsplittable_)
+    for (std::uint64_t k : seeds)
       if (edges.count(k) && blocked.insert(k).second) work.push_back(k);
     while (!work.empty()) {
       const std::uint64_t k = work.back();
@@ -161,7 +171,7 @@ class Refiner {
       const auto it = edges.find(k);
       if (it == edges.end()) continue;
       for (int f : it->second) {
-        const int c = longest_edge_corner(mesh_.V, mesh_.F, f);
+        const int c = longest_edge_corner(split_lengths(), mesh_.F, f);
         if (MeshEdge::of(mesh_.F(f, c), mesh_.F(f, (c + 1) % 3)).key() != k) continue;
         for (int o = 1; o < 3; ++o) {
           const std::uint64_t e = MeshEdge::of(mesh_.F(f, (c + o) % 3), mesh_.F(f, (c + o + 1) % 3)).key();
@@ -296,6 +306,37 @@ class Refiner {
                                                  pts(i, 1), ", ", pts(i, 2), "): ", why);
   }
 
+  /// The integration error of X_ (RefineReport::integration_noise) and the noise floor of the relative and
+  /// normal criteria. The path lines of neighbouring vertices take their own adaptive step sequences, so
+  /// their errors are independent: an edge not much longer than the error has a meaningless direction.
+  void measure_noise() {
+    std::vector<int> support;
+    for (int v = 0; v < static_cast<int>(labels_.size()); ++v)
+      if (labels_[v] == Region::Support) support.push_back(v);
+    if (support.empty()) return;
+    const std::size_t stride = std::max<std::size_t>(1, support.size() / 256);
+    std::vector<int> rows;
+    for (std::size_t i = 0; i < support.size(); i += stride) rows.push_back(support[i]);
+    Problem tight = *P_;
+    tight.integration.atol /= 100.0;
+    tight.integration.h_min /= 100.0;
+    tight.integration.max_steps *= 10;
+    Positions out = mesh_.V;
+    std::vector<PathStats> stats(rows.size());
+    std::vector<unsigned char> violation(rows.size(), 0);
+    double noise = 0.0;
+    try {
+      integrate_vfsd_path_lines(tight, motion_, mesh_.V, rows, out, stats, violation, vfsd_);
+      for (int v : rows) noise = std::max(noise, (out.row(v) - X_.row(v)).norm());
+    } catch (const IntegrationFailure&) {
+      noise = 100.0 * P_->integration.atol;  // the tighter run fails: the old fixed floor
+    }
+    report_.path_lines += static_cast<long long>(rows.size());
+    report_.integration_noise = noise / diag_;
+    noise_floor_ = s_.noise_factor * noise;
+    report_.noise_floor = noise_floor_ / diag_;
+  }
+
   /// F of new vertices (normal criterion), appended to F_; a point whose F cannot be integrated even with
   /// the retry (deformation_gradients_or_fail) gets F_ok_ = 0 and is left out of the criterion.
   void append_gradients(const Positions& pts, const std::vector<Region>& lab) {
@@ -343,8 +384,15 @@ class Refiner {
   /// The edges over a criterion, with a priority (how far over); true when some were too short to split.
   bool mark(const EdgeFaces& edges, RefineRound& r, std::vector<std::pair<double, std::uint64_t>>& marks) {
     const double abs_tol = s_.epsilon * diag_, min_len = s_.min_edge * diag_;
-    // The relative criterion only above the integration noise (100 × atol).
-    const double floor = 100.0 * P_->integration.atol;
+    // The relative and normal criteria only above the noise floor (measure_noise), and the relative one
+    // only for deviations above the integration noise (100 × atol) in any case.
+    const double floor = std::max(noise_floor_, 100.0 * P_->integration.atol);
+    std::unordered_set<std::uint64_t> floored;
+    const auto above_floor = [&](std::uint64_t key, double length) {
+      if (length >= noise_floor_) return true;
+      floored.insert(key);
+      return false;
+    };
     const double theta = s_.normal_angle_deg * M_PI / 180.0;
     std::unordered_map<std::uint64_t, std::pair<double, int>> over;  // edge → (priority, criterion 1..3)
     const auto raise = [&](std::uint64_t key, double score, int kind) {
@@ -358,7 +406,8 @@ class Refiner {
       if (ev.failed) continue;  // unsplittable: no deviation known
       r.max_deviation = std::max(r.max_deviation, ev.deviation / diag_);
       if (ev.deviation > abs_tol) raise(key, ev.deviation / abs_tol, 1);
-      else if (s_.relative > 0.0 && ev.deviation > floor && ev.deviation > s_.relative * ev.length)
+      else if (s_.relative > 0.0 && ev.deviation > floor && ev.deviation > s_.relative * ev.length &&
+               above_floor(key, ev.length))
         raise(key, ev.deviation / (s_.relative * std::max(ev.length, 1e-300)), 2);
     }
     if (normals_on()) {
@@ -379,7 +428,7 @@ class Refiner {
         if (!cache_.count(key)) continue;
         const MeshEdge e = MeshEdge::from_key(key);
         const double a = std::max(F_ok_[e.a] ? angle[e.a] : 0.0, F_ok_[e.b] ? angle[e.b] : 0.0);
-        if (a > theta) raise(key, a / theta, 3);
+        if (a > theta && above_floor(key, (X_.row(e.a) - X_.row(e.b)).norm())) raise(key, a / theta, 3);
       }
       // Faces: the deformed face normal against the rest face normal carried by the mean F of its corners;
       // catches a small triangle that flips although its chords stay within ε (all three edges are marked).
@@ -400,11 +449,14 @@ class Refiner {
         if (a <= theta) continue;
         ++r.faces_over_angle;
         for (int c = 0; c < 3; ++c) {
-          const std::uint64_t key = MeshEdge::of(mesh_.F(f, c), mesh_.F(f, (c + 1) % 3)).key();
-          if (cache_.count(key)) raise(key, a / theta, 3);
+          const int u = mesh_.F(f, c), v = mesh_.F(f, (c + 1) % 3);
+          const std::uint64_t key = MeshEdge::of(u, v).key();
+          if (cache_.count(key) && above_floor(key, (X_.row(u) - X_.row(v)).norm())) raise(key, a / theta, 3);
         }
       }
     }
+    for (std::uint64_t key : floored)
+      if (!over.count(key)) ++r.floored;
     bool too_short = false;
     for (const auto& [key, sk] : over) {
       const MeshEdge e = MeshEdge::from_key(key);
@@ -430,7 +482,7 @@ class Refiner {
       std::vector<std::uint64_t> keys;
       keys.reserve(k);
       for (std::size_t i = 0; i < k; ++i) keys.push_back(marks[i].second);
-      return longest_edge_closure(mesh_.V, mesh_.F, edges, std::move(keys));
+      return longest_edge_closure(split_lengths(), mesh_.F, edges, std::move(keys));
     };
     std::vector<std::uint64_t> all = closure_of(marks.size());
     if (static_cast<long long>(all.size()) <= room) return all;
@@ -465,7 +517,7 @@ class Refiner {
       img.row(i) = it->second.image.transpose();
       map.erase(it);
     }
-    Bisection b = bisect_edges(mesh_, closed);
+    Bisection b = bisect_edges(mesh_, closed, &split_lengths());
     mesh_ = std::move(b.mesh);
     std::vector<int> origin(b.face_parents.size());
     for (std::size_t j = 0; j < origin.size(); ++j) origin[j] = origin_[static_cast<std::size_t>(b.face_parents[j])];
@@ -484,6 +536,7 @@ class Refiner {
   VfsdSettings vfsd_;
   RigidMotion motion_;
   double diag_ = 1.0;
+  double noise_floor_ = 0.0;  ///< measure_noise: no relative or normal split below this deformed size
   Mesh mesh_;
   std::vector<Region> labels_;
   Positions X_;

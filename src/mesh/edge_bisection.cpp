@@ -54,7 +54,10 @@ std::vector<std::uint64_t> longest_edge_closure(const Positions& V, const Faces&
   return out;
 }
 
-Bisection bisect_edges(const Mesh& mesh, const std::vector<std::uint64_t>& closed) {
+Bisection bisect_edges(const Mesh& mesh, const std::vector<std::uint64_t>& closed, const Positions* lengths) {
+  const Positions& L = lengths ? *lengths : mesh.V;
+  VFSD_CHECK(L.rows() == mesh.V.rows(), "bisect_edges: ", L.rows(), " length positions for ", mesh.V.rows(),
+             " vertices");
   const int n = mesh.num_vertices();
   std::unordered_map<std::uint64_t, int> mid;
   mid.reserve(closed.size() * 2);
@@ -82,7 +85,7 @@ Bisection bisect_edges(const Mesh& mesh, const std::vector<std::uint64_t>& close
   };
   out.face_parents.reserve(faces.capacity());
   for (int f = 0; f < mesh.num_faces(); ++f) {
-    const int c = longest_edge_corner(mesh.V, mesh.F, f);
+    const int c = longest_edge_corner(L, mesh.F, f);
     const int p = mesh.F(f, c), q = mesh.F(f, (c + 1) % 3), o = mesh.F(f, (c + 2) % 3);
     const int m = midpoint(p, q);
     const int m_qo = midpoint(q, o), m_op = midpoint(o, p);

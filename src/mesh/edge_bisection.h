@@ -30,7 +30,9 @@ using EdgeFaces = std::unordered_map<std::uint64_t, std::vector<int>>;
 EdgeFaces edge_faces(const Faces& F);
 
 /// The closure of `marked` (edge keys) under the longest-edge rule: repeatedly, a face with a marked edge
-/// marks its longest edge (rest length; ties broken by the smaller key). Returns the closed set, sorted.
+/// marks its longest edge (length under the positions V, ties broken by the smaller key; the refinement
+/// passes the deformed positions, so faces are cut across their deformed length). Returns the closed set,
+/// sorted.
 std::vector<std::uint64_t> longest_edge_closure(const Positions& V, const Faces& F, const EdgeFaces& edges,
                                                 std::vector<std::uint64_t> marked);
 
@@ -42,8 +44,10 @@ struct Bisection {
 };
 
 /// Splits the edges `closed` (a longest_edge_closure() result; sorted keys) at their midpoints, new vertex
-/// #V + i for closed[i], positions 0.5·(a + b). \pre closed is closed under the longest-edge rule.
-Bisection bisect_edges(const Mesh& mesh, const std::vector<std::uint64_t>& closed);
+/// #V + i for closed[i], positions 0.5·(a + b). `lengths` are the positions whose edge lengths rank a face's
+/// edges (the ones the closure used; nullptr: mesh.V). Any positions give a conforming result: the rule
+/// only has to pick one edge per face consistently. \pre closed is closed under the longest-edge rule.
+Bisection bisect_edges(const Mesh& mesh, const std::vector<std::uint64_t>& closed, const Positions* lengths = nullptr);
 
 /// The longest edge of face f under the rule of longest_edge_closure (as the corner index c: the edge
 /// from F(f, c) to F(f, (c + 1) % 3)).

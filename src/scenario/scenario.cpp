@@ -87,6 +87,11 @@ class Reader {
     return j.get<int>();
   }
 
+  bool boolean(const json& j, const std::string& key) const {
+    if (!j.is_boolean()) fail(key, std::string("expected true or false, got ") + type_name(j));
+    return j.get<bool>();
+  }
+
   std::string string(const json& j, const std::string& key) const {
     if (!j.is_string()) fail(key, std::string("expected a string, got ") + type_name(j));
     return j.get<std::string>();
@@ -185,7 +190,7 @@ IntegrationSpec parse_integration(const Reader& r, const json& j) {
 
 RefineSettings parse_refine(const Reader& r, const json& j) {
   r.object(j, "refine");
-  r.only_keys(j, "refine", {"epsilon", "max_vertices", "relative", "normal_angle_deg"});
+  r.only_keys(j, "refine", {"epsilon", "max_vertices", "relative", "normal_angle_deg", "noise_factor", "split_deformed"});
   RefineSettings s;
   if (const json* e = r.optional(j, "epsilon")) s.epsilon = r.positive(*e, "refine.epsilon");
   if (const json* m = r.optional(j, "max_vertices")) {
@@ -201,6 +206,11 @@ RefineSettings parse_refine(const Reader& r, const json& j) {
     if (s.normal_angle_deg < 0.0 || s.normal_angle_deg >= 180.0)
       r.fail("refine.normal_angle_deg", detail::concat("must be in [0, 180) (0: off), got ", s.normal_angle_deg));
   }
+  if (const json* x = r.optional(j, "noise_factor")) {
+    s.noise_factor = r.number(*x, "refine.noise_factor");
+    if (s.noise_factor < 0.0) r.fail("refine.noise_factor", detail::concat("must be >= 0 (0: no floor), got ", s.noise_factor));
+  }
+  if (const json* x = r.optional(j, "split_deformed")) s.split_deformed = r.boolean(*x, "refine.split_deformed");
   return s;
 }
 
@@ -364,7 +374,9 @@ std::string scenario_to_json(const Scenario& s) {
     root["refine"] = {{"epsilon", s.refine->epsilon},
                       {"max_vertices", s.refine->max_vertices},
                       {"relative", s.refine->relative},
-                      {"normal_angle_deg", s.refine->normal_angle_deg}};
+                      {"normal_angle_deg", s.refine->normal_angle_deg},
+                      {"noise_factor", s.refine->noise_factor},
+                      {"split_deformed", s.refine->split_deformed}};
   return root.dump(2) + "\n";
 }
 

@@ -58,7 +58,8 @@ struct Scenario {
   std::optional<Eigen::Vector3d> joint;   ///< rotation centre; required by rotate and twist
   MotionSpec motion;
   IntegrationSpec integration;
-  /// "refine": {"epsilon", "max_vertices", "relative", "normal_angle_deg"} (all optional, defaults of
+  /// "refine": {"epsilon", "max_vertices", "relative", "normal_angle_deg", "noise_factor",
+  /// "split_deformed"} (all optional, defaults of
   /// RefineSettings): flow-adaptive refinement for `vfsd deform` and vfsd-refined (docs/design.md).
   std::optional<RefineSettings> refine;
 };

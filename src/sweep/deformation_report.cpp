@@ -23,11 +23,14 @@ json refinement_json(const RefineReport& rr) {
                       {"faces_over_angle", x.faces_over_angle},
                       {"added", x.added},
                       {"unsplittable", x.unsplittable},
-                      {"blocked", x.blocked}});
+                      {"blocked", x.blocked},
+                      {"floored", x.floored}});
   return {{"epsilon", rr.settings.epsilon},
           {"max_vertices", rr.settings.max_vertices},
           {"relative", rr.settings.relative},
           {"normal_angle_deg", rr.settings.normal_angle_deg},
+          {"noise_factor", rr.settings.noise_factor},
+          {"split_deformed", rr.settings.split_deformed},
           {"vertices_before", rr.vertices_before},
           {"vertices_after", rr.vertices_after},
           {"faces_before", rr.faces_before},
@@ -42,6 +45,9 @@ json refinement_json(const RefineReport& rr) {
           {"gradient_retried", rr.gradient_retried},
           {"gradient_failed", rr.gradient_failed},
           {"gradient_reason", rr.gradient_reason.empty() ? json(nullptr) : json(rr.gradient_reason)},
+          {"integration_noise", rr.integration_noise},
+          {"noise_floor", rr.noise_floor},
+          {"floored_edges", rr.floored_edges},
           {"path_lines", rr.path_lines},
           {"ms", rr.ms},
           {"rounds", rounds}};
@@ -192,6 +198,10 @@ std::string summarize_report(const json& r) {
        << " (target " << std::scientific << f["epsilon"].get<double>() << std::fixed << "), normal angle p95 "
        << f["normal_angle_p95_deg"].get<double>() << " max " << f["normal_angle_max_deg"].get<double>()
        << " deg, stop " << f["stop_reason"].get<std::string>() << ", " << f["ms"].get<double>() << " ms\n";
+    if (f.contains("noise_floor"))
+      os << "  refine    integration noise " << std::scientific << f["integration_noise"].get<double>()
+         << ", noise floor " << f["noise_floor"].get<double>() << std::fixed << " x bbox diagonal ("
+         << f["floored_edges"] << " edges over a criterion below it in the last round)\n";
     if (f.value("unsplittable_edges", 0LL) > 0)
       os << "  refine    " << f["unsplittable_edges"] << " unsplittable edges (" << f["blocked_edges"]
          << " marks left unsplit): " << f["unsplittable_reason"].get<std::string>() << "\n";

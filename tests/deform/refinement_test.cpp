@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 #include "deform/refined_vfsd_deformer.h"
@@ -99,12 +100,62 @@ TEST(Refinement, IdentityMotionAddsNothing) {
   EXPECT_EQ(r.report.stop_reason, "converged");
 }
 
+TEST(Refinement, MeasuresItsNoiseFloorAndSplitsNoRelativeOrNormalEdgeBelowIt) {
+  const auto P = coarse_cylinder();
+  const Refinement r = refine_problem(P, {.epsilon = 1e-3, .max_vertices = 100000});
+  // The measured error of the λ = 1 map: above zero, far below ε, and the floor is factor × it.
+  EXPECT_GT(r.report.integration_noise, 0.0);
+  EXPECT_LT(r.report.integration_noise, 1e-4);
+  EXPECT_DOUBLE_EQ(r.report.noise_floor, 20.0 * r.report.integration_noise);
+  // A floor above every edge leaves only the chord criterion: the same mesh as the chord criterion alone.
+  const Refinement high = refine_problem(P, {.epsilon = 1e-3, .max_vertices = 100000, .noise_factor = 1e12});
+  const Refinement chord = refine_problem(P, {.epsilon = 1e-3, .max_vertices = 100000, .relative = 0.0,
+                                              .normal_angle_deg = 0.0});
+  EXPECT_EQ(high.problem->rest.num_vertices(), chord.problem->rest.num_vertices());
+  EXPECT_EQ(high.problem->rest.F, chord.problem->rest.F);
+  long long relative_or_normal = 0;
+  for (const RefineRound& x : high.report.rounds) relative_or_normal += x.marked_relative + x.marked_normal;
+  EXPECT_EQ(relative_or_normal, 0);
+  if (r.problem->rest.num_vertices() > chord.problem->rest.num_vertices()) {
+    EXPECT_GT(high.report.floored_edges, 0);  // the criteria wanted more: the floor held them back
+    EXPECT_EQ(high.report.stop_reason, "noise_floor");
+  }
+}
+
+TEST(Refinement, CutsFacesAcrossTheirDeformedLength) {
+  // With split_deformed, every face of a refined mesh is a child of a cut along its parent's longest
+  // deformed edge; so the deformed faces come out no more elongated than when cutting by rest length.
+  const auto P = coarse_cylinder();
+  const auto worst_aspect = [](const Refinement& r) {
+    const Positions& X = r.deformed;
+    const Faces& F = r.problem->rest.F;
+    std::vector<double> aspect;
+    for (int f = 0; f < F.rows(); ++f) {
+      if (r.problem->regions.labels[F(f, 0)] != Region::Support) continue;
+      double longest = 0.0;
+      for (int c = 0; c < 3; ++c) longest = std::max(longest, (X.row(F(f, c)) - X.row(F(f, (c + 1) % 3))).norm());
+      const double area2 = (X.row(F(f, 1)) - X.row(F(f, 0))).cross(X.row(F(f, 2)) - X.row(F(f, 0))).norm();
+      aspect.push_back(longest * longest / area2);
+    }
+    std::sort(aspect.begin(), aspect.end());
+    return aspect[aspect.size() * 99 / 100];
+  };
+  const Refinement by_deformed = refine_problem(P, {.epsilon = 5e-4, .max_vertices = 100000});
+  const Refinement by_rest = refine_problem(P, {.epsilon = 5e-4, .max_vertices = 100000, .split_deformed = false});
+  EXPECT_TRUE(by_deformed.report.settings.split_deformed);
+  expect_closed_manifold(by_deformed.problem->rest);
+  EXPECT_LE(worst_aspect(by_deformed), worst_aspect(by_rest) * 1.05);
+  const double v0 = signed_volume(P->rest.V, P->rest.F);
+  EXPECT_LT(std::abs(signed_volume(by_deformed.problem->rest.V, by_deformed.problem->rest.F) - v0) / std::abs(v0), 1e-12);
+}
+
 TEST(Refinement, RejectsInvalidSettings) {
   const auto P = coarse_cylinder();
   EXPECT_THROW(refine_problem(P, {.epsilon = 0.0}), InvalidInput);
   EXPECT_THROW(refine_problem(P, {.epsilon = std::nan("")}), InvalidInput);
   EXPECT_THROW(refine_problem(P, {.max_vertices = -1}), InvalidInput);
   EXPECT_THROW(refine_problem(P, {.normal_angle_deg = 180.0}), InvalidInput);
+  EXPECT_THROW(refine_problem(P, {.noise_factor = -1.0}), InvalidInput);
 }
 
 TEST(RefinedVfsdDeformer, DeformsTheRefinedMeshForEveryAmount) {

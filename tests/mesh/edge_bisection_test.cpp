@@ -69,6 +69,45 @@ TEST(EdgeBisection, RandomRoundsStayConformingWithTheRestVolume) {
   EXPECT_LT(std::abs(signed_volume(m.V, m.F) - v0) / v0, 1e-12);
 }
 
+TEST(EdgeBisection, LengthsFromOtherPositionsPickTheCutAndStayConforming) {
+  // The refinement ranks edges by their deformed length: here an anisotropic stretch (x × 20) of the mesh,
+  // so the faces are cut across x although their rest-longest edges run along the cylinder's axis.
+  Mesh m = make_builtin_mesh("builtin:cylinder?segments=12&rings=6");
+  const double v0 = signed_volume(m.V, m.F);
+  const auto stretched = [](const Positions& V) {
+    Positions L = V;
+    L.col(0) *= 20.0;
+    return L;
+  };
+  std::mt19937 rng(11);
+  int cut_differs = 0;
+  for (int round = 0; round < 4; ++round) {
+    const Positions L = stretched(m.V);
+    const EdgeFaces ef = edge_faces(m.F);
+    std::vector<std::uint64_t> marked;
+    for (const auto& [k, faces] : ef)
+      if (std::uniform_real_distribution<double>(0.0, 1.0)(rng) < 0.15) marked.push_back(k);
+    const std::vector<std::uint64_t> closed = longest_edge_closure(L, m.F, ef, marked);
+    const std::set<std::uint64_t> in(closed.begin(), closed.end());
+    for (int f = 0; f < m.num_faces(); ++f) {
+      bool touched = false;
+      for (int c = 0; c < 3; ++c) touched = touched || in.count(MeshEdge::of(m.F(f, c), m.F(f, (c + 1) % 3)).key());
+      if (!touched) continue;
+      const int c = longest_edge_corner(L, m.F, f);
+      EXPECT_TRUE(in.count(MeshEdge::of(m.F(f, c), m.F(f, (c + 1) % 3)).key())) << "face " << f;
+      cut_differs += c != longest_edge_corner(m.V, m.F, f);
+    }
+    const Positions two = m.V.topRows(2);
+    EXPECT_THROW(bisect_edges(m, closed, &two), InvalidInput);  // wrong row count
+    const Bisection b = bisect_edges(m, closed, &L);
+    EXPECT_EQ(b.mesh.num_faces(), m.num_faces() + 2 * static_cast<int>(closed.size()));
+    m = b.mesh;
+    expect_closed_oriented_manifold(m);
+  }
+  EXPECT_GT(cut_differs, 0);  // the stretch did change which edge is cut
+  EXPECT_LT(std::abs(signed_volume(m.V, m.F) - v0) / v0, 1e-12);
+}
+
 TEST(EdgeBisection, RefusesAnUnclosedSet) {
   const Mesh m = make_builtin_mesh("builtin:box?nx=2&ny=2&nz=2");
   const EdgeFaces ef = edge_faces(m.F);

@@ -258,6 +258,23 @@ TEST(ScenarioErrors, MissingAndWrongTypes) {
   expect_invalid(j, "boundaries.inner.points[2][2]", "expected a number, got string");
 }
 
+TEST(ScenarioTest, RefineBlockKeysAndErrors) {
+  json j = valid_json();
+  j["refine"] = {{"epsilon", 2e-3}, {"noise_factor", 5.0}, {"split_deformed", false}};
+  const Scenario s = parse_scenario(j.dump(), "cases/s.json");
+  ASSERT_TRUE(s.refine.has_value());
+  EXPECT_EQ(s.refine->epsilon, 2e-3);
+  EXPECT_EQ(s.refine->noise_factor, 5.0);
+  EXPECT_FALSE(s.refine->split_deformed);
+  const Scenario back = parse_scenario(scenario_to_json(s), "cases/s.json");  // the writer keeps them
+  EXPECT_EQ(back.refine->noise_factor, 5.0);
+  EXPECT_FALSE(back.refine->split_deformed);
+  j["refine"] = {{"noise_factor", -1.0}};
+  expect_invalid(j, "refine.noise_factor", "must be >= 0");
+  j["refine"] = {{"split_deformed", 1}};
+  expect_invalid(j, "refine.split_deformed", "expected true or false, got integer");
+}
+
 TEST(ScenarioErrors, NonFiniteNumber) {
   const std::string text = valid_json().dump();
   std::string bad = text;
