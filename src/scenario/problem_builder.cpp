@@ -57,6 +57,8 @@ std::shared_ptr<Problem> build_problem(const Scenario& s, Mesh rest) {
     is.rk4_steps = s.integration.steps;
     const double diag = bounding_box_diagonal(rest.V);
     is.atol = s.integration.tolerance * diag;
+    is.h_initial = s.integration.h_initial;
+    is.h_max = s.integration.h_max;
     const bool quadratic = s.motion.type == MotionType::Twist && s.motion.quadratic_twist;
     auto problem = make_problem(s.name, std::move(rest), std::move(b), s.knob, motion, is, quadratic);
     problem->refine = s.refine;

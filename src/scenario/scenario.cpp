@@ -168,7 +168,7 @@ MotionSpec parse_motion(const Reader& r, const json& j) {
 
 IntegrationSpec parse_integration(const Reader& r, const json& j) {
   r.object(j, "integration");
-  r.only_keys(j, "integration", {"method", "tolerance", "steps"});
+  r.only_keys(j, "integration", {"method", "tolerance", "steps", "h_initial", "h_max"});
   IntegrationSpec s;
   if (const json* method = r.optional(j, "method")) {
     const std::string m = r.string(*method, "integration.method");
@@ -185,6 +185,13 @@ IntegrationSpec parse_integration(const Reader& r, const json& j) {
     s.steps = r.integer(*steps, "integration.steps");
     if (s.steps < 1) r.fail("integration.steps", detail::concat("must be >= 1, got ", s.steps));
   }
+  for (const auto& [key, value] : {std::pair{"h_initial", &s.h_initial}, std::pair{"h_max", &s.h_max}})
+    if (const json* h = r.optional(j, key)) {
+      const std::string name = std::string("integration.") + key;
+      if (s.method != IntegratorType::Dopri5) r.fail(name, "only used by method 'dopri5'");
+      *value = r.positive(*h, name);
+      if (*value > 1.0) r.fail(name, detail::concat("must be <= 1 (the time interval), got ", *value));
+    }
   return s;
 }
 
@@ -365,6 +372,9 @@ std::string scenario_to_json(const Scenario& s) {
   if (s.integration.method == IntegratorType::Dopri5) {
     integration["method"] = "dopri5";
     integration["tolerance"] = s.integration.tolerance;
+    const IntegrationSpec defaults;  // the step limits only where set, so written scenarios stay as they were
+    if (s.integration.h_initial != defaults.h_initial) integration["h_initial"] = s.integration.h_initial;
+    if (s.integration.h_max != defaults.h_max) integration["h_max"] = s.integration.h_max;
   } else {
     integration["method"] = "rk4";
     integration["steps"] = s.integration.steps;

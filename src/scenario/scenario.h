@@ -38,6 +38,11 @@ struct IntegrationSpec {
   IntegratorType method = IntegratorType::Dopri5;
   double tolerance = 1e-7;   ///< DOPRI5 absolute tolerance relative to the bbox diagonal
   int steps = 50;            ///< RK4 fixed step count
+  /// DOPRI5 first and largest step in t ∈ [0, 1] ("integration.h_initial", "integration.h_max"; defaults
+  /// 0.1 and 0.25 as IntegratorSettings). On smooth real-mesh supports nearly every path line takes the
+  /// 5 steps these allow; larger ones cut the evaluations there (docs/method.md §4h).
+  double h_initial = 0.1;
+  double h_max = 0.25;
 };
 
 struct Scenario {

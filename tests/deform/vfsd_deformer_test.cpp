@@ -62,6 +62,19 @@ TEST(VfsdDeformer, DeterministicAcrossThreadCounts) {
   EXPECT_EQ(one.integration->evaluations, two.integration->evaluations);
 }
 
+TEST(VfsdDeformer, ScenarioStepLimitsReachTheIntegrator) {
+  // "integration.h_initial" / "h_max" (docs/design.md): the problem's DOPRI5 gets them, and larger steps
+  // on this smooth support take fewer evaluations for positions within the tolerance's reach of the default.
+  const auto P = test::cylinder_problem();
+  const auto Q = test::cylinder_problem({.integration = R"({"method":"dopri5","tolerance":1e-7,"h_initial":0.5,"h_max":1.0})"});
+  EXPECT_EQ(Q->integration.h_initial, 0.5);
+  EXPECT_EQ(Q->integration.h_max, 1.0);
+  EXPECT_EQ(P->integration.h_max, IntegratorSettings{}.h_max);
+  const DeformResult a = run(P), b = run(Q);
+  EXPECT_LT(b.integration->evaluations, a.integration->evaluations);
+  EXPECT_LT((a.positions - b.positions).rowwise().norm().maxCoeff(), 1e-4 * P->bbox_diagonal);
+}
+
 TEST(VfsdDeformer, VolumeOnClosedCylinderIsSecondOrderInEdgeLength) {
   // docs/method.md §8.23. Measured (this implementation, DOPRI5 1e-7): 60° bend +5.5e-4 (32×40) and
   // +1.3e-4 (64×80); translation +6.1e-4 and +1.5e-4: ratios ≈ 4, the O(h²) of docs/method.md §0.5.

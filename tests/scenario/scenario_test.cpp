@@ -275,6 +275,26 @@ TEST(ScenarioTest, RefineBlockKeysAndErrors) {
   expect_invalid(j, "refine.split_deformed", "expected true or false, got integer");
 }
 
+TEST(ScenarioTest, IntegrationStepLimits) {
+  json j = valid_json();
+  EXPECT_EQ(parse_scenario(j.dump(), "cases/s.json").integration.h_max, 0.25);  // IntegratorSettings' default
+  EXPECT_EQ(scenario_to_json(parse_scenario(j.dump(), "cases/s.json")).find("h_max"), std::string::npos);
+  j["integration"]["h_initial"] = 0.5;
+  j["integration"]["h_max"] = 1.0;
+  const Scenario s = parse_scenario(j.dump(), "cases/s.json");
+  EXPECT_EQ(s.integration.h_initial, 0.5);
+  EXPECT_EQ(s.integration.h_max, 1.0);
+  const Scenario back = parse_scenario(scenario_to_json(s), "cases/s.json");
+  EXPECT_EQ(back.integration.h_initial, 0.5);
+  EXPECT_EQ(back.integration.h_max, 1.0);
+  j["integration"]["h_max"] = 1.5;
+  expect_invalid(j, "integration.h_max", "must be <= 1");
+  j["integration"]["h_max"] = 0.0;
+  expect_invalid(j, "integration.h_max", "must be > 0");
+  j["integration"] = {{"method", "rk4"}, {"h_initial", 0.2}};
+  expect_invalid(j, "integration.h_initial", "only used by method 'dopri5'");
+}
+
 TEST(ScenarioErrors, NonFiniteNumber) {
   const std::string text = valid_json().dump();
   std::string bad = text;
