@@ -67,8 +67,9 @@ PYEOF
 # FIG_ROW_METHODS (default vfsd, vfsd-refined and the Laplacian and ARAP baselines) and the volume,
 # self-intersection and distortion metrics; one image per method, all from the camera of VFSD's mesh,
 # with the volume change, new self-intersections and flipped faces under each; and the row
-# $OUT/LABEL_comparison.png. vfsd-refined's mesh has more vertices than the scenario's rest mesh, so it is
-# drawn as a plain mesh (no region colours). FIGURES_SKIP_COMPARE=1 skips it.
+# $OUT/LABEL_comparison.png. vfsd-refined's mesh has more vertices than the scenario's rest mesh: it is
+# drawn over its refined rest mesh (METHOD_rest.off, `vfsd render --rest-mesh`), regions computed there.
+# FIGURES_SKIP_COMPARE=1 skips it.
 method_row() {
   local label="$1" title="$2"
   shift 2
@@ -83,14 +84,10 @@ method_row() {
   for m in $methods; do
     [ -f "$cmp/${m}_1.off" ] || continue
     caption=$("$PY" "$ROOT/paper_figures/caption.py" "$cmp/cells.csv" "$m")
-    if [ "$m" = vfsd-refined ]; then
-      "$VFSD" render "$cmp/${m}_1.off" -W 480 -H 400 -o "$OUT/${label}_row_${m}.png" -q --color none \
-        --fit-mesh "$cmp/vfsd_1.off" --zoom 0.9 --title "$m" --caption "$caption" "$@"
-      echo "  ${label}_row_${m}.png"
-    else
-      RW=480 RH=400 render "${label}_row_${m}.png" --deformed "$cmp/${m}_1.off" --color labels \
-        --fit-mesh "$cmp/vfsd_1.off" --zoom 0.9 --title "$m" --caption "$caption" "$@"
-    fi
+    local rest=()
+    [ -f "$cmp/${m}_rest.off" ] && rest=(--rest-mesh "$cmp/${m}_rest.off")
+    RW=480 RH=400 render "${label}_row_${m}.png" "${rest[@]}" --deformed "$cmp/${m}_1.off" --color labels \
+      --fit-mesh "$cmp/vfsd_1.off" --zoom 0.9 --title "$m" --caption "$caption" "$@"
     images+=("$OUT/${label}_row_${m}.png")
   done
   [ "${#images[@]}" -gt 0 ] && "$PY" "$ROOT/paper_figures/montage.py" "$OUT/${label}_comparison.png" --columns 3 \

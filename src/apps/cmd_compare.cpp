@@ -139,9 +139,11 @@ Command add_compare_command(CLI::App& root) {
             rs.resume = opt->resume;
             rs.make_method = [mo](const std::string& name) { return make_deformer(name, mo); };
             rs.on_result = [&dir](const sweep::Cell& cell, const Problem& problem, const std::string& method,
-                                  const DeformResult& result, const Problem&) {
+                                  const DeformResult& result, const Problem& prepared) {
               const std::string name = method + "_" + amount_tag(cell.amount) + ".off";
               write_mesh(dir / name, Mesh{result.positions, problem.rest.F});
+              // A method that changes the mesh (vfsd-refined): its rest mesh too, for `vfsd render --rest-mesh`.
+              if (&problem != &prepared) write_mesh(dir / (method + "_rest.off"), problem.rest);
             };
             rs.build_type = sweep::compiled_build_type();
             // The cell count and ETA on a terminal only; the table below is the command's output.

@@ -32,6 +32,7 @@ struct RenderOptions {
   double fov = 30.0;
   std::string fit = "auto";
   std::string fit_mesh;
+  std::string rest_mesh;
   bool no_boundaries = false;
   bool mark_bands = false;
   bool control_points = false;
@@ -63,6 +64,9 @@ void add_render_options(CLI::App* app, RenderOptions& opt) {
   app->add_option("input", opt.input, "mesh file (.off .ply .obj .stl), builtin:NAME?.. spec, or scenario .json")
       ->required();
   app->add_option("--deformed,-d", opt.deformed, "deformed mesh (same vertices as the rest mesh) to draw instead");
+  app->add_option("--rest-mesh", opt.rest_mesh,
+                  "scenario input: this rest mesh instead of the scenario's (e.g. vfsd-refined's refined rest mesh, "
+                  "which vfsd compare writes as METHOD_rest.off), regions computed on it");
   app->add_option("--color,-c", opt.color,
                   "auto (labels for a scenario, none for a mesh; the default), labels (regions; scenario only), "
                   "distortion (conformal sigma1/sigma2), area (A'/A), displacement, none");
@@ -125,11 +129,13 @@ render::SceneSettings scene_settings(const RenderOptions& o) {
 render::SceneInput load_scene_input(const RenderOptions& o) {
   render::SceneInput in;
   if (is_scenario(o.input)) {
-    const Scenario scenario = load_scenario(o.input);
+    Scenario scenario = load_scenario(o.input);
+    if (!o.rest_mesh.empty()) scenario.mesh = o.rest_mesh;
     auto problem = build_problem(scenario);
     in.rest = problem->rest;
     in.scenario = render::SceneScenario{std::move(problem), scenario.knob, scenario.joint};
   } else {
+    VFSD_CHECK(o.rest_mesh.empty(), "--rest-mesh: needs a scenario input, got '", o.input, "'");
     in.rest = load_mesh(o.input);
   }
   if (!o.deformed.empty()) {

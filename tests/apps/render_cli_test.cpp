@@ -63,6 +63,34 @@ TEST(RenderCli, HeatMapOfDeformedMeshRenders) {
   EXPECT_EQ(png_size(png), (std::pair<long, long>{64, 48}));
 }
 
+TEST(RenderCli, RefinedMeshRendersOverItsRestMesh) {
+  // vfsd compare writes a connectivity-changing method's rest mesh beside its deformed one; render takes
+  // it as the scenario's rest mesh, so the refined result is drawn with its regions like every method.
+  const fs::path dir = out_dir() / "refined_compare", png = out_dir() / "refined.png";
+  fs::remove_all(dir);
+  const cli::CliRun c = cli::vfsd("compare " + box_scenario() + " --methods vfsd-refined --amounts 1 -o " + dir.string());
+  ASSERT_EQ(c.code, 0) << c.out;
+  const fs::path rest = dir / "vfsd-refined_rest.off", bent = dir / "vfsd-refined_1.off";
+  ASSERT_TRUE(fs::exists(rest));
+  ASSERT_TRUE(fs::exists(bent));
+  const auto vertices = [](const fs::path& off) {  // the OFF header's vertex count
+    std::ifstream in(off);
+    std::string magic;
+    long v = -1;
+    in >> magic >> v;
+    return v;
+  };
+  EXPECT_EQ(vertices(rest), vertices(bent));
+  const cli::CliRun plain = cli::vfsd("render " + box_scenario() + " -d " + bent.string() + " --engine null -q -o " +
+                                      png.string());
+  EXPECT_EQ(plain.code, 2) << plain.out;  // more vertices than the scenario's rest mesh
+  const cli::CliRun r = cli::vfsd("render " + box_scenario() + " --rest-mesh " + rest.string() + " -d " + bent.string() +
+                                  " -c labels -q -W 64 -H 48 -o " + png.string());
+  if (no_gl(r)) GTEST_SKIP() << r.out;
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(png_size(png), (std::pair<long, long>{64, 48}));
+}
+
 TEST(RenderCli, BadInputExitsTwoWithOneLineNamingItAndWritesNothing) {
   struct Case {
     std::string args, named;
@@ -73,7 +101,7 @@ TEST(RenderCli, BadInputExitsTwoWithOneLineNamingItAndWritesNothing) {
                         Case{s + " --range 3,1", "--range"}, Case{s + " --view 1,0", "--view"},
                         Case{s + " -d 'builtin:box'", "builtin:box"}, Case{"'builtin:box' -c labels", "labels"},
                         Case{s + " -c area", "--deformed"}, Case{s + " --engine vulkan", "vulkan"},
-                        Case{s + " --eye 1,2,3", "--target"},
+                        Case{s + " --eye 1,2,3", "--target"}, Case{"'builtin:box' --rest-mesh r.off", "--rest-mesh"},
                         Case{"/nonexistent/scene.json", "/nonexistent/scene.json"}}) {
     const fs::path png = out_dir() / "bad.png";
     fs::remove(png);
