@@ -124,7 +124,7 @@ TEST(Refinement, MeasuresItsNoiseFloorAndSplitsNoRelativeOrNormalEdgeBelowIt) {
 
 TEST(Refinement, CutsFacesAcrossTheirDeformedLength) {
   // With split_deformed, every face of a refined mesh is a child of a cut along its parent's longest
-  // deformed edge; so the deformed faces come out no more elongated than when cutting by rest length.
+  // deformed edge; so the deformed faces come out less elongated than when cutting by rest length.
   const auto P = coarse_cylinder();
   const auto worst_aspect = [](const Refinement& r) {
     const Positions& X = r.deformed;
@@ -140,11 +140,12 @@ TEST(Refinement, CutsFacesAcrossTheirDeformedLength) {
     std::sort(aspect.begin(), aspect.end());
     return aspect[aspect.size() * 99 / 100];
   };
-  const Refinement by_deformed = refine_problem(P, {.epsilon = 5e-4, .max_vertices = 100000});
-  const Refinement by_rest = refine_problem(P, {.epsilon = 5e-4, .max_vertices = 100000, .split_deformed = false});
+  const Refinement by_deformed = refine_problem(P, {.epsilon = 1e-3, .max_vertices = 100000});
+  const Refinement by_rest = refine_problem(P, {.epsilon = 1e-3, .max_vertices = 100000, .split_deformed = false});
   EXPECT_TRUE(by_deformed.report.settings.split_deformed);
   expect_closed_manifold(by_deformed.problem->rest);
-  EXPECT_LE(worst_aspect(by_deformed), worst_aspect(by_rest) * 1.05);
+  // Measured: p99 of longest² / (2 area) 77 with deformed cuts against 177 with rest cuts.
+  EXPECT_LT(worst_aspect(by_deformed), 0.75 * worst_aspect(by_rest));
   const double v0 = signed_volume(P->rest.V, P->rest.F);
   EXPECT_LT(std::abs(signed_volume(by_deformed.problem->rest.V, by_deformed.problem->rest.F) - v0) / std::abs(v0), 1e-12);
 }
