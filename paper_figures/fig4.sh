@@ -27,8 +27,8 @@ fig4_scene() {  # NAME SUBSTITUTE LABEL VIEW UP [FIT]  (FIT: moving = zoom on th
     [ -f "$cmp/${m}_1.off" ] || continue
     local caption
     caption=$("$PY" "$ROOT/paper_figures/caption.py" "$cmp/cells.csv" "$m")
-    RW=480 RH=400 render "fig4_${label}_row_${m}.png" --deformed "$cmp/${m}_1.off" --color labels \
-      --view="$view" --up="$up" "${rowfit[@]}" --zoom 0.9 --title "$m" --caption "$caption"
+    method_panel "fig4_${label}_row_${m}.png" "$cmp" "$m" --view="$view" --up="$up" "${rowfit[@]}" --zoom 0.9 \
+      --title "$m" --caption "$caption"
   done
   "$PY" "$ROOT/paper_figures/montage.py" "$OUT/fig4_${label}_comparison.png" --columns 5 \
     "Fig. 4 $label: VFSD vs baselines (under each: volume change, new self-intersections)$SUBST" \

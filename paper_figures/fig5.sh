@@ -29,7 +29,7 @@ if "$VFSD" compare --help > /dev/null 2>&1 && [ "${FIGURES_SKIP_COMPARE:-0}" != 
   methods=$(tail -n +2 "$cmp/cells.csv" 2>/dev/null | cut -d, -f4 | sort -u)
   for m in $methods; do
     [ -f "$cmp/${m}_1.off" ] || continue
-    RW=480 RH=400 render "fig5_row_${m}.png" --deformed "$cmp/${m}_1.off" --color labels --zoom 0.9 \
+    method_panel "fig5_row_${m}.png" "$cmp" "$m" --zoom 0.9 \
       --title "$m" --caption "$("$PY" "$ROOT/paper_figures/caption.py" "$cmp/cells.csv" "$m")"
   done
   "$PY" "$ROOT/paper_figures/montage.py" "$OUT/fig5_comparison.png" --columns 5 \

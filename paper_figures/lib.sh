@@ -63,13 +63,22 @@ else:
 PYEOF
 }
 
+# method_panel OUT_NAME CMP_DIR METHOD [render options...]: METHOD's mesh at amount 1 from the `vfsd compare`
+# folder CMP_DIR, drawn over $SCEN with region colours (480×400); over the method's own rest mesh where it
+# changed the mesh (CMP_DIR/METHOD_rest.off, vfsd-refined: `vfsd render --rest-mesh`, regions computed there).
+method_panel() {
+  local name="$1" cmp="$2" m="$3"
+  shift 3
+  local rest=()
+  [ -f "$cmp/${m}_rest.off" ] && rest=(--rest-mesh "$cmp/${m}_rest.off")
+  RW=480 RH=400 render "$name" "${rest[@]}" --deformed "$cmp/${m}_1.off" --color labels "$@"
+}
+
 # method_row LABEL TITLE [render options...]: `vfsd compare` of $SCEN at amount 1 with the methods
 # FIG_ROW_METHODS (default vfsd, vfsd-refined and the Laplacian and ARAP baselines) and the volume,
 # self-intersection and distortion metrics; one image per method, all from the camera of VFSD's mesh,
 # with the volume change, new self-intersections and flipped faces under each; and the row
-# $OUT/LABEL_comparison.png. vfsd-refined's mesh has more vertices than the scenario's rest mesh: it is
-# drawn over its refined rest mesh (METHOD_rest.off, `vfsd render --rest-mesh`), regions computed there.
-# FIGURES_SKIP_COMPARE=1 skips it.
+# $OUT/LABEL_comparison.png (method_panel each). FIGURES_SKIP_COMPARE=1 skips it.
 method_row() {
   local label="$1" title="$2"
   shift 2
@@ -84,10 +93,8 @@ method_row() {
   for m in $methods; do
     [ -f "$cmp/${m}_1.off" ] || continue
     caption=$("$PY" "$ROOT/paper_figures/caption.py" "$cmp/cells.csv" "$m")
-    local rest=()
-    [ -f "$cmp/${m}_rest.off" ] && rest=(--rest-mesh "$cmp/${m}_rest.off")
-    RW=480 RH=400 render "${label}_row_${m}.png" "${rest[@]}" --deformed "$cmp/${m}_1.off" --color labels \
-      --fit-mesh "$cmp/vfsd_1.off" --zoom 0.9 --title "$m" --caption "$caption" "$@"
+    method_panel "${label}_row_${m}.png" "$cmp" "$m" --fit-mesh "$cmp/vfsd_1.off" --zoom 0.9 --title "$m" \
+      --caption "$caption" "$@"
     images+=("$OUT/${label}_row_${m}.png")
   done
   [ "${#images[@]}" -gt 0 ] && "$PY" "$ROOT/paper_figures/montage.py" "$OUT/${label}_comparison.png" --columns 3 \

@@ -4,7 +4,8 @@
 # Each figure's spec is paper_figures/figN.sh (sourced with the helpers of paper_figures/lib.sh);
 # paper_figures/README.md lists them.
 # Builds what is missing first (scripts/setup.sh, scripts/build.sh); generates datasets/ with
-# scripts/datasets.sh when it is missing (else the specs substitute builtin shapes and say so).
+# scripts/datasets.sh when a scenario a figure names is missing from it (if that fails, the specs
+# substitute builtin shapes and say so).
 # Env: BUILD_DIR (default build), FIGURES_OUT (default paper_figures/out), FIG_W / FIG_H (800×600),
 #      FIGURES_ONLY="1 4" (only these figures; "table1" for the table), FIGURES_SKIP_SETUP=1,
 #      FIGURES_SKIP_DATASETS=1, FIGURES_SKIP_COMPARE=1 (no baselines: VFSD only).
@@ -31,8 +32,14 @@ if ! "$VFSD" render --help > /dev/null 2>&1; then
 fi
 "$VFSD" render --help > /dev/null 2>&1 || { echo "figures: $VFSD has no render command (is VFSD_WITH_GL on and libpng installed?)" >&2; exit 1; }
 
-if [ ! -d "$DATASETS/scenarios" ] && [ "${FIGURES_SKIP_DATASETS:-0}" != 1 ] && [ -x "$ROOT/scripts/datasets.sh" ]; then
-  echo "figures: datasets/ missing; running scripts/datasets.sh (scaling series and deform runs skipped)"
+# Every scenario a figure names (`scene NAME ...` in paper_figures/*.sh): a datasets/ that holds only some
+# of them (the quick regression suite generates four) is completed, not silently substituted.
+missing_scenes=()
+for name in $(sed -n 's/^ *\(scene\|fig4_scene\) \([a-z0-9_]*\) .*/\2/p' "$ROOT"/paper_figures/fig*.sh "$0" | sort -u); do
+  [ -f "$DATASETS/scenarios/$name.json" ] || missing_scenes+=("$name")
+done
+if [ "${#missing_scenes[@]}" -gt 0 ] && [ "${FIGURES_SKIP_DATASETS:-0}" != 1 ] && [ -x "$ROOT/scripts/datasets.sh" ]; then
+  echo "figures: ${#missing_scenes[@]} scenarios missing from datasets/ (${missing_scenes[*]}); running scripts/datasets.sh (scaling series and deform runs skipped)"
   BUILD_DIR="$BUILD" DATASETS_DIR="$DATASETS" DATASETS_SKIP_SCALING=1 DATASETS_SKIP_DEFORM=1 "$ROOT/scripts/datasets.sh" \
     || echo "figures: scripts/datasets.sh failed; builtin substitutes are used where scenarios are missing" >&2
 fi
