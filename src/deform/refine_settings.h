@@ -90,7 +90,7 @@ struct RefineReport {
   double integration_noise = 0.0;
   double noise_floor = 0.0;           ///< noise_factor × integration_noise (× diagonal), the floor applied
   long long floored_edges = 0;        ///< RefineRound::floored of the last round
-  long long path_lines = 0;           ///< midpoints integrated (support midpoints; others are closed form)
+  long long path_lines = 0;           ///< path lines integrated: support midpoints (others are closed form) and the noise sample
   double ms = 0.0;                    ///< wall time of the refinement (λ = 1 deformation included)
 };
 

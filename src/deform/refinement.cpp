@@ -113,7 +113,7 @@ class Refiner {
       std::vector<std::pair<double, std::uint64_t>> marks;
       const bool too_short = mark(edges, r, marks);
       report_.epsilon_reached = r.max_deviation;
-      r.blocked = drop_blocked(edges, marks, unsplittable_);
+      r.blocked = drop_blocked(edges, marks);
       report_.floored_edges = r.floored;
       if (marks.empty()) {
         report_.rounds.push_back(r);
@@ -136,7 +136,7 @@ class Refiner {
       for (;;) {
         closed = within_budget(edges, marks);
         if (closed.empty() || map_closure(edges, closed, r)) break;
-        r.blocked += drop_blocked(edges, marks, unsplittable_);
+        r.blocked += drop_blocked(edges, marks);
         if (marks.empty()) {
           closed.clear();
           break;
@@ -154,16 +154,15 @@ class Refiner {
     }
   }
 
-  /// Removes the marks that cannot be split: the edges `seeds` (unsplittable or thin) and, by the
-  /// longest-edge rule, every edge of a face whose longest edge cannot be split (the closure would have to
-  /// split it). The closure of the remaining marks then contains no seed edge: a face reached through an
-  /// edge that is not blocked has a longest edge that is not blocked. Returns the number of marks removed.
-  long long drop_blocked(const EdgeFaces& edges, std::vector<std::pair<double, std::uint64_t>>& marks,
-                         const std::unordered_set<std::uint64_t>& seeds) const {
-    if (seeds.empty()) return 0;
+  /// Removes the marks that cannot be split: unsplittable edges and, by the longest-edge rule, every
+  /// edge of a face whose longest edge cannot be split (the closure would have to split it). The closure
+  /// of the remaining marks then contains no unsplittable edge: a face reached through an edge that is
+  /// not blocked has a longest edge that is not blocked. Returns the number of marks removed.
+  long long drop_blocked(const EdgeFaces& edges, std::vector<std::pair<double, std::uint64_t>>& marks) const {
+    if (unsplittable_.empty()) return 0;
     std::unordered_set<std::uint64_t> blocked;
     std::vector<std::uint64_t> work;
-    for (std::uint64_t k : seeds)
+    for (std::uint64_t k : unsplittable_)
       if (edges.count(k) && blocked.insert(k).second) work.push_back(k);
     while (!work.empty()) {
       const std::uint64_t k = work.back();
