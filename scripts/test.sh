@@ -42,11 +42,13 @@ if [ $sanitize -eq 1 ]; then
     # and Python tests need the whole build (cmake --install, the module). The two accuracy tests against
     # a 2000-step RK4 reference of every support vertex are pure arithmetic on fixed arrays (no input, no
     # allocation that varies) and took two of the subset's five minutes under the sanitizers; the normal
-    # build runs them. So do two refinement tests that refine the same cylinder five times between them
-    # (213 s and 96 s under the sanitizers): the code they reach (noise floor, deformed-length cuts) runs
-    # there in Refinement.TerminatesConformingWithTheRestGeometryAndRegions.
+    # build runs them. So do three refinement tests that refine the same cylinder four or five times each
+    # (213 s and 96 s under the sanitizers for the first two): the noise floor and deformed-length cuts
+    # run there in Refinement.TerminatesConformingWithTheRestGeometryAndRegions; the coherent re-run
+    # (RunsANoiseLimitedRefinement...) reuses the integrator and bisection code that test reaches.
     exclude="_NOT_BUILT|^package_|^python_|Integrator.Dopri5MeetsItsToleranceOnTheCylinderBend|LaneDriver.AccurateAgainstRk4Reference"
     exclude+="|Refinement.CutsFacesAcrossTheirDeformedLength|Refinement.MeasuresItsNoiseFloorAndSplitsNoRelativeOrNormalEdgeBelowIt"
+    exclude+="|Refinement.RunsANoiseLimitedRefinementAgainOnOneStepSequence"
   else
     "$root/scripts/build.sh" "${flags[@]}"
   fi

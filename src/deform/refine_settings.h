@@ -36,6 +36,16 @@ struct RefineSettings {
   /// flip; cut along the deformed length, faces become well shaped where it matters, the deformed mesh
   /// (docs/method.md "Flow-adaptive refinement"). Default true (scenario "refine.split_deformed").
   bool split_deformed = true;
+  /// Coherent integration (docs/method.md "Flow-adaptive refinement", item 10). DOPRI5 gives every path
+  /// line its own step sequence, so neighbouring vertices carry independent errors, and a refinement that
+  /// reaches faces as small as that noise stops at the noise floor (stop reason "noise_floor") with faces
+  /// whose orientation the noise decides. Such a refinement is run again with RK4 at one step sequence for
+  /// every path line: its errors are correlated between neighbours, the discrete map is smooth at every
+  /// scale, the floor is 0, and the refined problem integrates with that RK4 from then on.
+  /// -1 (default): the smallest step count of {25, 50, 100, 200, 400} whose error on the noise sample is at
+  /// most the adaptive run's (400 if none is); 0: never (keep the floor's result); N >= 1: N steps.
+  /// Only for problems that integrate with DOPRI5 (scenario "refine.coherent_steps").
+  int coherent_steps = -1;
   /// Edges shorter than this fraction of the diagonal at rest are never split. Default 1e-6.
   double min_edge = 1e-6;
   /// At most this many rounds. Default 40.
@@ -90,8 +100,16 @@ struct RefineReport {
   double integration_noise = 0.0;
   double noise_floor = 0.0;           ///< noise_factor × integration_noise (× diagonal), the floor applied
   long long floored_edges = 0;        ///< RefineRound::floored of the last round
+  /// The coherent re-run (RefineSettings::coherent_steps), when it ran: the RK4 step count the refined
+  /// problem integrates with (0: the problem's own integrator was kept), that RK4's error on the noise
+  /// sample (× 1/diagonal, against the same atol / 100 reference as integration_noise), and the adaptive
+  /// refinement it replaced (its vertices, floored edges and time; its integration_noise is kept above).
+  int coherent_steps = 0;
+  double coherent_error = 0.0;
+  long long adaptive_vertices = 0, adaptive_floored_edges = 0;
+  double adaptive_ms = 0.0;
   long long path_lines = 0;           ///< path lines integrated: support midpoints (others are closed form) and the noise sample
-  double ms = 0.0;                    ///< wall time of the refinement (λ = 1 deformation included)
+  double ms = 0.0;                    ///< wall time of the refinement (λ = 1 deformation included; both runs when coherent)
 };
 
 }  // namespace vfsd

@@ -23,6 +23,7 @@ void RefineSettings::validate() const {
   VFSD_CHECK(std::isfinite(noise_factor) && noise_factor >= 0.0, "refine: noise_factor must be >= 0 (0: no floor), got ",
              noise_factor);
   VFSD_CHECK(std::isfinite(min_edge) && min_edge >= 0.0, "refine: min_edge must be >= 0, got ", min_edge);
+  VFSD_CHECK(coherent_steps >= -1, "refine: coherent_steps must be >= -1 (-1: auto, 0: never), got ", coherent_steps);
   VFSD_CHECK(max_rounds >= 1, "refine: max_rounds must be >= 1, got ", max_rounds);
 }
 
@@ -98,6 +99,26 @@ class Refiner {
     report_.ms = watch.elapsed_ms();
     out.report = report_;
     return out;
+  }
+
+  /// The error of RK4 with `steps` steps on the noise sample (× 1/diagonal), against the atol / 100
+  /// reference of measure_noise; infinity where it fails or where no reference was measured.
+  double rk4_sample_error(int steps) const {
+    if (sample_.empty()) return std::numeric_limits<double>::infinity();
+    Problem rk4 = *P_;
+    rk4.integration.method = Integrator::Rk4;
+    rk4.integration.rk4_steps = steps;
+    Positions out = P_->rest.V;
+    std::vector<PathStats> stats(sample_.size());
+    std::vector<unsigned char> violation(sample_.size(), 0);
+    try {
+      integrate_vfsd_path_lines(rk4, motion_, P_->rest.V, sample_, out, stats, violation, vfsd_);
+    } catch (const IntegrationFailure&) {
+      return std::numeric_limits<double>::infinity();
+    }
+    double err = 0.0;
+    for (int v : sample_) err = std::max(err, (out.row(v) - sample_reference_.row(v)).norm());
+    return err / diag_;
   }
 
  private:
@@ -309,6 +330,8 @@ class Refiner {
   /// normal criteria. The path lines of neighbouring vertices take their own adaptive step sequences, so
   /// their errors are independent: an edge not much longer than the error has a meaningless direction.
   void measure_noise() {
+    // RK4 integrates every path line with one step sequence: its errors are correlated, no floor.
+    if (P_->integration.method == Integrator::Rk4) return;
     std::vector<int> support;
     for (int v = 0; v < static_cast<int>(labels_.size()); ++v)
       if (labels_[v] == Region::Support) support.push_back(v);
@@ -327,6 +350,8 @@ class Refiner {
     try {
       integrate_vfsd_path_lines(tight, motion_, mesh_.V, rows, out, stats, violation, vfsd_);
       for (int v : rows) noise = std::max(noise, (out.row(v) - X_.row(v)).norm());
+      sample_ = rows;
+      sample_reference_ = std::move(out);
     } catch (const IntegrationFailure&) {
       noise = 100.0 * P_->integration.atol;  // the tighter run fails: the old fixed floor
     }
@@ -536,6 +561,8 @@ class Refiner {
   RigidMotion motion_;
   double diag_ = 1.0;
   double noise_floor_ = 0.0;  ///< measure_noise: no relative or normal split below this deformed size
+  std::vector<int> sample_;     ///< measure_noise: the support vertices of the noise sample
+  Positions sample_reference_;  ///< their path lines at atol / 100 (rows of sample_), for rk4_sample_error
   Mesh mesh_;
   std::vector<Region> labels_;
   Positions X_;
@@ -553,7 +580,36 @@ class Refiner {
 Refinement refine_problem(std::shared_ptr<const Problem> problem, const RefineSettings& settings,
                           const VfsdSettings& vfsd) {
   VFSD_CHECK(problem != nullptr, "refine: no problem given");
-  return Refiner(std::move(problem), settings, vfsd).run();
+  Refiner adaptive(problem, settings, vfsd);
+  Refinement out = adaptive.run();
+  const RefineReport& a = out.report;
+  if (settings.coherent_steps == 0 || a.stop_reason != "noise_floor" || problem->integration.method != Integrator::Dopri5)
+    return out;
+  // Noise-limited: run again on one step sequence for every path line (RefineSettings::coherent_steps).
+  int steps = settings.coherent_steps;
+  double error = 0.0;
+  if (steps > 0) {
+    error = adaptive.rk4_sample_error(steps);
+  } else {
+    for (int n : {25, 50, 100, 200, 400}) {
+      steps = n;
+      error = adaptive.rk4_sample_error(n);
+      if (error <= a.integration_noise) break;
+    }
+  }
+  auto coherent = std::make_shared<Problem>(*problem);
+  coherent->integration.method = Integrator::Rk4;
+  coherent->integration.rk4_steps = steps;
+  Refinement c = Refiner(std::move(coherent), settings, vfsd).run();
+  c.report.coherent_steps = steps;
+  c.report.coherent_error = error;
+  c.report.integration_noise = a.integration_noise;
+  c.report.adaptive_vertices = a.vertices_after;
+  c.report.adaptive_floored_edges = a.floored_edges;
+  c.report.adaptive_ms = a.ms;
+  c.report.path_lines += a.path_lines;
+  c.report.ms += a.ms;
+  return c;
 }
 
 }  // namespace vfsd

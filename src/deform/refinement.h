@@ -10,7 +10,9 @@
 /// longest-edge bisection (mesh/edge_bisection.h), and only the new vertices are mapped. The rest mesh keeps
 /// its geometry (new vertices are midpoints of rest edges: the same surface and volume), original vertices
 /// keep their indices, new ones are appended. The refined problem is then deformed like any other, for every
-/// amount (the refinement is computed for λ = 1 and reused).
+/// amount (the refinement is computed for λ = 1 and reused). A DOPRI5 refinement that stops at the noise
+/// floor is run again with RK4 on one step sequence for every path line (RefineSettings::coherent_steps),
+/// and the refined problem then integrates with that RK4.
 ///
 /// Regions of a new vertex: the continuous region function at its rest position: the inner band where the
 /// inner tube holds it, the outer band where the outer tube does, otherwise the label of a non-band end of

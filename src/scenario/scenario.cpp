@@ -197,7 +197,8 @@ IntegrationSpec parse_integration(const Reader& r, const json& j) {
 
 RefineSettings parse_refine(const Reader& r, const json& j) {
   r.object(j, "refine");
-  r.only_keys(j, "refine", {"epsilon", "max_vertices", "relative", "normal_angle_deg", "noise_factor", "split_deformed"});
+  r.only_keys(j, "refine", {"epsilon", "max_vertices", "relative", "normal_angle_deg", "noise_factor", "split_deformed",
+                               "coherent_steps"});
   RefineSettings s;
   if (const json* e = r.optional(j, "epsilon")) s.epsilon = r.positive(*e, "refine.epsilon");
   if (const json* m = r.optional(j, "max_vertices")) {
@@ -218,6 +219,12 @@ RefineSettings parse_refine(const Reader& r, const json& j) {
     if (s.noise_factor < 0.0) r.fail("refine.noise_factor", detail::concat("must be >= 0 (0: no floor), got ", s.noise_factor));
   }
   if (const json* x = r.optional(j, "split_deformed")) s.split_deformed = r.boolean(*x, "refine.split_deformed");
+  if (const json* x = r.optional(j, "coherent_steps")) {
+    const long long n = r.integer(*x, "refine.coherent_steps");
+    if (n < -1 || n > 100000)
+      r.fail("refine.coherent_steps", detail::concat("must be -1 (auto), 0 (never) or 1..100000 RK4 steps, got ", n));
+    s.coherent_steps = static_cast<int>(n);
+  }
   return s;
 }
 
@@ -386,7 +393,8 @@ std::string scenario_to_json(const Scenario& s) {
                       {"relative", s.refine->relative},
                       {"normal_angle_deg", s.refine->normal_angle_deg},
                       {"noise_factor", s.refine->noise_factor},
-                      {"split_deformed", s.refine->split_deformed}};
+                      {"split_deformed", s.refine->split_deformed},
+                      {"coherent_steps", s.refine->coherent_steps}};
   return root.dump(2) + "\n";
 }
 

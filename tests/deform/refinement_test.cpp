@@ -108,7 +108,8 @@ TEST(Refinement, MeasuresItsNoiseFloorAndSplitsNoRelativeOrNormalEdgeBelowIt) {
   EXPECT_LT(r.report.integration_noise, 1e-4);
   EXPECT_DOUBLE_EQ(r.report.noise_floor, 20.0 * r.report.integration_noise);
   // A floor above every edge leaves only the chord criterion: the same mesh as the chord criterion alone.
-  const Refinement high = refine_problem(P, {.epsilon = 1e-3, .max_vertices = 100000, .noise_factor = 1e12});
+  const Refinement high =
+      refine_problem(P, {.epsilon = 1e-3, .max_vertices = 100000, .noise_factor = 1e12, .coherent_steps = 0});
   const Refinement chord = refine_problem(P, {.epsilon = 1e-3, .max_vertices = 100000, .relative = 0.0,
                                               .normal_angle_deg = 0.0});
   EXPECT_EQ(high.problem->rest.num_vertices(), chord.problem->rest.num_vertices());
@@ -120,6 +121,53 @@ TEST(Refinement, MeasuresItsNoiseFloorAndSplitsNoRelativeOrNormalEdgeBelowIt) {
     EXPECT_GT(high.report.floored_edges, 0);  // the criteria wanted more: the floor held them back
     EXPECT_EQ(high.report.stop_reason, "noise_floor");
   }
+}
+
+TEST(Refinement, RunsANoiseLimitedRefinementAgainOnOneStepSequence) {
+  // A floor above every edge makes the adaptive run noise-limited whenever the relative and normal
+  // criteria want more than the chord one; the coherent re-run integrates with RK4 (one step sequence
+  // for every path line, no floor), and the refined problem keeps that integrator.
+  const auto P = coarse_cylinder();
+  const RefineSettings floored{.epsilon = 1e-3, .max_vertices = 20000, .noise_factor = 1e12, .coherent_steps = 0};
+  const Refinement adaptive = refine_problem(P, floored);
+  ASSERT_EQ(adaptive.report.stop_reason, "noise_floor");
+  EXPECT_EQ(adaptive.report.coherent_steps, 0);
+  EXPECT_EQ(adaptive.problem->integration.method, Integrator::Dopri5);
+  RefineSettings autos = floored;
+  autos.coherent_steps = -1;
+  const Refinement c = refine_problem(P, autos);
+  const int steps = c.report.coherent_steps;
+  EXPECT_TRUE(steps == 25 || steps == 50 || steps == 100 || steps == 200 || steps == 400) << steps;
+  // The smallest candidate as accurate on the noise sample as the adaptive run (400 if none).
+  EXPECT_GT(c.report.coherent_error, 0.0);
+  if (steps < 400) {
+    EXPECT_LE(c.report.coherent_error, c.report.integration_noise);
+  }
+  EXPECT_DOUBLE_EQ(c.report.integration_noise, adaptive.report.integration_noise);
+  EXPECT_EQ(c.problem->integration.method, Integrator::Rk4);
+  EXPECT_EQ(c.problem->integration.rk4_steps, steps);
+  EXPECT_EQ(c.report.noise_floor, 0.0);
+  EXPECT_EQ(c.report.floored_edges, 0);
+  EXPECT_NE(c.report.stop_reason, "noise_floor");
+  EXPECT_EQ(c.report.adaptive_vertices, adaptive.problem->rest.num_vertices());
+  EXPECT_EQ(c.report.adaptive_floored_edges, adaptive.report.floored_edges);
+  EXPECT_GE(c.report.ms, c.report.adaptive_ms);
+  // Without the floor the relative and normal criteria split what the floor held back.
+  EXPECT_GT(c.problem->rest.num_vertices(), adaptive.problem->rest.num_vertices());
+  expect_closed_manifold(c.problem->rest);
+  const double v0 = signed_volume(P->rest.V, P->rest.F);
+  EXPECT_LT(std::abs(signed_volume(c.problem->rest.V, c.problem->rest.F) - v0) / std::abs(v0), 1e-12);
+  // The refined problem deforms to what the refinement measured, with its RK4.
+  VfsdDeformer d;
+  d.prepare(c.problem);
+  EXPECT_LT((d.deform(1.0).positions - c.deformed).cwiseAbs().maxCoeff(), 1e-12);
+  // A given step count is used as given; a refinement that is not noise-limited keeps DOPRI5.
+  autos.coherent_steps = 30;
+  EXPECT_EQ(refine_problem(P, autos).problem->integration.rk4_steps, 30);
+  const Refinement plain = refine_problem(P, {.epsilon = 1e-3, .max_vertices = 20000});
+  EXPECT_NE(plain.report.stop_reason, "noise_floor");
+  EXPECT_EQ(plain.report.coherent_steps, 0);
+  EXPECT_EQ(plain.problem->integration.method, Integrator::Dopri5);
 }
 
 TEST(Refinement, CutsFacesAcrossTheirDeformedLength) {
@@ -157,6 +205,7 @@ TEST(Refinement, RejectsInvalidSettings) {
   EXPECT_THROW(refine_problem(P, {.max_vertices = -1}), InvalidInput);
   EXPECT_THROW(refine_problem(P, {.normal_angle_deg = 180.0}), InvalidInput);
   EXPECT_THROW(refine_problem(P, {.noise_factor = -1.0}), InvalidInput);
+  EXPECT_THROW(refine_problem(P, {.coherent_steps = -2}), InvalidInput);
 }
 
 TEST(RefinedVfsdDeformer, DeformsTheRefinedMeshForEveryAmount) {

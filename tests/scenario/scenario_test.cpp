@@ -260,15 +260,23 @@ TEST(ScenarioErrors, MissingAndWrongTypes) {
 
 TEST(ScenarioTest, RefineBlockKeysAndErrors) {
   json j = valid_json();
-  j["refine"] = {{"epsilon", 2e-3}, {"noise_factor", 5.0}, {"split_deformed", false}};
+  j["refine"] = {{"epsilon", 2e-3}, {"noise_factor", 5.0}, {"split_deformed", false}, {"coherent_steps", 40}};
   const Scenario s = parse_scenario(j.dump(), "cases/s.json");
   ASSERT_TRUE(s.refine.has_value());
+  EXPECT_EQ(s.refine->coherent_steps, 40);
   EXPECT_EQ(s.refine->epsilon, 2e-3);
   EXPECT_EQ(s.refine->noise_factor, 5.0);
   EXPECT_FALSE(s.refine->split_deformed);
   const Scenario back = parse_scenario(scenario_to_json(s), "cases/s.json");  // the writer keeps them
   EXPECT_EQ(back.refine->noise_factor, 5.0);
   EXPECT_FALSE(back.refine->split_deformed);
+  EXPECT_EQ(back.refine->coherent_steps, 40);
+  j["refine"] = {{"epsilon", 2e-3}};
+  EXPECT_EQ(parse_scenario(j.dump(), "cases/s.json").refine->coherent_steps, -1);  // auto by default
+  j["refine"] = {{"coherent_steps", -2}};
+  expect_invalid(j, "refine.coherent_steps", "must be -1 (auto), 0 (never)");
+  j["refine"] = {{"coherent_steps", 2.5}};
+  expect_invalid(j, "refine.coherent_steps", "integer");
   j["refine"] = {{"noise_factor", -1.0}};
   expect_invalid(j, "refine.noise_factor", "must be >= 0");
   j["refine"] = {{"split_deformed", 1}};
