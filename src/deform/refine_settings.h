@@ -43,7 +43,8 @@ struct RefineSettings {
   /// every path line: its errors are correlated between neighbours, the discrete map is smooth at every
   /// scale, the floor is 0, and the refined problem integrates with that RK4 from then on.
   /// -1 (default): the smallest step count of {25, 50, 100, 200, 400} whose error on the noise sample is at
-  /// most the adaptive run's (400 if none is); 0: never (keep the floor's result); N >= 1: N steps.
+  /// most the adaptive run's; none is: no re-run (a fixed step sequence would be less accurate than DOPRI5
+  /// there). 0: never (keep the floor's result); N >= 1: N steps, whatever their error.
   /// Only for problems that integrate with DOPRI5 (scenario "refine.coherent_steps").
   int coherent_steps = -1;
   /// Edges shorter than this fraction of the diagonal at rest are never split. Default 1e-6.
@@ -102,7 +103,8 @@ struct RefineReport {
   long long floored_edges = 0;        ///< RefineRound::floored of the last round
   /// The coherent re-run (RefineSettings::coherent_steps), when it ran: the RK4 step count the refined
   /// problem integrates with (0: the problem's own integrator was kept), that RK4's error on the noise
-  /// sample (× 1/diagonal, against the same atol / 100 reference as integration_noise), and the adaptive
+  /// sample (× 1/diagonal, against the same atol / 100 reference as integration_noise; when auto found no
+  /// candidate accurate enough, coherent_steps is 0 and this is the 400-step error), and the adaptive
   /// refinement it replaced (its vertices, floored edges and time; its integration_noise is kept above).
   int coherent_steps = 0;
   double coherent_error = 0.0;

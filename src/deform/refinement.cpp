@@ -591,10 +591,19 @@ Refinement refine_problem(std::shared_ptr<const Problem> problem, const RefineSe
   if (steps > 0) {
     error = adaptive.rk4_sample_error(steps);
   } else {
+    steps = 0;
     for (int n : {25, 50, 100, 200, 400}) {
-      steps = n;
       error = adaptive.rk4_sample_error(n);
-      if (error <= a.integration_noise) break;
+      if (error <= a.integration_noise) {
+        steps = n;
+        break;
+      }
+    }
+    // No candidate as accurate as DOPRI5 (steep fields, e.g. approaching boundaries, need adaptive steps):
+    // fewer folds from coherence would be bought with a less accurate map, so the adaptive result stays.
+    if (steps == 0) {
+      out.report.coherent_error = error;
+      return out;
     }
   }
   auto coherent = std::make_shared<Problem>(*problem);

@@ -138,11 +138,9 @@ TEST(Refinement, RunsANoiseLimitedRefinementAgainOnOneStepSequence) {
   const Refinement c = refine_problem(P, autos);
   const int steps = c.report.coherent_steps;
   EXPECT_TRUE(steps == 25 || steps == 50 || steps == 100 || steps == 200 || steps == 400) << steps;
-  // The smallest candidate as accurate on the noise sample as the adaptive run (400 if none).
+  // The smallest candidate as accurate on the noise sample as the adaptive run.
   EXPECT_GT(c.report.coherent_error, 0.0);
-  if (steps < 400) {
-    EXPECT_LE(c.report.coherent_error, c.report.integration_noise);
-  }
+  EXPECT_LE(c.report.coherent_error, c.report.integration_noise);
   EXPECT_DOUBLE_EQ(c.report.integration_noise, adaptive.report.integration_noise);
   EXPECT_EQ(c.problem->integration.method, Integrator::Rk4);
   EXPECT_EQ(c.problem->integration.rk4_steps, steps);
@@ -164,6 +162,16 @@ TEST(Refinement, RunsANoiseLimitedRefinementAgainOnOneStepSequence) {
   // A given step count is used as given; a refinement that is not noise-limited keeps DOPRI5.
   autos.coherent_steps = 30;
   EXPECT_EQ(refine_problem(P, autos).problem->integration.rk4_steps, 30);
+  // Against a DOPRI5 run 1e5 times tighter no candidate is as accurate: no re-run, the adaptive result stays.
+  auto tight = std::make_shared<Problem>(*P);
+  tight->integration.atol *= 1e-5;
+  tight->integration.h_min *= 1e-5;
+  autos.coherent_steps = -1;
+  const Refinement kept = refine_problem(tight, autos);
+  EXPECT_EQ(kept.report.stop_reason, "noise_floor");
+  EXPECT_EQ(kept.report.coherent_steps, 0);
+  EXPECT_GT(kept.report.coherent_error, kept.report.integration_noise);
+  EXPECT_EQ(kept.problem->integration.method, Integrator::Dopri5);
   const Refinement plain = refine_problem(P, {.epsilon = 1e-3, .max_vertices = 20000});
   EXPECT_NE(plain.report.stop_reason, "noise_floor");
   EXPECT_EQ(plain.report.coherent_steps, 0);
