@@ -47,6 +47,13 @@ struct RefineSettings {
   /// there). 0: never (keep the floor's result); N >= 1: N steps, whatever their error.
   /// Only for problems that integrate with DOPRI5 (scenario "refine.coherent_steps").
   int coherent_steps = -1;
+  /// Fold criterion (docs/method.md "Flow-adaptive refinement", item 11): when no other criterion marks an
+  /// edge, the refinement asks its fold finder (refinement.h; the vfsd-refined method passes CGAL's
+  /// self-intersections) for the faces of the deformed mesh's new self-intersecting pairs whose two faces
+  /// both move with the flow (not all-rigid, not all-static), and splits their candidate edges: a crossing
+  /// of two sheets closer than their chord deviation. At most this many such rounds; 0 = off. Default 8
+  /// (scenario "refine.fold_rounds"). Without a finder (refine_problem's default) the criterion is off.
+  int fold_rounds = 8;
   /// Edges shorter than this fraction of the diagonal at rest are never split. Default 1e-6.
   double min_edge = 1e-6;
   /// At most this many rounds. Default 40.
@@ -69,6 +76,7 @@ struct RefineRound {
   long long unsplittable = 0;    ///< edges found unsplittable this round (midpoint not integrable)
   long long blocked = 0;         ///< marked edges left unsplit because splitting them needs an unsplittable edge
   long long floored = 0;         ///< edges over the relative or normal criterion left unsplit: shorter than the noise floor
+  long long marked_fold = 0;     ///< edges of faces in new self-intersecting pairs (fold criterion; other criteria marked none)
 };
 
 struct RefineReport {
@@ -101,6 +109,10 @@ struct RefineReport {
   double integration_noise = 0.0;
   double noise_floor = 0.0;           ///< noise_factor × integration_noise (× diagonal), the floor applied
   long long floored_edges = 0;        ///< RefineRound::floored of the last round
+  /// Fold criterion: the rounds it marked edges in, and the faces the finder reported at its last call
+  /// (those of new pairs whose faces both move with the flow; -1 when it was never called).
+  int fold_rounds = 0;
+  long long fold_faces_left = -1;
   /// The coherent re-run (RefineSettings::coherent_steps), when it ran: the RK4 step count the refined
   /// problem integrates with (0: the problem's own integrator was kept), that RK4's error on the noise
   /// sample (× 1/diagonal, against the same atol / 100 reference as integration_noise; when auto found no

@@ -6,8 +6,8 @@
 namespace vfsd {
 
 RefinedVfsdDeformer::RefinedVfsdDeformer(std::unique_ptr<Deformer> inner, std::optional<RefineSettings> settings,
-                                         VfsdSettings vfsd)
-    : inner_(std::move(inner)), settings_(settings), vfsd_(vfsd) {
+                                         VfsdSettings vfsd, FoldFinder folds)
+    : inner_(std::move(inner)), settings_(settings), vfsd_(vfsd), folds_(std::move(folds)) {
   VFSD_CHECK(inner_ != nullptr, "vfsd-refined: no inner deformer");
   if (settings_) settings_->validate();
 }
@@ -17,7 +17,7 @@ void RefinedVfsdDeformer::prepare(std::shared_ptr<const Problem> problem) {
   Stopwatch watch;
   refined_.reset();
   const RefineSettings s = settings_ ? *settings_ : problem->refine.value_or(RefineSettings{});
-  Refinement r = refine_problem(problem, s, vfsd_);
+  Refinement r = refine_problem(problem, s, vfsd_, folds_);
   report_ = r.report;
   inner_->prepare(r.problem);
   refined_ = std::move(r.problem);

@@ -19,7 +19,9 @@ class RefinedVfsdDeformer final : public Deformer {
   /// \param settings the refinement settings; std::nullopt: the problem's own ("refine" in the
   ///        scenario), else RefineSettings defaults.
   /// \param vfsd the CPU settings of the refinement's own integration (threads, kernel).
-  RefinedVfsdDeformer(std::unique_ptr<Deformer> inner, std::optional<RefineSettings> settings, VfsdSettings vfsd);
+  /// \param folds the fold criterion's finder (refinement.h); empty: that criterion is off.
+  RefinedVfsdDeformer(std::unique_ptr<Deformer> inner, std::optional<RefineSettings> settings, VfsdSettings vfsd,
+                      FoldFinder folds = {});
   std::string method() const override { return "vfsd-refined"; }
   std::string backend() const override { return inner_->backend(); }
   /// \throw InvalidInput for invalid settings or a pre-flight refusal at λ = 1; SolverFailure as the deformer.
@@ -34,6 +36,7 @@ class RefinedVfsdDeformer final : public Deformer {
   std::unique_ptr<Deformer> inner_;
   std::optional<RefineSettings> settings_;
   VfsdSettings vfsd_;
+  FoldFinder folds_;
   std::shared_ptr<const Problem> refined_;
   RefineReport report_;
 };

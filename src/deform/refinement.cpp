@@ -23,6 +23,7 @@ void RefineSettings::validate() const {
   VFSD_CHECK(std::isfinite(noise_factor) && noise_factor >= 0.0, "refine: noise_factor must be >= 0 (0: no floor), got ",
              noise_factor);
   VFSD_CHECK(std::isfinite(min_edge) && min_edge >= 0.0, "refine: min_edge must be >= 0, got ", min_edge);
+  VFSD_CHECK(fold_rounds >= 0, "refine: fold_rounds must be >= 0 (0: off), got ", fold_rounds);
   VFSD_CHECK(coherent_steps >= -1, "refine: coherent_steps must be >= -1 (-1: auto, 0: never), got ", coherent_steps);
   VFSD_CHECK(max_rounds >= 1, "refine: max_rounds must be >= 1, got ", max_rounds);
 }
@@ -55,8 +56,9 @@ std::string without_vertex(std::string m) {
 
 class Refiner {
  public:
-  Refiner(std::shared_ptr<const Problem> problem, const RefineSettings& s, const VfsdSettings& vfsd)
-      : P_(std::move(problem)), s_(s), vfsd_(vfsd), motion_(P_->motion) {
+  Refiner(std::shared_ptr<const Problem> problem, const RefineSettings& s, const VfsdSettings& vfsd,
+          const FoldFinder& folds)
+      : P_(std::move(problem)), s_(s), vfsd_(vfsd), folds_(folds), motion_(P_->motion) {
     vfsd_.compute_normals = false;
     diag_ = P_->bbox_diagonal > 0.0 ? P_->bbox_diagonal : 1.0;
     mesh_ = P_->rest;
@@ -136,6 +138,11 @@ class Refiner {
       report_.epsilon_reached = r.max_deviation;
       r.blocked = drop_blocked(edges, marks);
       report_.floored_edges = r.floored;
+      if (marks.empty() && folds_ && report_.fold_rounds < s_.fold_rounds) {
+        mark_folds(r, marks);
+        if (!marks.empty()) ++report_.fold_rounds;
+        r.blocked += drop_blocked(edges, marks);
+      }
       if (marks.empty()) {
         report_.rounds.push_back(r);
         report_.blocked_edges += r.blocked;
@@ -173,6 +180,23 @@ class Refiner {
       r.added = static_cast<long long>(closed.size());
       report_.rounds.push_back(r);
     }
+  }
+
+  /// The fold criterion (RefineSettings::fold_rounds): the candidate edges of the faces the finder reports.
+  void mark_folds(RefineRound& r, std::vector<std::pair<double, std::uint64_t>>& marks) {
+    const std::vector<int> faces = folds_(mesh_, X_, origin_, labels_);
+    report_.fold_faces_left = static_cast<long long>(faces.size());
+    const double min_len = s_.min_edge * diag_;
+    std::unordered_set<std::uint64_t> seen;
+    for (int f : faces)
+      for (int c = 0; c < 3; ++c) {
+        const MeshEdge e = MeshEdge::of(mesh_.F(f, c), mesh_.F(f, (c + 1) % 3));
+        const auto it = cache_.find(e.key());
+        if (it == cache_.end() || it->second.failed) continue;  // not a candidate, or unsplittable
+        if ((mesh_.V.row(e.a) - mesh_.V.row(e.b)).norm() < min_len || !seen.insert(e.key()).second) continue;
+        marks.emplace_back(1.0, e.key());
+      }
+    r.marked_fold = static_cast<long long>(marks.size());
   }
 
   /// Removes the marks that cannot be split: unsplittable edges and, by the longest-edge rule, every
@@ -558,6 +582,7 @@ class Refiner {
   std::shared_ptr<const Problem> P_;
   RefineSettings s_;
   VfsdSettings vfsd_;
+  const FoldFinder& folds_;
   RigidMotion motion_;
   double diag_ = 1.0;
   double noise_floor_ = 0.0;  ///< measure_noise: no relative or normal split below this deformed size
@@ -578,9 +603,9 @@ class Refiner {
 }  // namespace
 
 Refinement refine_problem(std::shared_ptr<const Problem> problem, const RefineSettings& settings,
-                          const VfsdSettings& vfsd) {
+                          const VfsdSettings& vfsd, const FoldFinder& folds) {
   VFSD_CHECK(problem != nullptr, "refine: no problem given");
-  Refiner adaptive(problem, settings, vfsd);
+  Refiner adaptive(problem, settings, vfsd, folds);
   Refinement out = adaptive.run();
   const RefineReport& a = out.report;
   if (settings.coherent_steps == 0 || a.stop_reason != "noise_floor" || problem->integration.method != Integrator::Dopri5)
@@ -609,7 +634,7 @@ Refinement refine_problem(std::shared_ptr<const Problem> problem, const RefineSe
   auto coherent = std::make_shared<Problem>(*problem);
   coherent->integration.method = Integrator::Rk4;
   coherent->integration.rk4_steps = steps;
-  Refinement c = Refiner(std::move(coherent), settings, vfsd).run();
+  Refinement c = Refiner(std::move(coherent), settings, vfsd, folds).run();
   c.report.coherent_steps = steps;
   c.report.coherent_error = error;
   c.report.integration_noise = a.integration_noise;

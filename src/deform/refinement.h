@@ -19,7 +19,9 @@
 /// its edge (a band separates H, S and Fx, so the two ends never disagree), and for an edge with both ends
 /// on bands the non-band label of the opposite vertices of its faces (the nearer one), else the support.
 
+#include <functional>
 #include <memory>
+#include <vector>
 
 #include "deform/problem.h"
 #include "deform/refine_settings.h"
@@ -33,10 +35,19 @@ struct Refinement {
   RefineReport report;
 };
 
+/// The fold criterion's finder (RefineSettings::fold_rounds): given the current refined rest mesh, its
+/// λ = 1 positions, the unrefined face of every face and the region of every vertex, the faces to split:
+/// those of the deformed mesh's new self-intersecting pairs that the refinement can resolve. deform/ has no
+/// intersection test of its own; the vfsd-refined method passes one built on the metrics' CGAL test.
+using FoldFinder = std::function<std::vector<int>(const Mesh& rest, const Positions& deformed,
+                                                  const std::vector<int>& face_origin,
+                                                  const std::vector<Region>& labels)>;
+
 /// Refines `problem` for its full motion. `vfsd` runs the λ = 1 deformation and integrates the midpoints
 /// (threads, kernel; its pre-flight refuses a touching motion as the deformer does).
 /// \throw InvalidInput for invalid settings or a pre-flight refusal; SolverFailure where a path line fails.
+/// \param folds the fold criterion's finder; empty: that criterion is off.
 Refinement refine_problem(std::shared_ptr<const Problem> problem, const RefineSettings& settings,
-                          const VfsdSettings& vfsd = {});
+                          const VfsdSettings& vfsd = {}, const FoldFinder& folds = {});
 
 }  // namespace vfsd

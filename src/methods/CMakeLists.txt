@@ -1,7 +1,7 @@
 # The method registry (one table of every method: name, kind, options, factory). It sits above the
 # method modules so the tool, the experiments' callers, the benches and the tests build methods one way.
 set(methods_public_deps vfsd_deform)
-set(methods_private_deps "")
+set(methods_private_deps vfsd_metrics)  # the fold criterion of vfsd-refined (refinable_fold_faces)
 set(methods_defs "")
 if(TARGET vfsd_baselines)
   list(APPEND methods_private_deps vfsd_baselines)

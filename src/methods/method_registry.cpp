@@ -5,6 +5,7 @@
 #include "core/errors.h"
 #include "deform/refined_vfsd_deformer.h"
 #include "deform/vfsd_deformer.h"
+#include "metrics/fold_attribution.h"
 #ifdef VFSD_HAVE_BASELINES
 #include "baselines/cgal_arap.h"
 #include "baselines/kelvinlet_deformer.h"
@@ -73,7 +74,8 @@ std::vector<MethodInfo> build_registry() {
        {"threads", "backend", "preflight", "precision", "refine"},
        [](const MethodOptions& o) -> std::unique_ptr<Deformer> {
          return std::make_unique<RefinedVfsdDeformer>(make_vfsd("vfsd-refined", o.backend, o), o.refine,
-                                                      VfsdSettings{.threads = o.threads, .preflight = o.preflight});
+                                                      VfsdSettings{.threads = o.threads, .preflight = o.preflight},
+                                                      refinable_fold_faces);
        }},
   };
 #ifdef VFSD_HAVE_BASELINES

@@ -355,4 +355,27 @@ ColoredMesh attribution_highlight_mesh(const Faces& F, const Positions& deformed
   return out;
 }
 
+std::vector<int> refinable_fold_faces(const Mesh& rest, const Positions& deformed, const std::vector<int>& face_origin,
+                                      const std::vector<Region>& labels) {
+  const SelfIntersectionMetrics m =
+      evaluate_self_intersections(rest, deformed, {.max_pairs = 100000, .keep_pairs = true}, &face_origin);
+  const auto moves_with_flow = [&](int f) {
+    bool rigid = true, fixed = true;
+    for (int c = 0; c < 3; ++c) {
+      const Region r = labels[static_cast<std::size_t>(rest.F(f, c))];
+      rigid = rigid && (r == Region::Handle || r == Region::InnerBand);
+      fixed = fixed && (r == Region::OuterBand || r == Region::Fixed);
+    }
+    return !rigid && !fixed;
+  };
+  std::vector<int> faces;
+  for (std::size_t i = 0; i < m.deformed_pair_list.size(); ++i) {
+    const auto [f, g] = m.deformed_pair_list[i];
+    if (!m.deformed_pair_is_new[i] || !moves_with_flow(f) || !moves_with_flow(g)) continue;
+    faces.push_back(f);
+    faces.push_back(g);
+  }
+  return faces;
+}
+
 }  // namespace vfsd

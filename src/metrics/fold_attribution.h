@@ -123,4 +123,13 @@ nlohmann::json attribution_json(const FoldAttribution& a, const AttributionSetti
 ColoredMesh attribution_highlight_mesh(const Faces& F, const Positions& deformed, const FoldAttribution& a,
                                        const std::vector<FacePair>& rest_pairs);
 
+/// The fold criterion of vfsd-refined (deform/refinement.h FoldFinder, RefineSettings::fold_rounds): the
+/// faces of the deformed mesh's new self-intersecting pairs (counted through `face_origin`, the unrefined
+/// face of every face, as evaluate_self_intersections counts them; at most 100,000 pairs) whose two faces
+/// both move with the flow. A face with every corner in H ∪ I moves rigidly and one with every corner in
+/// O ∪ Fx stays, so splitting cannot change them: such pairs are the piecewise scheme's or collisions.
+/// Each such pair gives f then g. Empty when the mesh is not a CGAL surface (non-manifold).
+std::vector<int> refinable_fold_faces(const Mesh& rest, const Positions& deformed, const std::vector<int>& face_origin,
+                                      const std::vector<Region>& labels);
+
 }  // namespace vfsd

@@ -198,7 +198,7 @@ IntegrationSpec parse_integration(const Reader& r, const json& j) {
 RefineSettings parse_refine(const Reader& r, const json& j) {
   r.object(j, "refine");
   r.only_keys(j, "refine", {"epsilon", "max_vertices", "relative", "normal_angle_deg", "noise_factor", "split_deformed",
-                               "coherent_steps"});
+                               "coherent_steps", "fold_rounds"});
   RefineSettings s;
   if (const json* e = r.optional(j, "epsilon")) s.epsilon = r.positive(*e, "refine.epsilon");
   if (const json* m = r.optional(j, "max_vertices")) {
@@ -224,6 +224,10 @@ RefineSettings parse_refine(const Reader& r, const json& j) {
     if (n < -1 || n > 100000)
       r.fail("refine.coherent_steps", detail::concat("must be -1 (auto), 0 (never) or 1..100000 RK4 steps, got ", n));
     s.coherent_steps = static_cast<int>(n);
+  }
+  if (const json* x = r.optional(j, "fold_rounds")) {
+    s.fold_rounds = r.integer(*x, "refine.fold_rounds");
+    if (s.fold_rounds < 0) r.fail("refine.fold_rounds", detail::concat("must be >= 0 (0: off), got ", s.fold_rounds));
   }
   return s;
 }
@@ -394,7 +398,8 @@ std::string scenario_to_json(const Scenario& s) {
                       {"normal_angle_deg", s.refine->normal_angle_deg},
                       {"noise_factor", s.refine->noise_factor},
                       {"split_deformed", s.refine->split_deformed},
-                      {"coherent_steps", s.refine->coherent_steps}};
+                      {"coherent_steps", s.refine->coherent_steps},
+                      {"fold_rounds", s.refine->fold_rounds}};
   return root.dump(2) + "\n";
 }
 

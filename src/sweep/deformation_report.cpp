@@ -24,7 +24,8 @@ json refinement_json(const RefineReport& rr) {
                       {"added", x.added},
                       {"unsplittable", x.unsplittable},
                       {"blocked", x.blocked},
-                      {"floored", x.floored}});
+                      {"floored", x.floored},
+                      {"marked_fold", x.marked_fold}});
   return {{"epsilon", rr.settings.epsilon},
           {"max_vertices", rr.settings.max_vertices},
           {"relative", rr.settings.relative},
@@ -32,6 +33,7 @@ json refinement_json(const RefineReport& rr) {
           {"noise_factor", rr.settings.noise_factor},
           {"split_deformed", rr.settings.split_deformed},
           {"coherent_steps", rr.settings.coherent_steps},
+          {"fold_rounds", rr.settings.fold_rounds},
           {"vertices_before", rr.vertices_before},
           {"vertices_after", rr.vertices_after},
           {"faces_before", rr.faces_before},
@@ -49,6 +51,8 @@ json refinement_json(const RefineReport& rr) {
           {"integration_noise", rr.integration_noise},
           {"noise_floor", rr.noise_floor},
           {"floored_edges", rr.floored_edges},
+          {"fold_rounds_run", rr.fold_rounds},
+          {"fold_faces_left", rr.fold_faces_left < 0 ? json(nullptr) : json(rr.fold_faces_left)},
           {"coherent_rk4_steps", rr.coherent_steps},
           {"coherent_error", rr.coherent_error},
           {"adaptive_vertices", rr.adaptive_vertices},

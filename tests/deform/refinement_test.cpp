@@ -214,6 +214,7 @@ TEST(Refinement, RejectsInvalidSettings) {
   EXPECT_THROW(refine_problem(P, {.normal_angle_deg = 180.0}), InvalidInput);
   EXPECT_THROW(refine_problem(P, {.noise_factor = -1.0}), InvalidInput);
   EXPECT_THROW(refine_problem(P, {.coherent_steps = -2}), InvalidInput);
+  EXPECT_THROW(refine_problem(P, {.fold_rounds = -1}), InvalidInput);
 }
 
 TEST(RefinedVfsdDeformer, DeformsTheRefinedMeshForEveryAmount) {

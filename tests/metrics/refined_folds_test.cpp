@@ -6,6 +6,7 @@
 #include "deform/refinement.h"
 #include "deform/vfsd_deformer.h"
 #include "mesh/edge_bisection.h"
+#include "metrics/fold_attribution.h"
 #include "metrics/self_intersections.h"
 #include "metrics/surface_distortion.h"
 #include "support/scenarios.h"
@@ -38,6 +39,99 @@ TEST(RefinedFolds, ACaseThatFoldsWithoutRefinementFoldsNoMoreWithIt) {
   VfsdDeformer d;
   d.prepare(r.problem);
   EXPECT_LT((d.deform(1.0).positions - r.deformed).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+/// A support vertex at mid-height (z nearest 2) and a handle vertex (z nearest 3.9) of the cylinder.
+int vertex_near(const Problem& P, Region want, double z) {
+  int best = -1;
+  for (int v = 0; v < P.rest.num_vertices(); ++v)
+    if (P.regions.labels[v] == want && (best < 0 || std::abs(P.rest.V(v, 2) - z) < std::abs(P.rest.V(best, 2) - z)))
+      best = v;
+  return best;
+}
+
+bool moves_with_flow(const Problem& P, const Faces& F, int f) {
+  bool rigid = true, fixed = true;
+  for (int c = 0; c < 3; ++c) {
+    const Region r = P.regions.labels[F(f, c)];
+    rigid = rigid && (r == Region::Handle || r == Region::InnerBand);
+    fixed = fixed && (r == Region::OuterBand || r == Region::Fixed);
+  }
+  return !rigid && !fixed;
+}
+
+TEST(RefinedFolds, FoldFacesAreThoseOfNewPairsThatMoveWithTheFlow) {
+  // Push a support vertex and a handle vertex through the opposite wall: both make new pairs; only the
+  // support's can be refined (handle faces move rigidly, whatever the mesh).
+  const auto P = test::cylinder_problem({.segments = 16, .rings = 12});
+  Positions X = P->rest.V;
+  for (int v : {vertex_near(*P, Region::Support, 2.0), vertex_near(*P, Region::Handle, 3.9)}) {
+    ASSERT_GE(v, 0);
+    X(v, 0) *= -1.6;
+    X(v, 1) *= -1.6;
+  }
+  std::vector<int> origin(static_cast<std::size_t>(P->rest.num_faces()));
+  for (int f = 0; f < P->rest.num_faces(); ++f) origin[static_cast<std::size_t>(f)] = f;
+  const SelfIntersectionMetrics si = evaluate_self_intersections(P->rest, X, {}, &origin);
+  const std::vector<int> faces = refinable_fold_faces(P->rest, X, origin, P->regions.labels);
+  ASSERT_FALSE(faces.empty());
+  EXPECT_EQ(faces.size() % 2, 0u);
+  EXPECT_LT(static_cast<long long>(faces.size() / 2), si.new_pairs) << "the handle's pairs are left out";
+  for (int f : faces) EXPECT_TRUE(moves_with_flow(*P, P->rest.F, f)) << "face " << f;
+  EXPECT_TRUE(refinable_fold_faces(P->rest, P->rest.V, origin, P->regions.labels).empty());
+}
+
+TEST(RefinedFolds, TheFoldCriterionSplitsWhatItsFinderReportsForAtMostFoldRounds) {
+  // A finder that reports the faces around one support vertex (in the current refined mesh) for its first
+  // `calls` calls: the criterion splits their candidate edges once the other criteria mark nothing.
+  const auto P = test::cylinder_problem({.segments = 16, .rings = 20});
+  const int v = vertex_near(*P, Region::Support, 2.0);
+  const auto finder = [v](int calls, int* made) {
+    return [v, calls, made](const Mesh& rest, const Positions&, const std::vector<int>&, const std::vector<Region>&) {
+      std::vector<int> faces;
+      if ((*made)++ >= calls) return faces;
+      for (int f = 0; f < rest.num_faces(); ++f)
+        if (rest.F(f, 0) == v || rest.F(f, 1) == v || rest.F(f, 2) == v) faces.push_back(f);
+      return faces;
+    };
+  };
+  const RefineSettings s{.epsilon = 1e-3, .max_vertices = 100000};
+  const Refinement plain = refine_problem(P, s);
+  EXPECT_EQ(plain.report.fold_rounds, 0);
+  EXPECT_EQ(plain.report.fold_faces_left, -1);  // no finder: never called
+  int made = 0;
+  const Refinement once = refine_problem(P, s, {}, finder(1, &made));
+  EXPECT_EQ(once.report.fold_rounds, 1);
+  EXPECT_EQ(once.report.fold_faces_left, 0);
+  EXPECT_EQ(once.report.stop_reason, plain.report.stop_reason);
+  long long fold_marks = 0;
+  for (const RefineRound& x : once.report.rounds) fold_marks += x.marked_fold;
+  EXPECT_GT(fold_marks, 0);
+  EXPECT_GT(once.problem->rest.num_vertices(), plain.problem->rest.num_vertices());
+  const auto degree = [v](const Faces& F) {
+    int n = 0;
+    for (int f = 0; f < F.rows(); ++f) n += F(f, 0) == v || F(f, 1) == v || F(f, 2) == v;
+    return n;
+  };
+  EXPECT_GT(degree(once.problem->rest.F), degree(plain.problem->rest.F)) << "the reported faces were split";
+  const double v0 = signed_volume(P->rest.V, P->rest.F);
+  EXPECT_LT(std::abs(signed_volume(once.problem->rest.V, once.problem->rest.F) - v0) / std::abs(v0), 1e-12);
+  VfsdDeformer d;
+  d.prepare(once.problem);
+  EXPECT_LT((d.deform(1.0).positions - once.deformed).cwiseAbs().maxCoeff(), 1e-12);
+  // A finder that always reports faces is stopped by fold_rounds; 0 turns the criterion off.
+  made = 0;
+  RefineSettings two = s;
+  two.fold_rounds = 2;
+  const Refinement capped = refine_problem(P, two, {}, finder(1000, &made));
+  EXPECT_EQ(capped.report.fold_rounds, 2);
+  EXPECT_GT(capped.report.fold_faces_left, 0);
+  made = 0;
+  RefineSettings off = s;
+  off.fold_rounds = 0;
+  const Refinement none = refine_problem(P, off, {}, finder(1000, &made));
+  EXPECT_EQ(made, 0);
+  EXPECT_EQ(none.problem->rest.F, plain.problem->rest.F);
 }
 
 TEST(RefinedFolds, FaceOriginsTileTheUnrefinedFaces) {

@@ -273,6 +273,11 @@ TEST(ScenarioTest, RefineBlockKeysAndErrors) {
   EXPECT_EQ(back.refine->coherent_steps, 40);
   j["refine"] = {{"epsilon", 2e-3}};
   EXPECT_EQ(parse_scenario(j.dump(), "cases/s.json").refine->coherent_steps, -1);  // auto by default
+  j["refine"] = {{"fold_rounds", 3}};
+  EXPECT_EQ(parse_scenario(j.dump(), "cases/s.json").refine->fold_rounds, 3);
+  EXPECT_EQ(parse_scenario(scenario_to_json(parse_scenario(j.dump(), "cases/s.json")), "cases/s.json").refine->fold_rounds, 3);
+  j["refine"] = {{"fold_rounds", -1}};
+  expect_invalid(j, "refine.fold_rounds", "must be >= 0");
   j["refine"] = {{"coherent_steps", -2}};
   expect_invalid(j, "refine.coherent_steps", "must be -1 (auto), 0 (never)");
   j["refine"] = {{"coherent_steps", 2.5}};
