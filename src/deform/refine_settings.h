@@ -111,14 +111,14 @@ struct RefineReport {
   long long floored_edges = 0;        ///< RefineRound::floored of the last round
   /// Fold criterion: the rounds it marked edges in, and the faces the finder reported at its last call
   /// (those of new pairs whose faces both move with the flow; -1 when it was never called).
-  int fold_rounds = 0;
+  int fold_rounds_run = 0;
   long long fold_faces_left = -1;
   /// The coherent re-run (RefineSettings::coherent_steps), when it ran: the RK4 step count the refined
   /// problem integrates with (0: the problem's own integrator was kept), that RK4's error on the noise
   /// sample (× 1/diagonal, against the same atol / 100 reference as integration_noise; when auto found no
-  /// candidate accurate enough, coherent_steps is 0 and this is the 400-step error), and the adaptive
+  /// candidate accurate enough, coherent_rk4_steps is 0 and this is the 400-step error), and the adaptive
   /// refinement it replaced (its vertices, floored edges and time; its integration_noise is kept above).
-  int coherent_steps = 0;
+  int coherent_rk4_steps = 0;
   double coherent_error = 0.0;
   long long adaptive_vertices = 0, adaptive_floored_edges = 0;
   double adaptive_ms = 0.0;

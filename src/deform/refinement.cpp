@@ -31,10 +31,10 @@ void RefineSettings::validate() const {
 namespace {
 
 bool is_band(Region r) { return r == Region::InnerBand || r == Region::OuterBand; }
-bool is_rigid(Region r) { return r == Region::Handle || r == Region::InnerBand; }
-bool is_static(Region r) { return r == Region::OuterBand || r == Region::Fixed; }
 /// An edge whose chord can depart from the image: not rigid at both ends, not static at both ends.
-bool is_candidate(Region a, Region b) { return !(is_rigid(a) && is_rigid(b)) && !(is_static(a) && is_static(b)); }
+bool is_candidate(Region a, Region b) {
+  return !(moves_rigidly(a) && moves_rigidly(b)) && !(stays_fixed(a) && stays_fixed(b));
+}
 
 struct EdgeEval {
   double deviation = 0.0;  ///< |φ(m) − ½(φ(a) + φ(b))|
@@ -110,17 +110,11 @@ class Refiner {
     Problem rk4 = *P_;
     rk4.integration.method = Integrator::Rk4;
     rk4.integration.rk4_steps = steps;
-    Positions out = P_->rest.V;
-    std::vector<PathStats> stats(sample_.size());
-    std::vector<unsigned char> violation(sample_.size(), 0);
     try {
-      integrate_vfsd_path_lines(rk4, motion_, P_->rest.V, sample_, out, stats, violation, vfsd_);
+      return max_distance(sample_, integrate_rows(rk4, sample_), sample_reference_) / diag_;
     } catch (const IntegrationFailure&) {
       return std::numeric_limits<double>::infinity();
     }
-    double err = 0.0;
-    for (int v : sample_) err = std::max(err, (out.row(v) - sample_reference_.row(v)).norm());
-    return err / diag_;
   }
 
  private:
@@ -138,9 +132,9 @@ class Refiner {
       report_.epsilon_reached = r.max_deviation;
       r.blocked = drop_blocked(edges, marks);
       report_.floored_edges = r.floored;
-      if (marks.empty() && folds_ && report_.fold_rounds < s_.fold_rounds) {
+      if (marks.empty() && folds_ && report_.fold_rounds_run < s_.fold_rounds) {
         mark_folds(r, marks);
-        if (!marks.empty()) ++report_.fold_rounds;
+        if (!marks.empty()) ++report_.fold_rounds_run;
         r.blocked += drop_blocked(edges, marks);
       }
       if (marks.empty()) {
@@ -307,7 +301,7 @@ class Refiner {
     failed.assign(static_cast<std::size_t>(pts.rows()), 0);
     std::vector<int> rows;
     for (int i = 0; i < static_cast<int>(pts.rows()); ++i) {
-      if (is_rigid(labels[i])) out.row(i) = motion_.apply(pts.row(i).transpose()).transpose();
+      if (moves_rigidly(labels[i])) out.row(i) = motion_.apply(pts.row(i).transpose()).transpose();
       else if (labels[i] == Region::Support) rows.push_back(i);
     }
     if (!rows.empty()) {
@@ -367,15 +361,11 @@ class Refiner {
     tight.integration.atol /= 100.0;
     tight.integration.h_min /= 100.0;
     tight.integration.max_steps *= 10;
-    Positions out = mesh_.V;
-    std::vector<PathStats> stats(rows.size());
-    std::vector<unsigned char> violation(rows.size(), 0);
     double noise = 0.0;
     try {
-      integrate_vfsd_path_lines(tight, motion_, mesh_.V, rows, out, stats, violation, vfsd_);
-      for (int v : rows) noise = std::max(noise, (out.row(v) - X_.row(v)).norm());
+      sample_reference_ = integrate_rows(tight, rows);
+      noise = max_distance(rows, sample_reference_, X_);
       sample_ = rows;
-      sample_reference_ = std::move(out);
     } catch (const IntegrationFailure&) {
       noise = 100.0 * P_->integration.atol;  // the tighter run fails: the old fixed floor
     }
@@ -383,6 +373,21 @@ class Refiner {
     report_.integration_noise = noise / diag_;
     noise_floor_ = s_.noise_factor * noise;
     report_.noise_floor = noise_floor_ / diag_;
+  }
+
+  /// The λ = 1 path lines under `p` of the original vertices `rows` (the other rows keep their rest position).
+  /// \throw IntegrationFailure as integrate_vfsd_path_lines.
+  Positions integrate_rows(const Problem& p, const std::vector<int>& rows) const {
+    Positions out = P_->rest.V;
+    std::vector<PathStats> stats(rows.size());
+    std::vector<unsigned char> violation(rows.size(), 0);
+    integrate_vfsd_path_lines(p, motion_, P_->rest.V, rows, out, stats, violation, vfsd_);
+    return out;
+  }
+  static double max_distance(const std::vector<int>& rows, const Positions& a, const Positions& b) {
+    double d = 0.0;
+    for (int v : rows) d = std::max(d, (a.row(v) - b.row(v)).norm());
+    return d;
   }
 
   /// F of new vertices (normal criterion), appended to F_; a point whose F cannot be integrated even with
@@ -635,7 +640,7 @@ Refinement refine_problem(std::shared_ptr<const Problem> problem, const RefineSe
   coherent->integration.method = Integrator::Rk4;
   coherent->integration.rk4_steps = steps;
   Refinement c = Refiner(std::move(coherent), settings, vfsd, folds).run();
-  c.report.coherent_steps = steps;
+  c.report.coherent_rk4_steps = steps;
   c.report.coherent_error = error;
   c.report.integration_noise = a.integration_noise;
   c.report.adaptive_vertices = a.vertices_after;

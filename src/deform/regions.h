@@ -17,6 +17,11 @@ enum class Region : unsigned char { Handle = 0, InnerBand = 1, Support = 2, Oute
 /// "handle", "inner_band", "support", "outer_band", "fixed" (the report and CSV names).
 const char* region_name(Region r);
 
+/// H ∪ I: moved rigidly by T_λ.
+inline bool moves_rigidly(Region r) { return r == Region::Handle || r == Region::InnerBand; }
+/// O ∪ Fx: left at rest.
+inline bool stays_fixed(Region r) { return r == Region::OuterBand || r == Region::Fixed; }
+
 struct Regions {
   std::vector<Region> labels;   ///< one label per vertex
   int knob_vertex = -1;         ///< the vertex nearest the knob point (seed of H)
@@ -26,7 +31,7 @@ struct Regions {
   /// Vertex indices of one region, ascending.
   std::vector<int> vertices(Region r) const;
   /// True for H ∪ I (moved rigidly).
-  bool is_rigid(int v) const { return labels[v] == Region::Handle || labels[v] == Region::InnerBand; }
+  bool is_rigid(int v) const { return moves_rigidly(labels[v]); }
 };
 
 /// The two boundaries as the classification sees them (rest positions, t = 0).

@@ -363,8 +363,8 @@ std::vector<int> refinable_fold_faces(const Mesh& rest, const Positions& deforme
     bool rigid = true, fixed = true;
     for (int c = 0; c < 3; ++c) {
       const Region r = labels[static_cast<std::size_t>(rest.F(f, c))];
-      rigid = rigid && (r == Region::Handle || r == Region::InnerBand);
-      fixed = fixed && (r == Region::OuterBand || r == Region::Fixed);
+      rigid = rigid && moves_rigidly(r);
+      fixed = fixed && stays_fixed(r);
     }
     return !rigid && !fixed;
   };

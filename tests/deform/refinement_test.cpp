@@ -131,12 +131,12 @@ TEST(Refinement, RunsANoiseLimitedRefinementAgainOnOneStepSequence) {
   const RefineSettings floored{.epsilon = 1e-3, .max_vertices = 20000, .noise_factor = 1e12, .coherent_steps = 0};
   const Refinement adaptive = refine_problem(P, floored);
   ASSERT_EQ(adaptive.report.stop_reason, "noise_floor");
-  EXPECT_EQ(adaptive.report.coherent_steps, 0);
+  EXPECT_EQ(adaptive.report.coherent_rk4_steps, 0);
   EXPECT_EQ(adaptive.problem->integration.method, Integrator::Dopri5);
   RefineSettings autos = floored;
   autos.coherent_steps = -1;
   const Refinement c = refine_problem(P, autos);
-  const int steps = c.report.coherent_steps;
+  const int steps = c.report.coherent_rk4_steps;
   EXPECT_TRUE(steps == 25 || steps == 50 || steps == 100 || steps == 200 || steps == 400) << steps;
   // The smallest candidate as accurate on the noise sample as the adaptive run.
   EXPECT_GT(c.report.coherent_error, 0.0);
@@ -169,12 +169,12 @@ TEST(Refinement, RunsANoiseLimitedRefinementAgainOnOneStepSequence) {
   autos.coherent_steps = -1;
   const Refinement kept = refine_problem(tight, autos);
   EXPECT_EQ(kept.report.stop_reason, "noise_floor");
-  EXPECT_EQ(kept.report.coherent_steps, 0);
+  EXPECT_EQ(kept.report.coherent_rk4_steps, 0);
   EXPECT_GT(kept.report.coherent_error, kept.report.integration_noise);
   EXPECT_EQ(kept.problem->integration.method, Integrator::Dopri5);
   const Refinement plain = refine_problem(P, {.epsilon = 1e-3, .max_vertices = 20000});
   EXPECT_NE(plain.report.stop_reason, "noise_floor");
-  EXPECT_EQ(plain.report.coherent_steps, 0);
+  EXPECT_EQ(plain.report.coherent_rk4_steps, 0);
   EXPECT_EQ(plain.problem->integration.method, Integrator::Dopri5);
 }
 

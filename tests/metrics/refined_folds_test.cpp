@@ -97,11 +97,11 @@ TEST(RefinedFolds, TheFoldCriterionSplitsWhatItsFinderReportsForAtMostFoldRounds
   };
   const RefineSettings s{.epsilon = 1e-3, .max_vertices = 100000};
   const Refinement plain = refine_problem(P, s);
-  EXPECT_EQ(plain.report.fold_rounds, 0);
+  EXPECT_EQ(plain.report.fold_rounds_run, 0);
   EXPECT_EQ(plain.report.fold_faces_left, -1);  // no finder: never called
   int made = 0;
   const Refinement once = refine_problem(P, s, {}, finder(1, &made));
-  EXPECT_EQ(once.report.fold_rounds, 1);
+  EXPECT_EQ(once.report.fold_rounds_run, 1);
   EXPECT_EQ(once.report.fold_faces_left, 0);
   EXPECT_EQ(once.report.stop_reason, plain.report.stop_reason);
   long long fold_marks = 0;
@@ -124,7 +124,7 @@ TEST(RefinedFolds, TheFoldCriterionSplitsWhatItsFinderReportsForAtMostFoldRounds
   RefineSettings two = s;
   two.fold_rounds = 2;
   const Refinement capped = refine_problem(P, two, {}, finder(1000, &made));
-  EXPECT_EQ(capped.report.fold_rounds, 2);
+  EXPECT_EQ(capped.report.fold_rounds_run, 2);
   EXPECT_GT(capped.report.fold_faces_left, 0);
   made = 0;
   RefineSettings off = s;
