@@ -4,11 +4,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <optional>
 
 #include "core/errors.h"
 #include "core/timer.h"
-#include "deform/flow_gradient.h"
 #include "deform/problem_field.h"
 #include "field/motion_fields.h"
 #include "gpu/gl_context.h"
@@ -107,7 +105,7 @@ std::vector<unsigned char> build_params(const Problem& P, const RigidMotion& mot
   w.member(6, t_last, 1.0 / is.rk4_steps, tiny, length / s);
   w.ivec4(0, static_cast<int>(P.boundaries.inner.segments().size()),
           static_cast<int>(P.boundaries.outer.segments().size()), P.boundaries.inner.k(), is.max_steps);
-  w.ivec4(1, is.method == Integrator::Rk4 ? 1 : 0, is.rk4_steps, 0, 0);
+  w.ivec4(1, is.method == Integrator::Rk4 ? 1 : 0, is.rk4_steps, 2, 0);  // z: the sentinel's trip count
   return w.bytes();
 }
 
@@ -128,11 +126,13 @@ struct GlslDeformer::Buffers {
   const GlFunctions* gl = nullptr;
   GLuint params = 0, in_pos = 0, out_pos = 0, out_stats = 0, query = 0;
   GLuint out_grad = 0;  ///< JACOBIAN variant: 3 vec4 per support vertex, allocated on first use
-  size_t params_bytes = 0;
+  GLuint pass_state = 0, pass_counters = 0;  ///< between passes (vfsd.comp), allocated on first use
+  size_t params_bytes = 0, pass_state_bytes = 0;
   ~Buffers() {
     const GLuint b[4] = {params, in_pos, out_pos, out_stats};
     gl->DeleteBuffers(4, b);
-    if (out_grad) gl->DeleteBuffers(1, &out_grad);
+    for (GLuint id : {out_grad, pass_state, pass_counters})
+      if (id) gl->DeleteBuffers(1, &id);
     if (query) gl->DeleteQueries(1, &query);
   }
 };
@@ -144,6 +144,7 @@ void GlslSettings::validate() const {
              work_group_size);
   VFSD_CHECK(max_chunk_bytes >= 0, "glsl: max_chunk_bytes must be >= 0, got ", max_chunk_bytes);
   VFSD_CHECK(max_groups_x >= 0, "glsl: max_groups_x must be >= 0, got ", max_groups_x);
+  VFSD_CHECK(pass_steps >= 0, "glsl: pass_steps must be >= 0, got ", pass_steps);
 }
 
 GlslDeformer::GlslDeformer(GlslSettings settings)
@@ -186,7 +187,9 @@ std::vector<std::pair<std::string, std::string>> GlslDeformer::backend_info() co
           {"precision", settings_.precision},
           {"work_group_size", std::to_string(settings_.work_group_size)},
           {"chunks", std::to_string(chunks_)},
-          {"dispatches", std::to_string(dispatches_)}};
+          {"dispatches", std::to_string(dispatches_)},
+          {"passes", std::to_string(passes_)},
+          {"pass_attempts", std::to_string(pass_attempts_)}};
 }
 
 std::vector<std::pair<std::string, double>> GlslDeformer::timing_split_ms() const {
@@ -202,6 +205,7 @@ std::unique_ptr<GlProgram> GlslDeformer::compile_variant(int field_kind, int mot
   std::string preamble = "#version 450 core\n";
   preamble += "#define VFSD_DOUBLE " + std::string(use_double_ ? "1" : "0") + "\n";
   preamble += "#define MAX_SEG " + std::to_string(max_seg_) + "\n";
+  preamble += "#define K_EXP " + std::to_string(front_.problem().boundaries.inner.k()) + "\n";
   preamble += "#define FIELD_KIND " + std::to_string(field_kind) + "\n";
   preamble += "#define MOTION_KIND " + std::to_string(motion_kind) + "\n";
   preamble += "#define WG_SIZE " + std::to_string(settings_.work_group_size) + "\n";
@@ -254,6 +258,14 @@ void GlslDeformer::prepare(std::shared_ptr<const Problem> problem) {
   frame_ = ShaderFrame::of(P.boundaries);
   max_seg_ = static_cast<int>(
       std::max(P.boundaries.inner.segments().size(), P.boundaries.outer.segments().size()));
+  {
+    // Half of llvmpipe's 65,535 loop iterations per invocation (glsl_deformer.h, pass_attempts()).
+    const long long segments = static_cast<long long>(P.boundaries.inner.segments().size() +
+                                                      P.boundaries.outer.segments().size());
+    const long long per_step = (P.integration.method == Integrator::Rk4 ? 4 : 6) * (segments + 2) + 2;
+    pass_attempts_ = settings_.pass_steps > 0 ? settings_.pass_steps
+                                              : static_cast<int>(std::max(1LL, 32768LL / per_step));
+  }
   const size_t params_bytes = use_double_ ? ParamsWriter<double>::size_bytes(max_seg_)
                                           : ParamsWriter<float>::size_bytes(max_seg_);
   if (info.max_ubo_bytes > 0 && params_bytes > static_cast<size_t>(info.max_ubo_bytes))
@@ -325,6 +337,7 @@ DeformResult GlslDeformer::deform(double amount) {
   timing_.rest_upload = rest_upload;
   chunks_ = 0;
   dispatches_ = 0;
+  passes_ = 0;
   DeformResult result = front_.deform(amount, [this](const SupportPathLines& lines) { integrate_support(lines); });
   timing_.normals = result.normals_ms;
   return result;
@@ -340,6 +353,7 @@ void GlslDeformer::integrate_support(const SupportPathLines& lines) {
   timing_.dispatch_gpu = d.gpu;
   chunks_ = d.chunks;
   dispatches_ = d.dispatches;
+  passes_ = d.passes;
   read_back(lines);
 }
 
@@ -382,13 +396,34 @@ size_t GlslDeformer::chunk_vertices(size_t vec4s_per_vertex) const {
 
 GlslDeformer::DispatchTimes GlslDeformer::dispatch(size_t ns, const GlProgram& program, bool gradients) {
   const GlFunctions& gl = context_->gl();
-  const Buffers& B = *buffers_;
+  Buffers& B = *buffers_;
   DispatchTimes times;
   Stopwatch phase;
   gl.UseProgram(program.id());
   const size_t vec4 = vec4_bytes();
-  const size_t chunk = chunk_vertices(gradients ? 3 : 1);
+  // Per vertex between passes: state x and FSAL stage k1 (1 vec4 each, 4 with the JACOBIAN matrix) and the
+  // controller (vfsd.comp, PassState).
+  const size_t slots = gradients ? 9 : 3;
+  const size_t chunk = chunk_vertices((gradients ? 3 : 1) + slots);
+  if (B.pass_state_bytes < ns * slots * vec4) {
+    if (!B.pass_state) gl.GenBuffers(1, &B.pass_state);
+    B.pass_state_bytes = ns * slots * vec4;
+    gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, B.pass_state);
+    gl.BufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(B.pass_state_bytes), nullptr, GL_DYNAMIC_COPY);
+  }
+  if (!B.pass_counters) {
+    gl.GenBuffers(1, &B.pass_counters);
+    gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, B.pass_counters);
+    gl.BufferData(GL_SHADER_STORAGE_BUFFER, 2 * sizeof(GLuint), nullptr, GL_DYNAMIC_READ);
+  }
+  gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+  gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, B.pass_counters);
+  check_gl(gl, "vfsd (glsl): pass buffers");
   const GLint loc_count = gl.GetUniformLocation(program.id(), "u_count");
+  const GLint loc_pass = gl.GetUniformLocation(program.id(), "u_pass");
+  const GLint loc_attempts = gl.GetUniformLocation(program.id(), "u_attempts");
+  const int max_steps = front_.problem().integration.method == Integrator::Rk4 ? front_.problem().integration.rk4_steps
+                                                                               : front_.problem().integration.max_steps;
   gl.BeginQuery(GL_TIME_ELAPSED, B.query);
   for (size_t start = 0; start < ns; start += chunk) {
     const size_t count = std::min(chunk, ns - start);
@@ -401,10 +436,41 @@ GlslDeformer::DispatchTimes GlslDeformer::dispatch(size_t ns, const GlProgram& p
     if (gradients)
       gl.BindBufferRange(GL_SHADER_STORAGE_BUFFER, 3, B.out_grad, static_cast<GLintptr>(start * 3 * vec4),
                          static_cast<GLsizeiptr>(count * 3 * vec4));
+    gl.BindBufferRange(GL_SHADER_STORAGE_BUFFER, 4, B.pass_state, static_cast<GLintptr>(start * slots * vec4),
+                       static_cast<GLsizeiptr>(count * slots * vec4));
     gl.Uniform1ui(loc_count, static_cast<GLuint>(count));
     check_gl(gl, "vfsd (glsl): binding chunk");
     ++times.chunks;
-    dispatch_chunk(count, program, times);
+    // Passes until no path line of the chunk is left (glsl_deformer.h): pass 0 starts every path line, later
+    // passes continue the ones that saved their state. A path line that ran into the loop budget kept its
+    // state; it repeats with half the steps per pass (in pass 0, every path line starts over).
+    GLuint pass = 0;
+    for (long long passes = 0;; ++passes) {
+      if (passes > 64 + 2LL * (max_steps + 1)) 
+        VFSD_THROW(BackendUnavailable, "vfsd (glsl): the path lines of chunk ", times.chunks, " did not finish in ",
+                   passes, " passes (", pass_attempts_, " steps per pass)");
+      const GLuint zero[2] = {0, 0};
+      gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, B.pass_counters);
+      gl.BufferSubData(GL_SHADER_STORAGE_BUFFER, 0, sizeof zero, zero);
+      gl.Uniform1ui(loc_pass, pass);
+      gl.Uniform1ui(loc_attempts, static_cast<GLuint>(pass_attempts_));
+      dispatch_chunk(count, program, times);
+      ++times.passes;
+      gl.MemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
+      GLuint left[2] = {0, 0};  // unfinished, retry
+      gl.GetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, sizeof left, left);
+      gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+      check_gl(gl, "vfsd (glsl): pass counters");
+      if (left[1] > 0) {
+        if (pass_attempts_ == 1)
+          VFSD_THROW(BackendUnavailable, "vfsd (glsl): ", left[1], " path lines ran out of the driver's loop budget "
+                     "within one integration step (", context_->info().renderer, ")");
+        pass_attempts_ = std::max(1, pass_attempts_ / 2);
+        if (pass == 0) continue;
+      }
+      if (left[0] == 0 && left[1] == 0) break;
+      ++pass;
+    }
   }
   gl.EndQuery(GL_TIME_ELAPSED);
   gl.MemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
@@ -485,7 +551,7 @@ JacobianNormals GlslDeformer::jacobian_normals(double amount) {
   Stopwatch watch;
   jacobian_timing_ = {};
   jacobian_stats_ = {};
-  jacobian_fallbacks_ = 0;
+  jacobian_passes_ = 0;
   const Problem& P = front_.problem();
   const RigidMotion motion = P.motion.scaled(amount);
   const int n = P.rest.num_vertices();
@@ -523,14 +589,9 @@ JacobianNormals GlslDeformer::jacobian_normals(double amount) {
           for (int c = 0; c < 4; ++c) x[c] = f[c];
         }
       };
-      // The plain path lines first (their end points check the JACOBIAN variant's, below; they share out_pos).
-      build_program(field_kind_of(mf), motion_kind_of(motion));
-      jacobian_timing_.dispatch = dispatch(ns, *program_, false).wall;
-      std::vector<unsigned char> plain(ns * vec4);
-      gl.BindBuffer(GL_COPY_READ_BUFFER, B.out_pos);
-      gl.GetBufferSubData(GL_COPY_READ_BUFFER, 0, static_cast<GLsizeiptr>(plain.size()), plain.data());
-      gl.BindBuffer(GL_COPY_READ_BUFFER, 0);
-      jacobian_timing_.dispatch += dispatch(ns, *jacobian_program_, true).wall;
+      const DispatchTimes d = dispatch(ns, *jacobian_program_, true);
+      jacobian_timing_.dispatch = d.wall;
+      jacobian_passes_ = d.passes;
 
       Stopwatch phase;
       std::vector<unsigned char> pos(ns * vec4), grad(ns * 3 * vec4);
@@ -544,8 +605,6 @@ JacobianNormals GlslDeformer::jacobian_normals(double amount) {
       gl.BindBuffer(GL_COPY_READ_BUFFER, 0);
       check_gl(gl, "vfsd (glsl): gradient readback");
       const double c = gradient_scale();  // the state holds c·F, c = L/s as the shader's REAL
-      const double length = P.bbox_diagonal > 0.0 ? P.bbox_diagonal : 1.0;
-      std::optional<DeformationField> field;  // for the CPU fallback, built on first use
       std::vector<PathStats> stats(ns);
       std::vector<unsigned char> violation(ns, 0);
       for (size_t i = 0; i < ns; ++i) {
@@ -555,19 +614,7 @@ JacobianNormals GlslDeformer::jacobian_normals(double amount) {
         read4(pos, i, x);
         const std::string failure = path_line_status_message(st[4 * i + 3], {x[3], v, x[0]}, P.integration);
         if (!failure.empty()) throw IntegrationFailure(failure);
-        double y[4];
-        read4(plain, i, y);
         Eigen::Matrix3d& F = out.gradients[static_cast<std::size_t>(v)];
-        // The two integrations of one path line must end together (to the float parity bound, 1e-4 ×
-        // diagonal). Some JACOBIAN path lines leave the plain one by up to 2 % of the diagonal (an unexplained
-        // defect, docs/method.md §4i); their F is the CPU's (flow_gradient.h), counted in jacobian_fallbacks.
-        if (!(frame_.scale * (Eigen::Vector3d(x[0], x[1], x[2]) - Eigen::Vector3d(y[0], y[1], y[2])).norm() <=
-              kJacobianEndPointTolerance * length)) {
-          if (!field) field.emplace(make_vfsd_field(P, motion));
-          integrate_flow_gradient(*field, P.integration, P.rest.V.row(v).transpose(), length, F);
-          ++jacobian_fallbacks_;
-          continue;
-        }
         for (int col = 0; col < 3; ++col) {
           read4(grad, 3 * i + static_cast<size_t>(col), x);
           F.col(col) = Eigen::Vector3d(x[0], x[1], x[2]) / c;

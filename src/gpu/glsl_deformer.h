@@ -12,10 +12,16 @@
 /// dF/dt = J_v F with each support path line in a second shader variant (JACOBIAN 1: state (x, c·F), the
 /// analytic J_v from the Hessians of the segment distances, the same DOPRI5 / RK4 and error norm as
 /// deform/flow_gradient.cpp) and transports the rest normals by n' ∝ F⁻ᵀ n on the host
-/// (transport_normals, the CPU's own code); H ∪ I get R_λ, O ∪ Fx the identity, as on the CPU. The plain
-/// path lines run too and check the JACOBIAN ones' end points: where they part by more than
-/// kJacobianEndPointTolerance × diagonal (an open defect of the JACOBIAN variant on a few path lines,
-/// docs/method.md §4i), that vertex's F is integrated on the CPU instead (last_jacobian_fallbacks()).
+/// (transport_normals, the CPU's own code); H ∪ I get R_λ, O ∪ Fx the identity, as on the CPU.
+///
+/// Passes: Mesa's llvmpipe stops every loop of a shader invocation, without an error, once all its loops
+/// together have run 65,535 iterations (gallivm's LP_MAX_TGSI_LOOP_ITERATIONS). A path line of more steps
+/// than that budget allows used to end where the budget ran out, with status "ok": the cause of the
+/// JACOBIAN variant's drift (every drifting path line had run exactly 182 steps) and of wrong plain path
+/// lines at tight tolerances or many RK4 steps (until then guarded by a CPU fallback for the JACOBIAN
+/// path lines that left the plain ones). Each dispatch now runs at most pass_attempts() steps per
+/// path line, which saves its integrator state and continues in the next pass; a sentinel loop in the
+/// shader detects a spent budget, and that path line repeats the pass with half the steps.
 ///
 /// Dispatch respects the driver limits: a 2-D grid of at most GL_MAX_COMPUTE_WORK_GROUP_COUNT groups
 /// in x (65535 on llvmpipe, where more is a silent no-op), several dispatches if even that is not
@@ -51,6 +57,10 @@ struct GlslSettings {
   /// Largest group count in x per dispatch; 0 = GL_MAX_COMPUTE_WORK_GROUP_COUNT[0]. Lower it to force
   /// a 2-D grid (tests).
   int max_groups_x = 0;
+  /// Steps (accepted or rejected) of one path line per pass; 0 = half of llvmpipe's loop budget over the
+  /// loop iterations of one step (pass_attempts()). Lower it to force many passes, raise it to make the
+  /// sentinel find the budget spent (tests).
+  int pass_steps = 0;
 
   /// \throw InvalidInput naming the field.
   void validate() const;
@@ -120,11 +130,8 @@ class GlslDeformer final : public Deformer {
   const GlslJacobianTiming& last_jacobian_timing() const { return jacobian_timing_; }
   /// The path-line statistics of the last jacobian_normals() (12-component state; zero without support).
   const IntegrationStats& last_jacobian_stats() const { return jacobian_stats_; }
-  /// Support vertices of the last jacobian_normals() whose F came from the CPU because the JACOBIAN path line
-  /// ended more than kJacobianEndPointTolerance × diagonal from the plain one (class comment).
-  int last_jacobian_fallbacks() const { return jacobian_fallbacks_; }
-  /// The end-point check of jacobian_normals(), × bbox diagonal: the float parity bound of GlslParity.
-  static constexpr double kJacobianEndPointTolerance = 1e-4;
+  /// Passes of the last jacobian_normals()'s dispatch (last_passes()).
+  int last_jacobian_passes() const { return jacobian_passes_; }
 
   std::vector<std::pair<std::string, std::string>> backend_info() const override;
   std::vector<std::pair<std::string, double>> timing_split_ms() const override;
@@ -134,9 +141,17 @@ class GlslDeformer final : public Deformer {
   std::string gl_version() const;
   std::string context_description() const;
   const GlslTiming& last_timing() const { return timing_; }
-  /// SSBO chunks and dispatches of the last deform().
+  /// SSBO chunks, dispatches and passes of the last deform() (a pass dispatches one chunk once; a chunk takes
+  /// more than one where a path line needs more steps than pass_attempts()).
   int last_chunks() const { return chunks_; }
   int last_dispatches() const { return dispatches_; }
+  int last_passes() const { return passes_; }
+  /// The steps (accepted or rejected) one pass gives a path line at most: half of llvmpipe's loop budget
+  /// (65,535 iterations of all loops of one invocation together) over the loop iterations of one step, i.e.
+  /// 6 (DOPRI5) or 4 (RK4) right-hand sides of n_i + n_o segment iterations each, plus the step loop
+  /// (class comment; docs/method.md §4h, "GLSL passes"). Halved during a dispatch when the shader's
+  /// sentinel still finds the budget spent.
+  int pass_attempts() const { return pass_attempts_; }
   const PreflightReport& last_preflight() const { return front_.last_preflight(); }
   /// The shader's coordinate frame for the prepared problem.
   const ShaderFrame& frame() const { return frame_; }
@@ -148,7 +163,7 @@ class GlslDeformer final : public Deformer {
   /// Wall and GPU time and the counts of one dispatch().
   struct DispatchTimes {
     double wall = 0.0, gpu = 0.0;
-    int chunks = 0, dispatches = 0;
+    int chunks = 0, dispatches = 0, passes = 0;
   };
   void release_buffers();
   /// The shader variant for the kinds (and JACOBIAN 0/1), compiled; its compile time in `ms`.
@@ -186,13 +201,15 @@ class GlslDeformer final : public Deformer {
   int jacobian_program_key_ = -1;
   GlslJacobianTiming jacobian_timing_;
   IntegrationStats jacobian_stats_;
-  int jacobian_fallbacks_ = 0;
+  int jacobian_passes_ = 0;
   std::unique_ptr<Buffers> buffers_;
   int max_seg_ = 0;
   ShaderFrame frame_;
   GlslTiming timing_;
   int chunks_ = 0;
   int dispatches_ = 0;
+  int passes_ = 0;
+  int pass_attempts_ = 1;
 };
 
 /// The factory methods.cpp calls for `--method vfsd --backend glsl` and `vfsd-glsl`.

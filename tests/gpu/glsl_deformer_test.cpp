@@ -207,6 +207,9 @@ TEST(GlslSettingsTest, InvalidPrecisionIsInvalidInput) {
   s.precision = "float";
   s.work_group_size = 0;
   EXPECT_THROW(GlslDeformer{s}, InvalidInput);
+  s.work_group_size = 64;
+  s.pass_steps = -1;
+  EXPECT_THROW(GlslDeformer{s}, InvalidInput);
 }
 
 TEST(GlProgramTest, CompileErrorReportsTheLogWithLineNumbers) {
@@ -363,6 +366,90 @@ TEST(GlslDeformerTest, ChunkedDispatchOn300kVertices) {
   EXPECT_EQ(d_ab, 0.0);  // the same shader on the same inputs, however it is dispatched
   EXPECT_LT(d_ac, 1e-4 * P->bbox_diagonal);
   EXPECT_EQ(ra.integration->band_violations, 0);
+}
+
+// Passes (glsl_deformer.h): a path line continues in the next dispatch from the state it saved, in the
+// shader's REAL, so where it is cut changes nothing.
+TEST(GlslPasses, SplittingPathLinesIntoPassesChangesNoBit) {
+  REQUIRE_GL();
+  const auto P = test::cylinder_problem();
+  for (const char* precision : {"float", "double"}) {
+    GlslSettings s;
+    s.precision = precision;
+    DeformResult one, many;
+    int passes = 0;
+    try {
+      GlslDeformer gpu(s);
+      gpu.prepare(P);
+      one = gpu.deform(1.0);
+      EXPECT_EQ(gpu.last_passes(), 1) << precision;  // the cylinder's path lines take 6-30 steps
+      s.pass_steps = 3;
+      GlslDeformer cut(s);
+      cut.prepare(P);
+      many = cut.deform(1.0);
+      passes = cut.last_passes();
+    } catch (const BackendUnavailable& e) {
+      if (std::string(precision) == "double") continue;  // no fp64
+      throw;
+    }
+    EXPECT_GE(passes, 5) << precision;
+    EXPECT_TRUE((one.positions.array() == many.positions.array()).all()) << precision;
+    EXPECT_EQ(one.integration->rejected, many.integration->rejected) << precision;
+    EXPECT_EQ(one.integration->steps_max, many.integration->steps_max) << precision;
+  }
+}
+
+// More steps than llvmpipe's loop budget allows one invocation: 2,000 RK4 steps of 4 right-hand sides over
+// 16 segments are about 150,000 loop iterations. Before the passes these path lines stopped where the
+// budget ran out, with status "ok" (21-44 % of the diagonal away from the CPU at 400-2,000 steps).
+TEST(GlslPasses, PathLinesBeyondTheLoopBudgetMatchTheCpu) {
+  REQUIRE_GL();
+  const auto P = test::cylinder_problem({.integration = R"({"method":"rk4","steps":2000})"});
+  VfsdDeformer cpu({.kernel = KernelPath::Double});
+  cpu.prepare(P);
+  const DeformResult c = cpu.deform(1.0);
+  for (const char* precision : {"float", "double"}) {
+    GlslSettings s;
+    s.precision = precision;
+    DeformResult g;
+    int passes = 0;
+    try {
+      GlslDeformer gpu(s);
+      gpu.prepare(P);
+      g = gpu.deform(1.0);
+      passes = gpu.last_passes();
+    } catch (const BackendUnavailable& e) {
+      if (std::string(precision) == "double") continue;
+      throw;
+    }
+    const double diff = (g.positions - c.positions).rowwise().norm().maxCoeff() / P->bbox_diagonal;
+    std::printf("[passes] rk4 2000 %s: %d passes, max |x_gpu - x_cpu| = %.3e x diagonal\n", precision, passes, diff);
+    EXPECT_GE(passes, 2) << precision;
+    EXPECT_LT(diff, std::string(precision) == "double" ? 1e-9 : 1e-4) << precision;
+  }
+}
+
+// With more steps per pass than the budget holds, the shader's sentinel finds the budget spent and the path
+// lines repeat the pass with half the steps, until it fits (on a GPU without such a budget, one pass).
+TEST(GlslPasses, ASpentLoopBudgetIsRetriedWithFewerSteps) {
+  REQUIRE_GL();
+  const auto P = test::cylinder_problem({.integration = R"({"method":"rk4","steps":2000})"});
+  VfsdDeformer cpu({.kernel = KernelPath::Double});
+  cpu.prepare(P);
+  const DeformResult c = cpu.deform(1.0);
+  GlslSettings s;
+  s.pass_steps = 2000;
+  GlslDeformer gpu(s);
+  gpu.prepare(P);
+  const DeformResult g = gpu.deform(1.0);
+  const double diff = (g.positions - c.positions).rowwise().norm().maxCoeff() / P->bbox_diagonal;
+  std::printf("[passes] %s: steps per pass 2000 -> %d, %d passes, max |x_gpu - x_cpu| = %.3e x diagonal\n",
+              gpu.renderer().c_str(), gpu.pass_attempts(), gpu.last_passes(), diff);
+  EXPECT_LT(diff, 1e-4);
+  if (gpu.renderer().find("llvmpipe") != std::string::npos) {
+    EXPECT_LT(gpu.pass_attempts(), 1000);  // 2,000 steps are about 150,000 loop iterations
+    EXPECT_GE(gpu.last_passes(), 3);
+  }
 }
 
 }  // namespace

@@ -51,14 +51,14 @@ Agreement agreement(const Problem& P, const JacobianNormals& gpu, const Jacobian
 
 /// The GLSL Jacobian normals of `P` at λ = 1; false (skip) where double precision lacks fp64.
 bool glsl_normals(const std::shared_ptr<Problem>& P, const std::string& precision, JacobianNormals& out,
-                  std::string& skip, int* fallbacks = nullptr) {
+                  std::string& skip, int* passes = nullptr) {
   GlslSettings s;
   s.precision = precision;
   try {
     GlslDeformer gpu(s);
     gpu.prepare(P);
     out = gpu.jacobian_normals(1.0);
-    if (fallbacks) *fallbacks = gpu.last_jacobian_fallbacks();
+    if (passes) *passes = gpu.last_jacobian_passes();
   } catch (const BackendUnavailable& e) {
     if (precision == "double" && std::string(e.what()).find("fp64") != std::string::npos) {
       skip = e.what();
@@ -185,20 +185,25 @@ TEST(GlslJacobianNormalsTest, InnerTubeFlowGivesTheRotation) {
 
 // At tolerance 1e-10 (double), 68 of the cylinder's 816 JACOBIAN path lines part from the plain ones (the open
 // defect of docs/method.md §4i); the end-point check hands them to the CPU, so the normals still agree.
-TEST(GlslJacobianNormalsTest, EndPointCheckKeepsTightTolerancesRight) {
+// At tolerance 1e-10 about a tenth of the cylinder's path lines take more steps than llvmpipe's loop budget
+// allows one invocation (65,535 iterations of all loops together): before the passes of vfsd.comp they ended
+// where the budget ran out (68 of 816 up to 0.34 of the diagonal away, with status "ok"; a CPU fallback hid
+// it). Now every path line finishes on the GPU, in as many passes as it needs.
+TEST(GlslJacobianNormalsTest, TightTolerancesAgreeWithTheCpuOnTheGpuAlone) {
   REQUIRE_GL();
   const auto P = test::cylinder_problem({.integration = R"({"method":"dopri5","tolerance":1e-10})"});
   P->integration.h_min = 1e-12;
   P->integration.max_steps = 1000000;
   JacobianNormals gpu;
   std::string skip;
-  int fallbacks = 0;
-  if (!glsl_normals(P, "double", gpu, skip, &fallbacks)) GTEST_SKIP() << skip;
+  int passes = 0;
+  if (!glsl_normals(P, "double", gpu, skip, &passes)) GTEST_SKIP() << skip;
   const Agreement a = agreement(*P, gpu, jacobian_normals(*P, 1.0));
-  std::printf("[jacobian 1e-10] double: angle gpu-cpu max %.3e rad, F %.3e relative; CPU fallbacks %d of %d\n",
-              a.angle_max, a.gradient_max, fallbacks, a.support);
+  std::printf("[jacobian 1e-10] double: angle gpu-cpu max %.3e rad, F %.3e relative; %d passes, %d support\n",
+              a.angle_max, a.gradient_max, passes, a.support);
   EXPECT_LT(a.angle_max, 1e-6);
   EXPECT_LT(a.gradient_max, 1e-6);
+  EXPECT_LT(a.det_dev, 1e-6);
 }
 
 TEST(GlslJacobianNormalsTest, IdentityAmountGivesTheRestNormals) {
@@ -231,7 +236,7 @@ TEST(GlslJacobianNormalsTest, DeformerInterfaceAnswersOnTheBackend) {
   const JacobianNormals cpu = jacobian_normals(*P, 0.5);
   EXPECT_LT(agreement(*P, *j, cpu).angle_max, 1e-4);
   const GlslJacobianTiming& t = gpu.last_jacobian_timing();
-  std::printf("[jacobian timing] compile %.1f ms, dispatch %.1f ms (plain + JACOBIAN), readback %.2f ms, transport %.2f ms\n",
+  std::printf("[jacobian timing] compile %.1f ms, dispatch %.1f ms, readback %.2f ms, transport %.2f ms\n",
               t.compile, t.dispatch, t.readback, t.transport);
   EXPECT_GT(t.dispatch, 0.0);
   EXPECT_GT(t.compile, 0.0);  // the first call builds the JACOBIAN variant

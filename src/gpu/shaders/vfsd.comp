@@ -7,12 +7,21 @@
 //   MOTION_KIND  0 translation | 1 rotation                       (how the inner polygon moves with t)
 //   WG_SIZE      work-group size in x
 //   INTEGRATOR   0 DOPRI5 | 1 classic RK4 (one variant each keeps the JIT-compiled code small)
+//   K_EXP        the exponent k of Eq. 6 (a constant, so that ratio_pow and inv_root have no loops)
 //   JACOBIAN     0 path lines | 1 path lines with the variational equation dF/dt = J_v F in one state
 //                (docs/method.md §4i, as deform/flow_gradient.cpp): the state is (x, c·F) with c = L/s
 //                (L the bbox diagonal, s the frame scale), so one atol in frame units holds both, exactly as
 //                the CPU's (x, L·F) against atol in mesh units; F itself is frame invariant (J_v' = J_v).
 // Every length (positions, polygons, centres, offsets, thresholds, atol) is in the host's ShaderFrame:
 // x' = (x − o)/s near both polygons (glsl_deformer.h), so float keeps its digits far from the origin.
+//
+// Passes (docs/method.md §4h, "GLSL passes"): one dispatch runs at most u_attempts steps of every path line;
+// an unfinished one saves its integrator state in pass_state and the host dispatches again. Mesa's
+// llvmpipe ends every loop of an invocation once all its loops together have run 65,535 iterations
+// (gallivm's LP_MAX_TGSI_LOOP_ITERATIONS), silently: a path line that needs more stops where it is. The
+// host sizes u_attempts under that budget, and a sentinel loop at the end of the pass detects an exhausted
+// budget; such a path line discards the pass (its state stays the one before it) and the host retries
+// with fewer attempts per pass.
 #ifndef JACOBIAN
 #define JACOBIAN 0
 #endif
@@ -47,25 +56,36 @@ layout(std140, binding = 0) uniform Params {
   VEC4 integ2;         // x: 1 − 1e−14 (last-step threshold), y: RK4 step 1/N, z: on-curve floor,
                        // w: c = L/s, the scale of F in the JACOBIAN state
   ivec4 counts;        // n_inner, n_outer, k, max_steps
-  ivec4 modes;         // x: 0 DOPRI5 | 1 RK4 (as INTEGRATOR), y: RK4 steps
+  ivec4 modes;         // x: 0 DOPRI5 | 1 RK4 (as INTEGRATOR), y: RK4 steps, z: 2 (the sentinel's trip count)
 };
 
 layout(std430, binding = 0) readonly buffer InPos { VEC4 in_pos[]; };
 layout(std430, binding = 1) writeonly buffer OutPos { VEC4 out_pos[]; };
-layout(std430, binding = 2) writeonly buffer OutStats { uvec4 out_stats[]; };
+layout(std430, binding = 2) buffer OutStats { uvec4 out_stats[]; };  // read back between passes
 #if JACOBIAN
 // Per vertex three entries: the columns of c·F at t = 1 (the host divides by c).
 layout(std430, binding = 3) writeonly buffer OutGrad { VEC4 out_grad[]; };
 #endif
 
-uniform uint u_count;  // vertices in the bound chunk
-uniform uint u_base;   // first vertex of this dispatch within the chunk
+// Between passes, per vertex: the state x (x[0].w = t), the FSAL stage k1 (k1[0].w = h) and the controller
+// (h_acc, y_acc, cap, 0); out_stats holds the counters with STATUS_PENDING set.
+layout(std430, binding = 4) buffer PassState { VEC4 pass_state[]; };
+layout(std430, binding = 5) buffer PassCounters {
+  uint pass_unfinished;  // path lines that saved their state for the next pass
+  uint pass_retry;       // path lines whose pass ran into the loop budget (state unchanged)
+};
+
+uniform uint u_count;    // vertices in the bound chunk
+uniform uint u_base;     // first vertex of this dispatch within the chunk
+uniform uint u_pass;     // 0: start every path line from in_pos; else continue from pass_state
+uniform uint u_attempts;  // steps (accepted or rejected) per path line in this pass
 
 // Outcomes in out_stats.w (bits 0–7; bit 8: band violation), decoded by path_line_status.h.
 const uint STATUS_OK = 0u;
 const uint STATUS_NONFINITE = 1u;
 const uint STATUS_HMIN = 2u;
 const uint STATUS_MAX_STEPS = 3u;
+const uint STATUS_PENDING = 1u << 9;  // between passes only; never in a finished path line's word
 
 REAL ratio_pow(REAL q, int k) {
   if (k == 2) return q * q;
@@ -89,7 +109,7 @@ REAL inv_root(REAL S, int k) {
 // S = Σ (m/l_j)^k and G = Σ (m/l_j)^(k+1) ∇l_j are rescaled whenever the running minimum m drops.
 // Returns false (d = 0, ∇d = 0) when x lies on the polygon, as PolygonDistance::evaluate.
 bool polygon_distance(int base, int n, VEC3 x, out REAL d, out VEC3 grad) {
-  const int k = counts.z;
+  const int k = K_EXP;
   REAL m = REAL(0);
   REAL S = REAL(0);
   VEC3 G = VEC3(0);
@@ -261,7 +281,7 @@ VEC3 v_at(VEC3 x, REAL t) {
 // H_l_j = (I − ŝŝᵀ − n nᵀ)/l inside the segment's slab, (I − n nᵀ)/l in the end-cap zones (segment_distance.cpp).
 // The sum runs with weights (m/l_j)^(k+1) rescaled like G in polygon_distance, then times (d/m)^(k+1).
 bool polygon_distance_h(int base, int n, VEC3 x, out REAL d, out VEC3 grad, out MAT3 H) {
-  const int k = counts.z;
+  const int k = K_EXP;
   REAL m = REAL(0);
   REAL S = REAL(0);
   VEC3 G = VEC3(0);
@@ -441,6 +461,17 @@ REAL max_abs(VEC3 e) {
   return max(a.x, max(a.y, a.z));
 }
 REAL max_abs(STATE e) { return max(max(max_abs(e[0]), max_abs(e[1])), max(max_abs(e[2]), max_abs(e[3]))); }
+const uint STATE_SLOTS = 4u;
+void save_state(uint at, STATE y, REAL w) {
+  pass_state[at] = VEC4(y[0], w);
+  pass_state[at + 1u] = VEC4(y[1], REAL(0));
+  pass_state[at + 2u] = VEC4(y[2], REAL(0));
+  pass_state[at + 3u] = VEC4(y[3], REAL(0));
+}
+STATE load_state(uint at, out REAL w) {
+  w = pass_state[at].w;
+  return MAT4X3(pass_state[at].xyz, pass_state[at + 1u].xyz, pass_state[at + 2u].xyz, pass_state[at + 3u].xyz);
+}
 bool finite3(VEC3 v) { return !any(isnan(v)) && !any(isinf(v)); }
 bool finite_state(STATE y) { return finite3(y[0]) && finite3(y[1]) && finite3(y[2]) && finite3(y[3]); }
 VEC3 position(STATE y) { return y[0]; }
@@ -459,7 +490,14 @@ bool finite3(VEC3 v) { return !any(isnan(v)) && !any(isinf(v)); }
 bool finite_state(STATE y) { return finite3(y); }
 VEC3 position(STATE y) { return y; }
 STATE initial_state(VEC3 x) { return x; }
+const uint STATE_SLOTS = 1u;
+void save_state(uint at, STATE y, REAL w) { pass_state[at] = VEC4(y, w); }
+STATE load_state(uint at, out REAL w) {
+  w = pass_state[at].w;
+  return pass_state[at].xyz;
+}
 #endif
+const uint PASS_SLOTS = 2u * STATE_SLOTS + 1u;  // x, k1, controller
 
 // err^(−1/5) for err clamped to [1.8e−4, 1900], where the elementary factor's clamps saturate; double
 // refines the float estimate by Newton on y^−5 = err.
@@ -494,28 +532,50 @@ void main() {
   const uint idx = u_base + lid;
   if (idx >= u_count) return;
 
-  STATE x = initial_state(in_pos[idx].xyz);
+  const uint at = idx * PASS_SLOTS;  // this path line's pass_state
+  STATE x;
+  STATE k1;
   uint status = STATUS_OK;
   REAL t = REAL(0);
+  REAL h = REAL(0);
   REAL h_failed = REAL(0);  // STATUS_HMIN: the shrunk step, for the message (path_line_status.h)
+  REAL h_acc = REAL(0), y_acc = REAL(1), cap = REAL(5);  // DOPRI5 controller history (StepHistory)
   int accepted = 0, rejected = 0, evaluations = 0;
+  if (u_pass != 0u) {
+    const uvec4 st = out_stats[idx];
+    if ((st.w & STATUS_PENDING) == 0u) return;  // finished in an earlier pass
+    accepted = int(st.x);
+    rejected = int(st.y);
+    evaluations = int(st.z);
+    x = load_state(at, t);
+    k1 = load_state(at + STATE_SLOTS, h);
+    const VEC4 ctl = pass_state[at + 2u * STATE_SLOTS];
+    h_acc = ctl.x;
+    y_acc = ctl.y;
+    cap = ctl.z;
+  } else {
+    x = initial_state(in_pos[idx].xyz);
+    k1 = x;
+  }
 
 #if INTEGRATOR == 1
   {
-    // Classic RK4, N equal steps (the test oracle).
+    // Classic RK4, N equal steps (the test oracle); t = i·h after step i.
     const int steps = modes.y;
-    const REAL h = integ2.y;
-    for (int i = 0; i < steps; ++i) {
-      const REAL ti = REAL(i) * h;
-      const STATE k1 = rhs(x, ti);
-      const STATE k2 = rhs(x + REAL(0.5) * h * k1, ti + REAL(0.5) * h);
-      const STATE k3 = rhs(x + REAL(0.5) * h * k2, ti + REAL(0.5) * h);
-      const STATE k4 = rhs(x + h * k3, ti + h);
-      x += (h / REAL(6)) * (k1 + REAL(2) * k2 + REAL(2) * k3 + k4);
+    const REAL hs = integ2.y;
+    int i = accepted;
+    const int end = min(steps, i + int(u_attempts));
+    for (; i < end; ++i) {
+      const REAL ti = REAL(i) * hs;
+      const STATE q1 = rhs(x, ti);
+      const STATE q2 = rhs(x + REAL(0.5) * hs * q1, ti + REAL(0.5) * hs);
+      const STATE q3 = rhs(x + REAL(0.5) * hs * q2, ti + REAL(0.5) * hs);
+      const STATE q4 = rhs(x + hs * q3, ti + hs);
+      x += (hs / REAL(6)) * (q1 + REAL(2) * q2 + REAL(2) * q3 + q4);
     }
-    accepted = steps;
-    evaluations = 4 * steps;
-    t = REAL(1);
+    accepted = i;
+    evaluations = 4 * i;
+    t = i >= steps ? REAL(1) : REAL(i) * hs;
   }
 #else
   {
@@ -534,13 +594,16 @@ void main() {
                e5 = REAL(-17253) / REAL(339200), e6 = REAL(22) / REAL(525), e7 = REAL(-1) / REAL(40);
     const REAL atol = integ.x, h_max = integ.z, h_min = integ.w, t_last = integ2.x;
     const int max_steps = counts.w;
-
-    REAL h = min(integ.y, h_max);
-    REAL h_acc = REAL(0), y_acc = REAL(1), cap = REAL(5);  // controller history (StepHistory)
     const REAL y_acc_max = inv_fifth_root(REAL(1) / REAL(100));  // err_acc ≥ 1e−2
-    STATE k1 = rhs(x, t);
-    evaluations = 1;
-    while (t < REAL(1)) {
+
+    if (u_pass == 0u) {
+      h = min(integ.y, h_max);
+      k1 = rhs(x, t);
+      evaluations = 1;
+    }
+    int budget = int(u_attempts);
+    while (t < REAL(1) && budget > 0) {
+      --budget;
       bool last = false;
       if (t + h >= t_last) {
         h = REAL(1) - t;
@@ -590,16 +653,36 @@ void main() {
   }
 #endif
 
+  const bool finished = status != STATUS_OK || t >= REAL(1);
   uint violation = 0u;
-  if (status == STATUS_OK) {
+  if (finished && status == STATUS_OK) {
     REAL di, dd;
     velocity(position(x), REAL(1), di, dd);
     violation = (di <= REAL(0) || dd <= REAL(0)) ? 1u : 0u;
   }
+  // The sentinel: a loop of modes.z (= 2, not known to the compiler) iterations runs fewer only when the
+  // invocation's loop budget ran out during this pass, i.e. some loop above stopped early.
+  int probe = 0;
+  for (int i = 0; i < modes.z; ++i) ++probe;
+  if (probe != modes.z) {
+    atomicAdd(pass_retry, 1u);
+    return;
+  }
+  if (!finished) {
+    save_state(at, x, t);
+    save_state(at + STATE_SLOTS, k1, h);
+    pass_state[at + 2u * STATE_SLOTS] = VEC4(h_acc, y_acc, cap, REAL(0));
+    out_stats[idx] = uvec4(uint(accepted), uint(rejected), uint(evaluations), STATUS_PENDING);
+    atomicAdd(pass_unfinished, 1u);
+    return;
+  }
   // A failed path line reports (the shrunk step, 0, 0, the time it is stuck at) instead of its position.
   out_pos[idx] = status == STATUS_OK ? VEC4(position(x), REAL(0)) : VEC4(h_failed, REAL(0), REAL(0), t);
 #if JACOBIAN
-  for (int c = 0; c < 3; ++c) out_grad[3u * idx + uint(c)] = VEC4(x[c + 1], REAL(0));
+  // Written out, not in a loop: the sentinel passed, but the budget may be spent by now.
+  out_grad[3u * idx] = VEC4(x[1], REAL(0));
+  out_grad[3u * idx + 1u] = VEC4(x[2], REAL(0));
+  out_grad[3u * idx + 2u] = VEC4(x[3], REAL(0));
 #endif
   out_stats[idx] = uvec4(uint(accepted), uint(rejected), uint(evaluations), status | (violation << 8));
 }
