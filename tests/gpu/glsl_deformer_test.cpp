@@ -400,14 +400,26 @@ TEST(GlslPasses, SplittingPathLinesIntoPassesChangesNoBit) {
 }
 
 // More steps than llvmpipe's loop budget allows one invocation: 2,000 RK4 steps of 4 right-hand sides over
-// 16 segments are about 150,000 loop iterations. Before the passes these path lines stopped where the
-// budget ran out, with status "ok" (21-44 % of the diagonal away from the CPU at 400-2,000 steps).
+// 16 segments are about 150,000 loop iterations. The cylinder with them and the CPU's result (double).
+struct LongPathLines {
+  std::shared_ptr<Problem> problem = test::cylinder_problem({.integration = R"({"method":"rk4","steps":2000})"});
+  DeformResult cpu;
+  LongPathLines() {
+    VfsdDeformer d({.kernel = KernelPath::Double});
+    d.prepare(problem);
+    cpu = d.deform(1.0);
+  }
+  /// max_v |x_gpu − x_cpu| × 1/diagonal.
+  double diff(const DeformResult& gpu) const {
+    return (gpu.positions - cpu.positions).rowwise().norm().maxCoeff() / problem->bbox_diagonal;
+  }
+};
+
+// Before the passes these path lines stopped where the budget ran out, with status "ok" (21-44 % of the
+// diagonal away from the CPU at 400-2,000 steps).
 TEST(GlslPasses, PathLinesBeyondTheLoopBudgetMatchTheCpu) {
   REQUIRE_GL();
-  const auto P = test::cylinder_problem({.integration = R"({"method":"rk4","steps":2000})"});
-  VfsdDeformer cpu({.kernel = KernelPath::Double});
-  cpu.prepare(P);
-  const DeformResult c = cpu.deform(1.0);
+  const LongPathLines L;
   for (const char* precision : {"float", "double"}) {
     GlslSettings s;
     s.precision = precision;
@@ -415,14 +427,14 @@ TEST(GlslPasses, PathLinesBeyondTheLoopBudgetMatchTheCpu) {
     int passes = 0;
     try {
       GlslDeformer gpu(s);
-      gpu.prepare(P);
+      gpu.prepare(L.problem);
       g = gpu.deform(1.0);
       passes = gpu.last_passes();
     } catch (const BackendUnavailable& e) {
       if (std::string(precision) == "double") continue;
       throw;
     }
-    const double diff = (g.positions - c.positions).rowwise().norm().maxCoeff() / P->bbox_diagonal;
+    const double diff = L.diff(g);
     std::printf("[passes] rk4 2000 %s: %d passes, max |x_gpu - x_cpu| = %.3e x diagonal\n", precision, passes, diff);
     EXPECT_GE(passes, 2) << precision;
     EXPECT_LT(diff, std::string(precision) == "double" ? 1e-9 : 1e-4) << precision;
@@ -433,16 +445,12 @@ TEST(GlslPasses, PathLinesBeyondTheLoopBudgetMatchTheCpu) {
 // lines repeat the pass with half the steps, until it fits (on a GPU without such a budget, one pass).
 TEST(GlslPasses, ASpentLoopBudgetIsRetriedWithFewerSteps) {
   REQUIRE_GL();
-  const auto P = test::cylinder_problem({.integration = R"({"method":"rk4","steps":2000})"});
-  VfsdDeformer cpu({.kernel = KernelPath::Double});
-  cpu.prepare(P);
-  const DeformResult c = cpu.deform(1.0);
+  const LongPathLines L;
   GlslSettings s;
   s.pass_steps = 2000;
   GlslDeformer gpu(s);
-  gpu.prepare(P);
-  const DeformResult g = gpu.deform(1.0);
-  const double diff = (g.positions - c.positions).rowwise().norm().maxCoeff() / P->bbox_diagonal;
+  gpu.prepare(L.problem);
+  const double diff = L.diff(gpu.deform(1.0));
   std::printf("[passes] %s: steps per pass 2000 -> %d, %d passes, max |x_gpu - x_cpu| = %.3e x diagonal\n",
               gpu.renderer().c_str(), gpu.pass_attempts(), gpu.last_passes(), diff);
   EXPECT_LT(diff, 1e-4);
