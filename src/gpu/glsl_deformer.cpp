@@ -105,7 +105,7 @@ std::vector<unsigned char> build_params(const Problem& P, const RigidMotion& mot
   w.member(6, t_last, 1.0 / is.rk4_steps, tiny, length / s);
   w.ivec4(0, static_cast<int>(P.boundaries.inner.segments().size()),
           static_cast<int>(P.boundaries.outer.segments().size()), P.boundaries.inner.k(), is.max_steps);
-  w.ivec4(1, is.method == Integrator::Rk4 ? 1 : 0, is.rk4_steps, 2, 0);  // z: the sentinel's trip count
+  w.ivec4(1, is.method == Integrator::Rk4 ? 1 : 0, is.rk4_steps, 7, 0);  // z: the sentinel's trip count
   return w.bytes();
 }
 
@@ -453,7 +453,8 @@ GlslDeformer::DispatchTimes GlslDeformer::dispatch(size_t ns, const GlProgram& p
       gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, B.pass_counters);
       gl.BufferSubData(GL_SHADER_STORAGE_BUFFER, 0, sizeof zero, zero);
       gl.Uniform1ui(loc_pass, pass);
-      gl.Uniform1ui(loc_attempts, static_cast<GLuint>(pass_attempts_));
+      // At most 2^30, so that the shader's step index plus the attempts cannot overflow an int.
+      gl.Uniform1ui(loc_attempts, static_cast<GLuint>(std::min(pass_attempts_, 1 << 30)));
       dispatch_chunk(count, program, times);
       ++times.passes;
       gl.MemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);

@@ -21,7 +21,9 @@
 /// lines at tight tolerances or many RK4 steps (until then guarded by a CPU fallback for the JACOBIAN
 /// path lines that left the plain ones). Each dispatch now runs at most pass_attempts() steps per
 /// path line, which saves its integrator state and continues in the next pass; a sentinel loop in the
-/// shader detects a spent budget, and that path line repeats the pass with half the steps.
+/// shader detects a spent budget: that path line keeps its state from before the pass, the steps per pass
+/// are halved for every path line, and the chunk is dispatched again (in pass 0, every path line of the
+/// chunk starts over).
 ///
 /// Dispatch respects the driver limits: a 2-D grid of at most GL_MAX_COMPUTE_WORK_GROUP_COUNT groups
 /// in x (65535 on llvmpipe, where more is a silent no-op), several dispatches if even that is not
@@ -141,16 +143,18 @@ class GlslDeformer final : public Deformer {
   std::string gl_version() const;
   std::string context_description() const;
   const GlslTiming& last_timing() const { return timing_; }
-  /// SSBO chunks, dispatches and passes of the last deform() (a pass dispatches one chunk once; a chunk takes
-  /// more than one where a path line needs more steps than pass_attempts()).
+  /// SSBO chunks, dispatches (glDispatchCompute calls) and passes of the last deform(). A pass runs every
+  /// unfinished path line of one chunk (one or more dispatches, by the grid limit); a chunk takes more than
+  /// one pass where a path line needs more steps than pass_attempts().
   int last_chunks() const { return chunks_; }
   int last_dispatches() const { return dispatches_; }
   int last_passes() const { return passes_; }
   /// The steps (accepted or rejected) one pass gives a path line at most: half of llvmpipe's loop budget
   /// (65,535 iterations of all loops of one invocation together) over the loop iterations of one step, i.e.
   /// 6 (DOPRI5) or 4 (RK4) right-hand sides of n_i + n_o segment iterations each, plus the step loop
-  /// (class comment; docs/method.md §4h, "GLSL passes"). Halved during a dispatch when the shader's
-  /// sentinel still finds the budget spent.
+  /// (class comment; docs/method.md §4h, "GLSL passes"). Halved when the shader's sentinel still finds the
+  /// budget spent, and kept so for the prepared problem (every later deform() and jacobian_normals(), until
+  /// the next prepare()).
   int pass_attempts() const { return pass_attempts_; }
   const PreflightReport& last_preflight() const { return front_.last_preflight(); }
   /// The shader's coordinate frame for the prepared problem.

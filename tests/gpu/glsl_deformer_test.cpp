@@ -332,7 +332,7 @@ TEST(GlslDeformerTest, ChunkedDispatchOn300kVertices) {
   const int ns = P->regions.count(Region::Support);
 
   GlslSettings chunked;
-  chunked.max_chunk_bytes = 1 << 20;  // 65536 float vertices per chunk
+  chunked.max_chunk_bytes = 1 << 20;  // 16384 float vertices per chunk (output and pass state: 4 vec4 each)
   chunked.max_groups_x = 1000;        // 1024 groups per chunk: a 1000 × 2 grid
   chunked.compute_normals = false;
   GlslDeformer a(chunked);
@@ -368,34 +368,40 @@ TEST(GlslDeformerTest, ChunkedDispatchOn300kVertices) {
   EXPECT_EQ(ra.integration->band_violations, 0);
 }
 
+/// True where `e` says the GL lacks fp64 (double precision unavailable: the case is skipped, not failed).
+bool lacks_fp64(const BackendUnavailable& e) { return std::string(e.what()).find("fp64") != std::string::npos; }
+
 // Passes (glsl_deformer.h): a path line continues in the next dispatch from the state it saved, in the
-// shader's REAL, so where it is cut changes nothing.
+// shader's REAL, so where it is cut changes nothing, for DOPRI5 (state, FSAL stage, step, controller) and RK4
+// (state, step index).
 TEST(GlslPasses, SplittingPathLinesIntoPassesChangesNoBit) {
   REQUIRE_GL();
-  const auto P = test::cylinder_problem();
-  for (const char* precision : {"float", "double"}) {
-    GlslSettings s;
-    s.precision = precision;
-    DeformResult one, many;
-    int passes = 0;
-    try {
-      GlslDeformer gpu(s);
-      gpu.prepare(P);
-      one = gpu.deform(1.0);
-      EXPECT_EQ(gpu.last_passes(), 1) << precision;  // the cylinder's path lines take 6-30 steps
-      s.pass_steps = 3;
-      GlslDeformer cut(s);
-      cut.prepare(P);
-      many = cut.deform(1.0);
-      passes = cut.last_passes();
-    } catch (const BackendUnavailable& e) {
-      if (std::string(precision) == "double") continue;  // no fp64
-      throw;
+  for (const char* integration : {R"({"method":"dopri5","tolerance":1e-7})", R"({"method":"rk4","steps":30})"}) {
+    const auto P = test::cylinder_problem({.integration = integration});
+    for (const char* precision : {"float", "double"}) {
+      GlslSettings s;
+      s.precision = precision;
+      DeformResult one, many;
+      int passes = 0;
+      try {
+        GlslDeformer gpu(s);
+        gpu.prepare(P);
+        one = gpu.deform(1.0);
+        EXPECT_EQ(gpu.last_passes(), 1) << precision;  // the cylinder's path lines take at most 30 steps
+        s.pass_steps = 3;
+        GlslDeformer cut(s);
+        cut.prepare(P);
+        many = cut.deform(1.0);
+        passes = cut.last_passes();
+      } catch (const BackendUnavailable& e) {
+        if (std::string(precision) == "double" && lacks_fp64(e)) continue;
+        throw;
+      }
+      EXPECT_GE(passes, 5) << integration << " " << precision;
+      EXPECT_TRUE((one.positions.array() == many.positions.array()).all()) << integration << " " << precision;
+      EXPECT_EQ(one.integration->rejected, many.integration->rejected) << integration << " " << precision;
+      EXPECT_EQ(one.integration->steps_max, many.integration->steps_max) << integration << " " << precision;
     }
-    EXPECT_GE(passes, 5) << precision;
-    EXPECT_TRUE((one.positions.array() == many.positions.array()).all()) << precision;
-    EXPECT_EQ(one.integration->rejected, many.integration->rejected) << precision;
-    EXPECT_EQ(one.integration->steps_max, many.integration->steps_max) << precision;
   }
 }
 
@@ -431,7 +437,7 @@ TEST(GlslPasses, PathLinesBeyondTheLoopBudgetMatchTheCpu) {
       g = gpu.deform(1.0);
       passes = gpu.last_passes();
     } catch (const BackendUnavailable& e) {
-      if (std::string(precision) == "double") continue;
+      if (std::string(precision) == "double" && lacks_fp64(e)) continue;
       throw;
     }
     const double diff = L.diff(g);

@@ -100,16 +100,16 @@ TEST_P(GlslJacobianNormals, AgreeWithTheCpu) {
   const auto P = c.problem();
   JacobianNormals gpu;
   std::string skip;
-  int fallbacks = 0;
-  if (!glsl_normals(P, precision, gpu, skip, &fallbacks)) GTEST_SKIP() << skip;
+  int passes = 0;
+  if (!glsl_normals(P, precision, gpu, skip, &passes)) GTEST_SKIP() << skip;
   const JacobianNormals cpu = jacobian_normals(*P, 1.0);
   ASSERT_EQ(gpu.normals.rows(), P->rest.num_vertices());
   ASSERT_EQ(gpu.gradients.size(), cpu.gradients.size());
   const Agreement a = agreement(*P, gpu, cpu);
   const double bound = 1e-4;
   std::printf("[jacobian] %s %s: %d support vertices, angle gpu-cpu max %.3e rad, p95 %.3e rad; max |F_gpu - F_cpu|/|F_cpu| "
-              "%.3e; max |det F_gpu - 1| %.3e; CPU fallbacks %d; ms gpu %.1f cpu %.1f\n",
-              c.name, precision.c_str(), a.support, a.angle_max, a.angle_p95, a.gradient_max, a.det_dev, fallbacks, gpu.ms,
+              "%.3e; max |det F_gpu - 1| %.3e; passes %d; ms gpu %.1f cpu %.1f\n",
+              c.name, precision.c_str(), a.support, a.angle_max, a.angle_p95, a.gradient_max, a.det_dev, passes, gpu.ms,
               cpu.ms);
   ASSERT_GT(a.support, 0);
   EXPECT_LT(a.angle_max, bound) << c.name << " " << precision;
@@ -183,8 +183,6 @@ TEST(GlslJacobianNormalsTest, InnerTubeFlowGivesTheRotation) {
   EXPECT_LT(worst, 1e-5);  // float: the rotation integrated over t in steps, ~10 float ulps per entry
 }
 
-// At tolerance 1e-10 (double), 68 of the cylinder's 816 JACOBIAN path lines part from the plain ones (the open
-// defect of docs/method.md §4i); the end-point check hands them to the CPU, so the normals still agree.
 // At tolerance 1e-10 about a tenth of the cylinder's path lines take more steps than llvmpipe's loop budget
 // allows one invocation (65,535 iterations of all loops together): before the passes of vfsd.comp they ended
 // where the budget ran out (68 of 816 up to 0.34 of the diagonal away, with status "ok"; a CPU fallback hid
@@ -204,6 +202,25 @@ TEST(GlslJacobianNormalsTest, TightTolerancesAgreeWithTheCpuOnTheGpuAlone) {
   EXPECT_LT(a.angle_max, 1e-6);
   EXPECT_LT(a.gradient_max, 1e-6);
   EXPECT_LT(a.det_dev, 1e-6);
+}
+
+// The JACOBIAN variant saves its 4x3 state and FSAL stage between passes: F is bit-identical however the
+// path lines are cut.
+TEST(GlslJacobianNormalsTest, PassesChangeNoBitOfTheGradients) {
+  REQUIRE_GL();
+  const auto P = test::cylinder_problem();
+  GlslSettings s;
+  GlslDeformer one(s);
+  one.prepare(P);
+  const JacobianNormals a = one.jacobian_normals(1.0);
+  EXPECT_EQ(one.last_jacobian_passes(), 1);
+  s.pass_steps = 3;
+  GlslDeformer cut(s);
+  cut.prepare(P);
+  const JacobianNormals b = cut.jacobian_normals(1.0);
+  EXPECT_GE(cut.last_jacobian_passes(), 5);
+  ASSERT_EQ(a.gradients.size(), b.gradients.size());
+  for (std::size_t v = 0; v < a.gradients.size(); ++v) ASSERT_TRUE(a.gradients[v] == b.gradients[v]) << "vertex " << v;
 }
 
 TEST(GlslJacobianNormalsTest, IdentityAmountGivesTheRestNormals) {

@@ -7,7 +7,8 @@
 //   MOTION_KIND  0 translation | 1 rotation                       (how the inner polygon moves with t)
 //   WG_SIZE      work-group size in x
 //   INTEGRATOR   0 DOPRI5 | 1 classic RK4 (one variant each keeps the JIT-compiled code small)
-//   K_EXP        the exponent k of Eq. 6 (a constant, so that ratio_pow and inv_root have no loops)
+//   K_EXP        the exponent k of Eq. 6 (a constant, so that ratio_pow and inv_root loop a constant number
+//                of times, which the compiler unrolls, instead of a number read from the uniform block)
 //   JACOBIAN     0 path lines | 1 path lines with the variational equation dF/dt = J_v F in one state
 //                (docs/method.md §4i, as deform/flow_gradient.cpp): the state is (x, c·F) with c = L/s
 //                (L the bbox diagonal, s the frame scale), so one atol in frame units holds both, exactly as
@@ -55,8 +56,8 @@ layout(std140, binding = 0) uniform Params {
   VEC4 integ;          // atol, h_initial, h_max, h_min
   VEC4 integ2;         // x: 1 − 1e−14 (last-step threshold), y: RK4 step 1/N, z: on-curve floor,
                        // w: c = L/s, the scale of F in the JACOBIAN state
-  ivec4 counts;        // n_inner, n_outer, k, max_steps
-  ivec4 modes;         // x: 0 DOPRI5 | 1 RK4 (as INTEGRATOR), y: RK4 steps, z: 2 (the sentinel's trip count)
+  ivec4 counts;        // n_inner, n_outer, k (the shader uses K_EXP), max_steps
+  ivec4 modes;         // x: 0 DOPRI5 | 1 RK4 (as INTEGRATOR), y: RK4 steps, z: 7 (the sentinel's trip count)
 };
 
 layout(std430, binding = 0) readonly buffer InPos { VEC4 in_pos[]; };
@@ -660,8 +661,9 @@ void main() {
     velocity(position(x), REAL(1), di, dd);
     violation = (di <= REAL(0) || dd <= REAL(0)) ? 1u : 0u;
   }
-  // The sentinel: a loop of modes.z (= 2, not known to the compiler) iterations runs fewer only when the
-  // invocation's loop budget ran out during this pass, i.e. some loop above stopped early.
+  // The sentinel: a loop of modes.z (= 7, not known to the compiler) iterations runs fewer only when the
+  // invocation's loop budget ran out during this pass, i.e. some loop above stopped early. Seven, not two,
+  // so that a compiler that peeled or unrolled it by two would still count short.
   int probe = 0;
   for (int i = 0; i < modes.z; ++i) ++probe;
   if (probe != modes.z) {
