@@ -1,11 +1,12 @@
-// vfsd_bench's main: Google Benchmark's, after the huge-page set-up of the vfsd tool
-// (core/huge_pages.h), so the suites allocate as the tool does; the context records which.
+// vfsd_bench's main: Google Benchmark's, after the process environment of the vfsd tool (huge pages,
+// OpenBLAS without worker threads; core/process_environment.h), so the suites allocate and share the cores
+// as the tool does; the context records the huge pages.
 #include <benchmark/benchmark.h>
 
-#include "core/huge_pages.h"
+#include "core/process_environment.h"
 
 int main(int argc, char** argv) {
-  vfsd::use_huge_page_malloc(argv);
+  vfsd::start_with_process_environment(argv);
   benchmark::AddCustomContext("malloc_huge_pages", vfsd::huge_page_malloc_requested() ? "on" : "off");
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -5,10 +5,10 @@
 
 #include "apps/command.h"
 #include "apps/extra_commands.h"
-#include "core/huge_pages.h"
+#include "core/process_environment.h"
 
 int main(int argc, char** argv) {
-  vfsd::use_huge_page_malloc(argv);  // before any output
+  vfsd::start_with_process_environment(argv);  // before any output
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // keep output when piped and interrupted
   CLI::App root{"vfsd: volume-preserving shape deformation with implicit boundaries (testbed)"};
   root.require_subcommand(1);

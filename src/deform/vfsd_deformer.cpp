@@ -1,5 +1,7 @@
 #include "deform/vfsd_deformer.h"
 
+#include <algorithm>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -74,7 +76,12 @@ std::string integrate_vfsd_path_lines(const Problem& P, const RigidMotion& motio
     }
     progress_advance(range.size());
   };
-  const tbb::blocked_range<int> all(0, static_cast<int>(support.size()), 64);
+  // Ranges of about 1/8 of each thread's share: each range ends with its lanes draining (fewer path lines
+  // left than lanes), so few large ranges waste fewer lane steps than many small ones, while 8 per thread
+  // still balance the load (grain 64 before: the Table 1 box 6.42 → 6.20 ms, docs/method.md §4h).
+  const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
+  const int grain = std::clamp(static_cast<int>(support.size()) / (8 * std::max(1, threads)), 64, 4096);
+  const tbb::blocked_range<int> all(0, static_cast<int>(support.size()), grain);
   const ProgressPhase phase("path lines", static_cast<std::int64_t>(support.size()));  // a terminal's line (core/progress.h)
   if (settings.threads > 0) {
     tbb::task_arena arena(settings.threads);

@@ -3,14 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <thread>
 
 #include "core/atomic_file.h"
-#include "core/huge_pages.h"
 #include "core/json_path.h"
+#include "core/process_environment.h"
 #include "core/statistics.h"
 #include "sweep/cells.h"
 #include "sweep/runner.h"
@@ -82,6 +83,9 @@ std::string describe_machine() {
   os << model << ", " << std::thread::hardware_concurrency() << " logical cores, build type "
      << (*compiled_build_type() ? compiled_build_type() : "(none)") << ", malloc huge pages "
      << (huge_page_malloc_requested() ? "on" : "off");
+  // OpenBLAS's spinning worker threads compete with the deformers for the cores (process_environment.h).
+  const char* blas = std::getenv("OPENBLAS_NUM_THREADS");
+  os << ", OPENBLAS_NUM_THREADS " << (blas != nullptr ? blas : "unset");
   return os.str();
 }
 

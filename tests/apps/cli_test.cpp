@@ -311,10 +311,11 @@ TEST(Cli, InfoReportsBuiltinMesh) {
 
 }  // namespace
 
-// The tool re-executes itself once with glibc.malloc.hugetlb=1 (core/huge_pages.h), also when other
-// tunables are set: the experiment summary records it, VFSD_HUGE_PAGES=0 keeps it off, and the
-// deformed mesh is the same either way.
-TEST(Cli, HugePageMallocIsRecordedAndChangesNoResult) {
+// The tool re-executes itself once with glibc.malloc.hugetlb=1 and OPENBLAS_NUM_THREADS=1
+// (core/process_environment.h), also when other tunables are set: the experiment summary records both,
+// VFSD_HUGE_PAGES=0 keeps the huge pages off, a user's OPENBLAS_NUM_THREADS is kept, and the deformed mesh
+// is the same either way.
+TEST(Cli, ProcessEnvironmentIsRecordedAndChangesNoResult) {
   const fs::path scenario = write("hp_scenario.json", cylinder(3.4, 0.6));
   const fs::path spec =
       write("hp_experiment.json", R"({"name":"hp","scenarios":[{"file":")" + scenario.string() +
@@ -330,7 +331,10 @@ TEST(Cli, HugePageMallocIsRecordedAndChangesNoResult) {
   int run = 0;
   for (const Case& c : {Case{"env -u GLIBC_TUNABLES -u VFSD_HUGE_PAGES", on_by_default},
                         Case{"env -u VFSD_HUGE_PAGES GLIBC_TUNABLES=glibc.malloc.check=0", on_by_default},
-                        Case{"env -u GLIBC_TUNABLES VFSD_HUGE_PAGES=0", "malloc huge pages off"}}) {
+                        Case{"env -u GLIBC_TUNABLES VFSD_HUGE_PAGES=0", "malloc huge pages off"},
+                        Case{"env -u OPENBLAS_NUM_THREADS", "OPENBLAS_NUM_THREADS 1."},
+                        Case{"env -u OPENBLAS_NUM_THREADS VFSD_HUGE_PAGES=0", "malloc huge pages off, OPENBLAS_NUM_THREADS 1."},
+                        Case{"env OPENBLAS_NUM_THREADS=2", "OPENBLAS_NUM_THREADS 2."}}) {
     const fs::path dir = temp_dir() / ("hp_" + std::to_string(run++));
     fs::remove_all(dir);
     const std::string cmd =
@@ -348,7 +352,7 @@ TEST(Cli, HugePageMallocIsRecordedAndChangesNoResult) {
   const fs::path on = temp_dir() / "hp_on.off", off = temp_dir() / "hp_off.off";
   const std::string deform = " deform " + scenario.string() + " -q -o ";
   ASSERT_EQ(std::system(("env -u VFSD_HUGE_PAGES " + std::string(VFSD_BINARY) + deform + on.string()).c_str()), 0);
-  ASSERT_EQ(std::system(("env VFSD_HUGE_PAGES=0 " + std::string(VFSD_BINARY) + deform + off.string()).c_str()), 0);
+  ASSERT_EQ(std::system(("env VFSD_HUGE_PAGES=0 OPENBLAS_NUM_THREADS=2 " + std::string(VFSD_BINARY) + deform + off.string()).c_str()), 0);
   std::ifstream a(on, std::ios::binary), b(off, std::ios::binary);
   const std::string sa((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
   const std::string sb((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
