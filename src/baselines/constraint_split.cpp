@@ -88,7 +88,7 @@ ConstraintSplit split_constraints(const Problem& problem, const std::string& met
 Positions constrained_positions(const Problem& problem, const ConstraintSplit& split, double amount) {
   Positions X = problem.rest.V;
   const RigidMotion motion = problem.motion.scaled(amount);
-  for (int v : split.rigid) X.row(v) = motion.apply(problem.rest.V.row(v).transpose()).transpose();
+  motion.apply_rows(split.rigid, problem.rest.V, X);
   return X;
 }
 

@@ -54,7 +54,7 @@ IntegrationStats VfsdFront::integrate_central(double amount, Positions& position
     if (!pf.ok) VFSD_THROW(InvalidInput, "pre-flight (amount ", amount, ", central boundary): ", pf.message);
   }
   const RigidMotion a = central_stage_inner_motion(P, amount), cm = central_motion(P, amount);
-  for (int v : c.central_band) positions.row(v) = cm.apply(P.rest.V.row(v).transpose()).transpose();
+  cm.apply_rows(c.central_band, P.rest.V, positions);
   // Stage A: the paper's flow of A with the central polygon at rest, then carried by C (docs/method.md §4j).
   const std::vector<int> s1 = c.inner_stage->regions.vertices(Region::Support);
   const std::vector<int> s2 = c.outer_stage->regions.vertices(Region::Support);
@@ -64,7 +64,7 @@ IntegrationStats VfsdFront::integrate_central(double amount, Positions& position
   std::vector<unsigned char> vi1(s1.size(), 0), vi2(s2.size(), 0);
   try {
     integrate({*c.inner_stage, a, s1, positions, st1, vi1});
-    for (int v : s1) positions.row(v) = cm.apply(positions.row(v).transpose()).transpose();
+    cm.apply_rows(s1, positions, positions);
     integrate({*c.outer_stage, cm, s2, positions, st2, vi2});
   } catch (const IntegrationFailure& e) {
     VFSD_THROW(SolverFailure, "vfsd: ", e.what());
@@ -88,7 +88,7 @@ DeformResult VfsdFront::deform(double amount, const IntegrateSupport& integrate_
   const RigidMotion motion = P.motion.scaled(amount);
   IntegrationStats stats;
   if (!motion.is_identity() && P.central) {
-    for (int v : rigid_) result.positions.row(v) = motion.apply(P.rest.V.row(v).transpose()).transpose();
+    motion.apply_rows(rigid_, P.rest.V, result.positions);
     stats = integrate_central(amount, result.positions, integrate_support);
   } else if (!motion.is_identity()) {
     if (preflight_on_) {
@@ -99,7 +99,7 @@ DeformResult VfsdFront::deform(double amount, const IntegrateSupport& integrate_
                                         "boundaries.central, or vfsd deform --central auto; docs/method.md §4j)"
                                       : "");
     }
-    for (int v : rigid_) result.positions.row(v) = motion.apply(P.rest.V.row(v).transpose()).transpose();
+    motion.apply_rows(rigid_, P.rest.V, result.positions);
     stats = integrate(motion, result.positions, integrate_support);
   }
   result.integration = stats;

@@ -30,6 +30,21 @@ struct RigidMotion {
   Eigen::Vector3d apply(const Eigen::Vector3d& x, double t = 1.0) const;
   /// T_t⁻¹(x).
   Eigen::Vector3d apply_inverse(const Eigen::Vector3d& x, double t = 1.0) const;
+  /// apply(x, t) of the rows `rows` of `from` into the same rows of `to` (which may be `from`), with the
+  /// same arithmetic but R_t built once: apply() builds it, with a sine and a cosine, on every call, which
+  /// was 2 % of the Table 1 box's deformation (its 27,212 rigid vertices).
+  template <class Rows, class Matrix>
+  void apply_rows(const Rows& rows, const Matrix& from, Matrix& to, double t = 1.0) const {
+    if (kind == Kind::Identity) {
+      for (int v : rows) to.row(v) = from.row(v);
+    } else if (kind == Kind::Translation) {
+      const Eigen::Vector3d d = t * offset;
+      for (int v : rows) to.row(v) = (from.row(v).transpose() + d).transpose();
+    } else {
+      const Eigen::Matrix3d R = rotation_at(t);
+      for (int v : rows) to.row(v) = (R * (from.row(v).transpose() - centre) + centre).transpose();
+    }
+  }
   /// The motion scaled by λ (angle λθ or offset λD): T^λ_1 = T_λ.
   RigidMotion scaled(double lambda) const;
 };
