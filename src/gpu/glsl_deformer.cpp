@@ -446,7 +446,7 @@ GlslDeformer::DispatchTimes GlslDeformer::dispatch(size_t ns, const GlProgram& p
     // state; it repeats with half the steps per pass (in pass 0, every path line starts over).
     GLuint pass = 0;
     for (long long passes = 0;; ++passes) {
-      if (passes > 64 + 2LL * (max_steps + 1)) 
+      if (passes > 64 + 2LL * (max_steps + 1))
         VFSD_THROW(BackendUnavailable, "vfsd (glsl): the path lines of chunk ", times.chunks, " did not finish in ",
                    passes, " passes (", pass_attempts_, " steps per pass)");
       const GLuint zero[2] = {0, 0};

@@ -81,7 +81,7 @@ TEST_P(GlslParity, MatchesCpuDeformer) {
   try {
     p = compare(P, s);
   } catch (const BackendUnavailable& e) {
-    if (precision == "double" && std::string(e.what()).find("fp64") != std::string::npos)
+    if (precision == "double" && test::lacks_fp64(e))
       GTEST_SKIP() << e.what();
     throw;
   }
@@ -368,9 +368,6 @@ TEST(GlslDeformerTest, ChunkedDispatchOn300kVertices) {
   EXPECT_EQ(ra.integration->band_violations, 0);
 }
 
-/// True where `e` says the GL lacks fp64 (double precision unavailable: the case is skipped, not failed).
-bool lacks_fp64(const BackendUnavailable& e) { return std::string(e.what()).find("fp64") != std::string::npos; }
-
 // Passes (glsl_deformer.h): a path line continues in the next dispatch from the state it saved, in the
 // shader's REAL, so where it is cut changes nothing, for DOPRI5 (state, FSAL stage, step, controller) and RK4
 // (state, step index).
@@ -394,7 +391,7 @@ TEST(GlslPasses, SplittingPathLinesIntoPassesChangesNoBit) {
         many = cut.deform(1.0);
         passes = cut.last_passes();
       } catch (const BackendUnavailable& e) {
-        if (std::string(precision) == "double" && lacks_fp64(e)) continue;
+        if (std::string(precision) == "double" && test::lacks_fp64(e)) continue;
         throw;
       }
       EXPECT_GE(passes, 5) << integration << " " << precision;
@@ -437,7 +434,7 @@ TEST(GlslPasses, PathLinesBeyondTheLoopBudgetMatchTheCpu) {
       g = gpu.deform(1.0);
       passes = gpu.last_passes();
     } catch (const BackendUnavailable& e) {
-      if (std::string(precision) == "double" && lacks_fp64(e)) continue;
+      if (std::string(precision) == "double" && test::lacks_fp64(e)) continue;
       throw;
     }
     const double diff = L.diff(g);

@@ -60,7 +60,7 @@ bool glsl_normals(const std::shared_ptr<Problem>& P, const std::string& precisio
     out = gpu.jacobian_normals(1.0);
     if (passes) *passes = gpu.last_jacobian_passes();
   } catch (const BackendUnavailable& e) {
-    if (precision == "double" && std::string(e.what()).find("fp64") != std::string::npos) {
+    if (precision == "double" && test::lacks_fp64(e)) {
       skip = e.what();
       return false;
     }

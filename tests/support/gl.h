@@ -23,6 +23,10 @@ inline const std::string& gl_unavailable() {
   return why;
 }
 
+/// True where `e` says the GL lacks fp64: precision "double" is then unavailable, and a test of it skips
+/// rather than fails.
+inline bool lacks_fp64(const BackendUnavailable& e) { return std::string(e.what()).find("fp64") != std::string::npos; }
+
 }  // namespace vfsd::test
 
 /// Skips the current test when no GL context can be created, naming why.
