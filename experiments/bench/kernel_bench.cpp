@@ -29,6 +29,8 @@
 #include "deform/vfsd_deformer.h"
 #include "field/deformation_field.h"
 #include "field/field_kernel.h"
+#include "mesh/builtin.h"
+#include "mesh/mesh.h"
 #include "scenario/paper_cylinder.h"
 #include "scenario/problem_builder.h"
 #include "scenario/scenario.h"
@@ -320,6 +322,16 @@ void BM_Preflight(benchmark::State& state) {
   state.counters["time_samples"] = rep.time_samples;
 }
 BENCHMARK(BM_Preflight)->ArgName("points")->Arg(8)->Arg(14)->Arg(23)->Unit(benchmark::kMicrosecond);
+
+// Area-weighted vertex normals of the 1M-vertex cylinder of the scaling row (the last step of every VFSD
+// frame), Arg: threads (parts over vertex ranges, bit-identical for any count, mesh/mesh.cpp).
+void BM_VertexNormals(benchmark::State& state) {
+  static const Mesh m = make_cylinder({.radius = 1, .height = 4, .segments = 1024, .rings = 652, .cap_rings = 162});
+  const int threads = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(vertex_normals(m.V, m.F, threads).data());
+  state.counters["vertices"] = static_cast<double>(m.V.rows());
+}
+BENCHMARK(BM_VertexNormals)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_ScalingCylinder(benchmark::State& state) {
   const int segments = static_cast<int>(state.range(0));

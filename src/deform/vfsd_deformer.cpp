@@ -19,7 +19,7 @@
 namespace vfsd {
 
 VfsdDeformer::VfsdDeformer(VfsdSettings settings)
-    : settings_(settings), front_("vfsd", settings.preflight, settings.compute_normals, /*central_supported=*/true) {
+    : settings_(settings), front_("vfsd", settings.preflight, settings.compute_normals, /*central_supported=*/true, settings.threads) {
   VFSD_CHECK(settings_.threads >= 0, "vfsd: threads must be >= 0, got ", settings_.threads);
 }
 

@@ -8,11 +8,13 @@
 
 namespace vfsd {
 
-VfsdFront::VfsdFront(std::string who, bool preflight, bool compute_normals, bool central_supported)
+VfsdFront::VfsdFront(std::string who, bool preflight, bool compute_normals, bool central_supported,
+                     int normals_threads)
     : who_(std::move(who)),
       preflight_on_(preflight),
       compute_normals_(compute_normals),
-      central_supported_(central_supported) {}
+      central_supported_(central_supported),
+      normals_threads_(normals_threads) {}
 
 void VfsdFront::prepare(std::shared_ptr<const Problem> problem) {
   VFSD_CHECK(problem != nullptr, who_, ": no problem given");
@@ -106,7 +108,7 @@ DeformResult VfsdFront::deform(double amount, const IntegrateSupport& integrate_
   result.deform_ms = watch.elapsed_ms();
   if (compute_normals_) {
     watch.restart();
-    result.normals = vertex_normals(result.positions, P.rest.F);
+    result.normals = vertex_normals(result.positions, P.rest.F, normals_threads_);
     result.normals_ms = watch.elapsed_ms();
   }
   require_finite_result(result, who_);

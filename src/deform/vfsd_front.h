@@ -38,7 +38,9 @@ class VfsdFront {
   /// \param compute_normals recompute area-weighted vertex normals after each deformation.
   /// \param central_supported the backend integrates the two stages of a central boundary
   ///        (docs/method.md §4j); otherwise prepare() refuses a problem with one.
-  VfsdFront(std::string who, bool preflight, bool compute_normals, bool central_supported = false);
+  /// \param normals_threads threads of the normals (0: the current TBB arena's), as the backend's setting.
+  VfsdFront(std::string who, bool preflight, bool compute_normals, bool central_supported = false,
+            int normals_threads = 0);
 
   /// Regions' support and rigid (H ∪ I) lists and, with the pre-flight on, the tube radii.
   /// \throw InvalidInput for a null problem, or a central boundary the backend does not support or whose
@@ -72,6 +74,7 @@ class VfsdFront {
   bool preflight_on_;
   bool compute_normals_;
   bool central_supported_;
+  int normals_threads_;
   std::shared_ptr<const Problem> problem_;
   std::vector<int> support_;
   std::vector<int> rigid_;

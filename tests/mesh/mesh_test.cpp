@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -84,6 +85,28 @@ TEST(MeshTest, VertexNormalsZeroForIsolatedVertex) {
   t.V.row(4) << 5, 5, 5;
   const Positions N = vertex_normals(t.V, t.F);
   EXPECT_EQ(N.row(4).norm(), 0.0);
+}
+
+TEST(MeshTest, VertexNormalsInPartsAreBitIdenticalForAnyThreadCount) {
+  // Above kParallelNormalsVertices the normals are formed in one part per thread; each vertex's sum keeps the
+  // face order, so every thread count gives the same bits, and the sum equals a plain face loop to rounding.
+  Mesh box = make_box({1.0, 2.0, 3.0, 60, 80, 100});
+  ASSERT_GE(box.V.rows(), kParallelNormalsVertices);
+  for (Eigen::Index v = 0; v < box.V.rows(); ++v)  // bend it, so the normals vary
+    box.V(v, 0) += 0.1 * std::sin(3.0 * box.V(v, 2)) + 0.05 * box.V(v, 1) * box.V(v, 1);
+  const Positions one = vertex_normals(box.V, box.F, 1);
+  for (int threads : {2, 3, 7, 0}) {
+    const Positions N = vertex_normals(box.V, box.F, threads);
+    EXPECT_TRUE((N.array() == one.array()).all()) << threads << " threads";
+  }
+  Positions sum = Positions::Zero(box.V.rows(), 3);
+  for (Eigen::Index f = 0; f < box.F.rows(); ++f) {
+    const Eigen::Vector3d a = box.V.row(box.F(f, 0)), b = box.V.row(box.F(f, 1)), c = box.V.row(box.F(f, 2));
+    for (int k = 0; k < 3; ++k) sum.row(box.F(f, k)) += (b - a).cross(c - a).transpose();
+  }
+  double worst = 0.0;
+  for (Eigen::Index v = 0; v < box.V.rows(); ++v) worst = std::max(worst, (one.row(v) - sum.row(v).normalized()).norm());
+  EXPECT_LT(worst, 1e-14);
 }
 
 TEST(MeshTest, MeanEdgeLength) {
