@@ -1,9 +1,7 @@
 #include "deform/central_boundary.h"
 
 #include <algorithm>
-#include <Eigen/Geometry>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 
 #include "core/errors.h"
@@ -30,39 +28,22 @@ double margin(const PreflightReport& r) { return r.min_gap - (r.inner_radius + r
 
 }  // namespace
 
-CentralStageMotions central_stage_motions(const RigidMotion& full, double alpha, const Eigen::Vector3d& u,
-                                          double amount) {
-  CentralStageMotions m{full.scaled(amount * (1.0 - alpha)), full.scaled(amount * alpha)};
-  if (full.kind != RigidMotion::Kind::Rotation || m.central.is_identity()) return m;
-  const Eigen::Vector3d& ax = full.axis;
-  const Eigen::Vector3d a = alpha * (u - ax * ax.dot(u));
-  const double phi = amount * full.angle, sc = std::sin(0.5 * alpha * phi);
-  const double ratio = sc != 0.0 ? std::sin(0.5 * (1.0 - alpha) * phi) / sc : (1.0 - alpha) / alpha;
-  const Eigen::Vector3d b = -ratio * (Eigen::AngleAxisd(0.5 * phi, ax) * a);
-  m.inner_stage.centre = full.centre + a;
-  m.central.centre = full.centre + b;
-  return m;
-}
-
 RigidMotion central_stage_inner_motion(const Problem& problem, double amount) {
   VFSD_ASSERT(problem.central != nullptr);
-  const CentralStages& c = *problem.central;
-  return central_stage_motions(problem.motion, c.fraction, c.joint_spacing, amount).inner_stage;
+  return problem.motion.scaled(amount * (1.0 - problem.central->fraction));
 }
 
 RigidMotion central_motion(const Problem& problem, double amount) {
   VFSD_ASSERT(problem.central != nullptr);
-  const CentralStages& c = *problem.central;
-  return central_stage_motions(problem.motion, c.fraction, c.joint_spacing, amount).central;
+  return problem.motion.scaled(amount * problem.central->fraction);
 }
 
 CentralPreflight preflight_central(const CentralStages& st, const RigidMotion& full, double amount) {
   CentralPreflight out;
   const Boundaries& a = st.inner_stage->boundaries;
   const Boundaries& b = st.outer_stage->boundaries;
-  const CentralStageMotions m = central_stage_motions(full, st.fraction, st.joint_spacing, amount);
-  out.inner_stage = preflight_tubes(a.inner, a.outer, st.inner_radii, m.inner_stage);
-  out.outer_stage = preflight_tubes(b.inner, b.outer, st.outer_radii, m.central);
+  out.inner_stage = preflight_tubes(a.inner, a.outer, st.inner_radii, full.scaled(amount * (1.0 - st.fraction)));
+  out.outer_stage = preflight_tubes(b.inner, b.outer, st.outer_radii, full.scaled(amount * st.fraction));
   out.ok = out.inner_stage.ok && out.outer_stage.ok;
   if (!out.inner_stage.ok) out.message = "inner and central boundary: " + out.inner_stage.message;
   if (!out.outer_stage.ok)
@@ -77,9 +58,8 @@ double choose_central_fraction(const CentralStages& st, const RigidMotion& full)
   double best = 0.5, best_margin = -std::numeric_limits<double>::infinity();
   for (int k = 1; k <= 19; ++k) {  // ties: the first, i.e. the smallest α
     const double alpha = k / 20.0;
-    const CentralStageMotions sm = central_stage_motions(full, alpha, st.joint_spacing, 1.0);
-    const double m = std::min(margin(preflight_tubes(a.inner, a.outer, st.inner_radii, sm.inner_stage)),
-                              margin(preflight_tubes(b.inner, b.outer, st.outer_radii, sm.central)));
+    const double m = std::min(margin(preflight_tubes(a.inner, a.outer, st.inner_radii, full.scaled(1.0 - alpha))),
+                              margin(preflight_tubes(b.inner, b.outer, st.outer_radii, full.scaled(alpha))));
     if (m > best_margin + 1e-12 * std::abs(best_margin)) {
       best_margin = m;
       best = alpha;
@@ -132,7 +112,6 @@ std::shared_ptr<const CentralStages> make_central_stages(const Problem& P, Centr
   const Boundaries& sb = st->outer_stage->boundaries;
   st->inner_radii = tube_radii(sa.inner, sa.params.t_inner, sa.outer, sa.params.t_outer);
   st->outer_radii = tube_radii(sb.inner, sb.params.t_inner, sb.outer, sb.params.t_outer);
-  if (std::getenv("VFSD_CENTRAL_CHAIN_JOINTS")) st->joint_spacing = 0.5 * (B.inner.barycenter() - B.outer.barycenter());
   st->boundary = std::move(central);
   if (st->boundary.fraction) {
     st->fraction = *st->boundary.fraction;

@@ -37,21 +37,11 @@ struct CentralStages {
   std::vector<int> central_band;               ///< vertices in the central tube, ascending
   TubeRadii inner_radii;                       ///< tube radii of stage A (inner, central)
   TubeRadii outer_radii;                       ///< tube radii of stage B (central, outer)
-  Eigen::Vector3d joint_spacing = Eigen::Vector3d::Zero();  ///< PROTOTYPE: u = (b_i − b_o)/2 with VFSD_CENTRAL_CHAIN_JOINTS=1
   double fraction = 0.5;                       ///< α in use: the given one or the chosen one
   bool fraction_chosen = false;                ///< α was chosen by choose_central_fraction
 };
 
 /// Stage motions at amount λ: A = T_{λ(1−α)} (inner relative to central), C = T_{λα} (central).
-/// PROTOTYPE (measured, not kept): with a non-zero joint spacing u a rotation by φ = λθ splits into a
-/// two-joint chain: A rotates by (1−α)φ about c_A = c + α u⊥, C by αφ about c_B = c + b,
-/// b = −(sin((1−α)φ/2) / sin(αφ/2)) R(â, φ/2) α u⊥, so that C ∘ A = T_λ.
-struct CentralStageMotions {
-  RigidMotion inner_stage;  ///< A
-  RigidMotion central;      ///< C
-};
-CentralStageMotions central_stage_motions(const RigidMotion& full, double fraction, const Eigen::Vector3d& joint_spacing,
-                                          double amount);
 RigidMotion central_stage_inner_motion(const Problem& problem, double amount);
 RigidMotion central_motion(const Problem& problem, double amount);
 
