@@ -11,6 +11,7 @@
 
 #include "core/errors.h"
 #include "deform/central_boundary.h"
+#include "deform/preflight.h"
 #include "deform/problem_field.h"
 #include "deform/vfsd_front.h"
 #include "deform/reference_error.h"
@@ -215,6 +216,24 @@ TEST(CentralBoundary, ContinuouslyDifferentiableAcrossTheCentralTube) {
     }
   }
   EXPECT_EQ(checked, 8 * 2 * 3);
+}
+
+TEST(CentralBoundary, NoSplitMovesTheTubesThatTouch) {
+  // docs/method.md §4j Claim 5: the split ends its inner tube where the single problem's does (C_λ ∘ A_λ = T_λ)
+  // and keeps the outer one, so at 85° the inner tube under T_1 still overlaps the fixed outer tube; no
+  // continuous field has both material, whatever the central boundary does.
+  auto P = problem(kAngle, true);
+  const Boundaries& b = P->boundaries;
+  const PreflightReport single = preflight_tubes(b.inner, b.params.t_inner, b.outer, b.params.t_outer, P->motion);
+  EXPECT_FALSE(single.ok);
+  EXPECT_LT(single.min_gap, single.inner_radius + single.outer_radius);
+  EXPECT_NEAR(single.min_gap, 0.0617, 1e-3);  // the polygons' distance at t = 1 (measured 0.0616871)
+  for (double amount : {0.3, 0.7, 1.0}) {
+    const RigidMotion A = central_stage_inner_motion(*P, amount), C = central_motion(*P, amount);
+    const RigidMotion T = P->motion.scaled(amount);
+    for (const Eigen::Vector3d& x : b.inner.points())
+      EXPECT_LT((C.apply(A.apply(x)) - T.apply(x)).norm(), 1e-12) << "amount " << amount;
+  }
 }
 
 TEST(CentralBoundary, BadCentralBoundaryRefused) {
