@@ -165,9 +165,17 @@ class Lanes {
 
   // Throws for a failed lane (path_line_failure); stores a finished one with its band check at (x, t = 1)
   // and refills the lane.
-  void check_and_retire(Positions& out, std::vector<PathStats>& stats, std::vector<unsigned char>& violation) {
+  VFSD_LANE_INLINE void check_and_retire(Positions& out, std::vector<PathStats>& stats, std::vector<unsigned char>& violation) {
+    // Which lanes need the scalar work below (a failure or a finished path line; about 2 of 16 per step), in a
+    // vector loop: the scalar pass over every lane was a sixth of the driver's time on the 1M cylinder.
+    const double h_min = s_.h_min, max_steps = s_.max_steps;
+    VFSD_LANES {
+      const bool failed = finite[l] == 0.0 || (!(err[l] <= 1.0) && h_next[l] < h_min) ||
+                          accepted[l] + rejected[l] > max_steps;
+      attend[l] = live[l] != 0.0 && (failed || t[l] >= 1.0) ? 1.0 : 0.0;
+    }
     for (int l = 0; l < kLanes; ++l) {
-      if (slot[l] < 0) continue;
+      if (attend[l] == 0.0) continue;
       const int v = vertices_[slot[l]];
       const int steps = static_cast<int>(accepted[l] + rejected[l]);
       if (finite[l] == 0.0) fail(PathLineFailure::NonFinite, {t[l], v});
@@ -225,7 +233,7 @@ class Lanes {
   // Plain arrays: GCC 12 vectorises over these. live: 1 for a lane with a path line, 0 when idle;
   // last: 1 for a step that ends at t = 1; accepted/rejected: step counts of the lane's path line.
   alignas(64) double err[kLanes], y[kLanes], factor[kLanes], finite[kLanes];
-  alignas(64) double live[kLanes], last[kLanes], accepted[kLanes], rejected[kLanes];
+  alignas(64) double live[kLanes], last[kLanes], accepted[kLanes], rejected[kLanes], attend[kLanes];
   LaneHistory history;
 };
 
