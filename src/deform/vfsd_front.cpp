@@ -23,6 +23,15 @@ void VfsdFront::prepare(std::shared_ptr<const Problem> problem) {
   rigid_.clear();
   for (int v = 0; v < problem_->rest.num_vertices(); ++v)
     if (problem_->regions.is_rigid(v)) rigid_.push_back(v);
+  normals_plan_.reset();
+  rest_normals_.resize(0, 3);
+  if (compute_normals_) {
+    // Only the support moves otherwise than rigidly: the other normals are the rest ones, rotated on H ∪ I
+    // (docs/method.md §4i).
+    const Mesh& rest = problem_->rest;
+    normals_plan_.emplace(rest.F, rest.num_vertices(), support_);
+    rest_normals_ = vertex_normals(rest.V, rest.F, normals_threads_);
+  }
   const Boundaries& b = problem_->boundaries;
   if (problem_->central) {
     const CentralStages& c = *problem_->central;
@@ -108,7 +117,12 @@ DeformResult VfsdFront::deform(double amount, const IntegrateSupport& integrate_
   result.deform_ms = watch.elapsed_ms();
   if (compute_normals_) {
     watch.restart();
-    result.normals = vertex_normals(result.positions, P.rest.F, normals_threads_);
+    result.normals = rest_normals_;  // O ∪ Fx: their one-rings are at rest
+    if (motion.kind == RigidMotion::Kind::Rotation) {
+      const Eigen::Matrix3d R = motion.rotation_at(1.0);
+      for (int v : rigid_) result.normals.row(v) = (R * result.normals.row(v).transpose()).transpose();
+    }
+    normals_plan_->compute(result.positions, P.rest.F, result.normals, normals_threads_);
     result.normals_ms = watch.elapsed_ms();
   }
   require_finite_result(result, who_);

@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "deform/integrator.h"
 #include "deform/preflight.h"
 #include "field/rigid_motion.h"
+#include "mesh/normals_plan.h"
 
 namespace vfsd {
 
@@ -75,6 +77,8 @@ class VfsdFront {
   bool compute_normals_;
   bool central_supported_;
   int normals_threads_;
+  std::optional<NormalsPlan> normals_plan_;  ///< the vertices whose one-ring contains a support vertex
+  Positions rest_normals_;                   ///< vertex normals of the rest mesh (with compute_normals)
   std::shared_ptr<const Problem> problem_;
   std::vector<int> support_;
   std::vector<int> rigid_;

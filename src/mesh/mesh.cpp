@@ -1,11 +1,11 @@
 #include "mesh/mesh.h"
 
+#include "mesh/normals_plan.h"
+
 #include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 namespace vfsd {
 
@@ -44,40 +44,8 @@ double signed_volume(const Positions& V, const Faces& F) {
 }
 
 Positions vertex_normals(const Positions& V, const Faces& F, int threads) {
-  Positions N = Positions::Zero(V.rows(), 3);
-  const Eigen::Index nv = V.rows(), nf = F.rows();
-  // Each part owns a contiguous range of vertices and adds, over all faces in face order, the normals of
-  // the corners in its range: every vertex's sum is formed in the order of the one-part loop, so the result
-  // is bit-identical for any number of parts. A part reads all of F but forms only its faces' normals.
-  const int available = threads > 0 ? threads : tbb::this_task_arena::max_concurrency();
-  const int parts = nv < kParallelNormalsVertices ? 1 : std::clamp(available, 1, 16);
-  const auto part = [&](int p) {
-    const Eigen::Index lo = nv * p / parts, hi = nv * (p + 1) / parts;
-    const auto mine = [&](int v) { return v >= lo && v < hi; };
-    for (Eigen::Index f = 0; f < nf; ++f) {
-      const int i0 = F(f, 0), i1 = F(f, 1), i2 = F(f, 2);
-      const bool m0 = mine(i0), m1 = mine(i1), m2 = mine(i2);
-      if (!(m0 || m1 || m2)) continue;
-      const Eigen::Vector3d x0 = V.row(i0), x1 = V.row(i1), x2 = V.row(i2);
-      // The unnormalised cross product is twice the area times the unit normal: area weighting.
-      const Eigen::RowVector3d n = (x1 - x0).cross(x2 - x0).transpose();
-      if (m0) N.row(i0) += n;
-      if (m1) N.row(i1) += n;
-      if (m2) N.row(i2) += n;
-    }
-    for (Eigen::Index v = lo; v < hi; ++v) {
-      const double len = N.row(v).norm();
-      if (len > 0.0) N.row(v) /= len;
-    }
-  };
-  if (parts == 1) {
-    part(0);
-  } else if (threads > 0) {
-    tbb::task_arena arena(threads);
-    arena.execute([&] { tbb::parallel_for(0, parts, part); });
-  } else {
-    tbb::parallel_for(0, parts, part);
-  }
+  Positions N(V.rows(), 3);
+  NormalsPlan(F, static_cast<int>(V.rows())).compute(V, F, N, threads);
   return N;
 }
 

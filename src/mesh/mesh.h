@@ -31,11 +31,9 @@ double bounding_box_diagonal(const Positions& V);
 /// Meaningful only for closed meshes (metrics/ checks closedness; this is the raw sum).
 double signed_volume(const Positions& V, const Faces& F);
 
-/// Meshes with at least this many vertices get their normals in parallel (smaller ones: one part).
-inline constexpr Eigen::Index kParallelNormalsVertices = 1 << 15;
-
-/// Area-weighted vertex normals (unit length; zero for isolated vertices). From kParallelNormalsVertices on,
-/// in `threads` parts (0: the current TBB arena's concurrency), bit-identical for any thread count.
+/// Area-weighted vertex normals (unit length; zero for isolated vertices). From kParallelNormalsVertices
+/// (normals_plan.h) on, in `threads` parts (0: the current TBB arena's concurrency), bit-identical for any
+/// thread count.
 Positions vertex_normals(const Positions& V, const Faces& F, int threads = 0);
 
 /// Mean edge length over all face edges (each interior edge counted twice).

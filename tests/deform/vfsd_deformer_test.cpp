@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "field/deformation_field.h"
+#include "mesh/mesh.h"
 #include "support/scenarios.h"
 
 namespace vfsd {
@@ -41,6 +42,13 @@ TEST(VfsdDeformer, PiecewiseSemantics) {
   EXPECT_EQ(r.integration->band_violations, 0);  // docs/method.md §8.18
   EXPECT_GT(r.integration->steps_mean, 1.0);
   EXPECT_EQ(r.normals.rows(), P->rest.num_vertices());
+  // The normals are recomputed around the support only and rotated on H ∪ I (docs/method.md §4i): they are
+  // the deformed mesh's normals to rounding, bit for bit off H ∪ I.
+  const Positions N = vertex_normals(r.positions, P->rest.F);
+  for (int v = 0; v < P->rest.num_vertices(); ++v) {
+    EXPECT_LT((r.normals.row(v) - N.row(v)).norm(), 1e-14) << v;
+    if (!P->regions.is_rigid(v)) EXPECT_TRUE((r.normals.row(v).array() == N.row(v).array()).all()) << v;
+  }
 }
 
 TEST(VfsdDeformer, ZeroMotionIsBitExactIdentity) {

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "mesh/builtin.h"
+#include "mesh/normals_plan.h"
 
 namespace vfsd {
 namespace {

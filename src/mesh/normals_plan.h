@@ -1,0 +1,46 @@
+#pragma once
+/// \file normals_plan.h
+/// Area-weighted vertex normals of a chosen set of vertices (docs/method.md §4i). A deformation that moves
+/// only some vertices non-rigidly changes only the normals of the vertices whose one-ring contains one of
+/// them; the other normals are the rest normals, rotated where their one-ring moved rigidly. The plan lists
+/// those vertices and the faces around them once per mesh, so a frame recomputes them alone.
+
+#include <vector>
+
+#include "mesh/mesh.h"
+
+namespace vfsd {
+
+/// Meshes with at least this many vertices get their normals in parallel (smaller ones: one part).
+inline constexpr int kParallelNormalsVertices = 1 << 15;
+
+class NormalsPlan {
+ public:
+  /// Every vertex of a mesh with `num_vertices` vertices and faces F (the plain vertex normals).
+  NormalsPlan(const Faces& F, int num_vertices);
+  /// The vertices with an incident face that contains one of `moving` (those whose normal changes when
+  /// only `moving` move, or move otherwise than their neighbours).
+  /// \pre every index in F and in `moving` is in [0, num_vertices).
+  NormalsPlan(const Faces& F, int num_vertices, const std::vector<int>& moving);
+
+  /// The vertices computed, ascending (empty: every vertex).
+  const std::vector<int>& vertices() const { return vertices_; }
+  /// True when the plan covers every vertex.
+  bool all() const { return all_; }
+
+  /// Writes the unit area-weighted normals of the plan's vertices into those rows of N (zero for a
+  /// vertex without faces); other rows are left as they are. Each vertex sums its faces in face order
+  /// whatever the thread count (parts own contiguous runs of the plan's vertices), so the result is
+  /// bit-identical to one thread's and, for a planned vertex, to the plan of every vertex.
+  /// \param threads parts (0: the current TBB arena's concurrency); one part below kParallelNormalsVertices.
+  void compute(const Positions& V, const Faces& F, Positions& N, int threads = 0) const;
+
+ private:
+  bool all_ = true;
+  int num_vertices_ = 0;
+  std::vector<int> vertices_;  ///< planned vertices, ascending (empty when all_)
+  std::vector<int> slot_;      ///< index in vertices_ of each vertex, −1 if not planned (empty when all_)
+  std::vector<int> faces_;     ///< faces with a planned corner, ascending (empty when all_)
+};
+
+}  // namespace vfsd
