@@ -324,7 +324,7 @@ void BM_Preflight(benchmark::State& state) {
 BENCHMARK(BM_Preflight)->ArgName("points")->Arg(8)->Arg(14)->Arg(23)->Unit(benchmark::kMicrosecond);
 
 // Area-weighted vertex normals of the 1M-vertex cylinder of the scaling row (the last step of every VFSD
-// frame), Arg: threads (parts over vertex ranges, bit-identical for any count, mesh/mesh.cpp).
+// frame), Arg: threads (parts over vertex ranges, bit-identical for any count, mesh/normals_plan.cpp).
 void BM_VertexNormals(benchmark::State& state) {
   static const Mesh m = make_cylinder({.radius = 1, .height = 4, .segments = 1024, .rings = 652, .cap_rings = 162});
   const int threads = static_cast<int>(state.range(0));

@@ -40,7 +40,8 @@ class VfsdFront {
   /// \param compute_normals recompute area-weighted vertex normals after each deformation.
   /// \param central_supported the backend integrates the two stages of a central boundary
   ///        (docs/method.md §4j); otherwise prepare() refuses a problem with one.
-  /// \param normals_threads threads of the normals (0: the current TBB arena's), as the backend's setting.
+  /// \param normals_threads threads of the normals (0: the current TBB arena's; the CPU backend passes
+  ///        VfsdSettings::threads).
   VfsdFront(std::string who, bool preflight, bool compute_normals, bool central_supported = false,
             int normals_threads = 0);
 

@@ -1,4 +1,4 @@
-# Mesh data structure, validation and procedural meshes: Eigen (and TBB inside mesh.cpp, for the normals).
+# Mesh data structure, validation and procedural meshes: Eigen (and TBB inside normals_plan.cpp, for the normals).
 vfsd_library(vfsd_mesh
   SOURCES mesh.cpp normals_plan.cpp validate.cpp builtin.cpp edge_bisection.cpp ply_properties.cpp
   PUBLIC_DEPS vfsd_core Eigen3::Eigen

@@ -11,7 +11,7 @@
 
 namespace vfsd {
 
-/// Meshes with at least this many vertices get their normals in parallel (smaller ones: one part).
+/// Plans with at least this many vertices are computed in parallel parts (smaller ones: one part).
 inline constexpr int kParallelNormalsVertices = 1 << 15;
 
 class NormalsPlan {
@@ -32,7 +32,8 @@ class NormalsPlan {
   /// vertex without faces); other rows are left as they are. Each vertex sums its faces in face order
   /// whatever the thread count (parts own contiguous runs of the plan's vertices), so the result is
   /// bit-identical to one thread's and, for a planned vertex, to the plan of every vertex.
-  /// \param threads parts (0: the current TBB arena's concurrency); one part below kParallelNormalsVertices.
+  /// \param threads parts (0: the current TBB arena's concurrency; at most 16); one part below
+  ///        kParallelNormalsVertices planned vertices.
   void compute(const Positions& V, const Faces& F, Positions& N, int threads = 0) const;
 
  private:

@@ -218,16 +218,17 @@ TEST(CentralBoundary, ContinuouslyDifferentiableAcrossTheCentralTube) {
   EXPECT_EQ(checked, 8 * 2 * 3);
 }
 
-TEST(CentralBoundary, NoSplitMovesTheTubesThatTouch) {
-  // docs/method.md §4j Claim 5: the split ends its inner tube where the single problem's does (C_λ ∘ A_λ = T_λ)
-  // and keeps the outer one, so at 85° the inner tube under T_1 still overlaps the fixed outer tube; no
-  // continuous field has both material, whatever the central boundary does.
+TEST(CentralBoundary, AtEightyFiveDegreesTheInnerAndOuterTubesOverlapWhateverTheSplit) {
+  // docs/method.md §4j Claim 5: at 85° the inner polygon under T_1 comes closer to the outer one than
+  // t_i + t_o, so the tubes of radius t (inside the smoothed-distance tubes, d ≤ the true distance) overlap
+  // at t = 1. The split ends its inner tube where the single problem's does (C_λ ∘ A_λ = T_λ) and keeps the
+  // outer one, so the overlap stays whatever the central boundary does.
   auto P = problem(kAngle, true);
   const Boundaries& b = P->boundaries;
   const PreflightReport single = preflight_tubes(b.inner, b.params.t_inner, b.outer, b.params.t_outer, P->motion);
   EXPECT_FALSE(single.ok);
-  EXPECT_LT(single.min_gap, single.inner_radius + single.outer_radius);
-  EXPECT_NEAR(single.min_gap, 0.0617, 1e-3);  // the polygons' distance at t = 1 (measured 0.0616871)
+  EXPECT_EQ(single.time_of_min_gap, 1.0);
+  EXPECT_LT(single.min_gap, b.params.t_inner + b.params.t_outer);  // measured 0.0617 against 0.1
   for (double amount : {0.3, 0.7, 1.0}) {
     const RigidMotion A = central_stage_inner_motion(*P, amount), C = central_motion(*P, amount);
     const RigidMotion T = P->motion.scaled(amount);

@@ -43,10 +43,11 @@ TEST(VfsdDeformer, PiecewiseSemantics) {
   EXPECT_GT(r.integration->steps_mean, 1.0);
   EXPECT_EQ(r.normals.rows(), P->rest.num_vertices());
   // The normals are recomputed around the support only and rotated on H ∪ I (docs/method.md §4i): they are
-  // the deformed mesh's normals to rounding, bit for bit off H ∪ I.
+  // the deformed mesh's normals to rounding (a rotated rest normal against one recomputed from rounded
+  // positions: about ε·|x − c| / edge length, 1e-14 here; 1e-12 leaves room), bit for bit off H ∪ I.
   const Positions N = vertex_normals(r.positions, P->rest.F);
   for (int v = 0; v < P->rest.num_vertices(); ++v) {
-    EXPECT_LT((r.normals.row(v) - N.row(v)).norm(), 1e-14) << v;
+    EXPECT_LT((r.normals.row(v) - N.row(v)).norm(), 1e-12) << v;
     if (!P->regions.is_rigid(v)) EXPECT_TRUE((r.normals.row(v).array() == N.row(v).array()).all()) << v;
   }
 }

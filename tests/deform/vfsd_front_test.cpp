@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <string>
 
 #include "core/errors.h"
+#include "mesh/mesh.h"
 #include "support/scenarios.h"
 
 namespace vfsd {
@@ -48,6 +50,40 @@ TEST(VfsdFront, CallsTheBackendStepOnceWithTheScaledMotion) {
     }
   }
   EXPECT_TRUE(front.last_preflight().ok);
+}
+
+TEST(VfsdFront, NormalsFollowFacesBetweenTheInnerAndTheOuterBand) {
+  // The regions allow I–O edges: with the support relabelled as inner band (z > 2) and outer band (z ≤ 2),
+  // faces join a rigidly moving corner to a fixed one and no support is left. Their corners' normals must
+  // still be the deformed mesh's (docs/method.md §4i): to rounding on H ∪ I, bit for bit elsewhere.
+  const auto P = test::cylinder_problem();
+  auto Q = std::make_shared<Problem>(*P);
+  for (int v = 0; v < Q->rest.num_vertices(); ++v)
+    if (Q->regions.labels[v] == Region::Support) {
+      const Region r = Q->rest.V(v, 2) > 2.0 ? Region::InnerBand : Region::OuterBand;
+      --Q->regions.counts[static_cast<int>(Region::Support)];
+      ++Q->regions.counts[static_cast<int>(r)];
+      Q->regions.labels[v] = r;
+    }
+  VfsdFront front("test", false, true);
+  front.prepare(Q);
+  ASSERT_TRUE(front.support().empty());
+  const DeformResult r = front.deform(1.0, [](const SupportPathLines&) {});
+  const Positions N = vertex_normals(r.positions, Q->rest.F);
+  int mixed = 0;  // vertices of the I–O faces
+  for (Eigen::Index f = 0; f < Q->rest.F.rows(); ++f) {
+    bool rigid = false, fixed = false;
+    for (int c = 0; c < 3; ++c) {
+      rigid = rigid || Q->regions.is_rigid(Q->rest.F(f, c));
+      fixed = fixed || Q->regions.labels[Q->rest.F(f, c)] == Region::OuterBand;
+    }
+    mixed += rigid && fixed;
+  }
+  ASSERT_GT(mixed, 0);
+  for (int v = 0; v < Q->rest.num_vertices(); ++v) {
+    EXPECT_LT((r.normals.row(v) - N.row(v)).norm(), 1e-12) << v;
+    if (!Q->regions.is_rigid(v)) EXPECT_TRUE((r.normals.row(v).array() == N.row(v).array()).all()) << v;
+  }
 }
 
 TEST(VfsdFront, IdentityNeedsNoBackend) {

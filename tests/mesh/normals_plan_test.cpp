@@ -57,7 +57,7 @@ TEST(NormalsPlan, PlannedNormalsEqualTheFullComputationAndTheOthersDoNotChange) 
 }
 
 TEST(NormalsPlan, PartsAreBitIdenticalForAnyThreadCount) {
-  const Moved m = moved_box(64, 0.5, 3.5);  // 98,306 vertices; the plan has more than kParallelNormalsVertices
+  const Moved m = moved_box(64, 0.5, 3.5);  // the plan has more than kParallelNormalsVertices vertices
   const NormalsPlan plan(m.rest.F, m.rest.num_vertices(), m.moving);
   ASSERT_GE(static_cast<int>(plan.vertices().size()), kParallelNormalsVertices);
   Positions one = Positions::Zero(m.rest.num_vertices(), 3);
@@ -69,15 +69,11 @@ TEST(NormalsPlan, PartsAreBitIdenticalForAnyThreadCount) {
   }
 }
 
-TEST(NormalsPlan, AllVerticesIsThePlainComputation) {
+TEST(NormalsPlan, AnEmptyMovingSetPlansAndWritesNothing) {
   const Moved m = moved_box(8);
-  const NormalsPlan plan(m.rest.F, m.rest.num_vertices());
-  EXPECT_TRUE(plan.all());
-  Positions N(m.rest.num_vertices(), 3);
-  plan.compute(m.moved, m.rest.F, N);
-  EXPECT_TRUE((N.array() == vertex_normals(m.moved, m.rest.F).array()).all());
-  // An empty moving set plans nothing and writes nothing.
+  EXPECT_TRUE(NormalsPlan(m.rest.F, m.rest.num_vertices()).all());
   const NormalsPlan none(m.rest.F, m.rest.num_vertices(), {});
+  EXPECT_FALSE(none.all());
   EXPECT_TRUE(none.vertices().empty());
   Positions Z = Positions::Constant(m.rest.num_vertices(), 3, 3.0);
   none.compute(m.moved, m.rest.F, Z);
