@@ -1,4 +1,3 @@
-#include <cstdlib>
 #include "baselines/lse_deformer.h"
 
 #include <Eigen/Dense>
@@ -86,12 +85,6 @@ void factorise(const std::vector<Eigen::Triplet<double>>& tf, const std::vector<
   const SparseMatrix Aft = Af.transpose();
   normal = (Aft * Af).pruned();
   N = (Aft * Ac).pruned();
-  if (const char* e = std::getenv("VFSD_LSE_SHIFT")) {  // PROTOTYPE, not kept: normal + ε·max|diag|·I
-    const double eps = std::atof(e) * normal.diagonal().cwiseAbs().maxCoeff();
-    SparseMatrix I(normal.rows(), normal.cols());
-    I.setIdentity();
-    normal = (normal + eps * I).pruned();
-  }
   ldlt.compute(normal, "lse: the normal equations");
 }
 

@@ -1,5 +1,3 @@
-#include <cstdio>
-#include <cstdlib>
 // The only translation unit with CHOLMOD's headers (Eigen/CholmodSupport includes cholmod.h).
 #include "baselines/sparse_cholesky.h"
 
@@ -101,14 +99,6 @@ void SparseCholesky::compute(const SparseMatrixD& A, const std::string& what) {
     if (s.info() != Eigen::Success)
       VFSD_THROW(SolverFailure, what, ": LDLT factorisation (", A.rows(), "×", A.cols(), ", ", A.nonZeros(),
                  " non-zeros) failed with Eigen info ", static_cast<int>(s.info()), cholmod_failure);
-    if (std::getenv("VFSD_PRINT_PIVOTS") && (s.vectorD().array() <= 0.0).any()) {  // PROTOTYPE, not kept
-      const auto& D = s.vectorD();
-      std::fprintf(stderr, "pivots: largest %g, smallest %g, %ld non-positive at", D.maxCoeff(), D.minCoeff(),
-                   static_cast<long>((D.array() <= 0.0).count()));
-      for (Eigen::Index k = 0; k < D.size(); ++k)
-        if (D(k) <= 0.0) std::fprintf(stderr, " %ld (%g)", static_cast<long>(k), D(k));
-      std::fprintf(stderr, " of %ld\n", static_cast<long>(D.size()));
-    }
     if ((s.vectorD().array() <= 0.0).any())
       VFSD_THROW(SolverFailure, what, ": the system (", A.rows(), " unknowns) is not positive definite",
                  cholmod_failure);
