@@ -26,25 +26,14 @@ void VfsdFront::prepare(std::shared_ptr<const Problem> problem) {
   normals_plan_.reset();
   rest_normals_.resize(0, 3);
   if (compute_normals_) {
-    // A normal changes only where its one-ring changes shape: around the support, and around a face with
-    // both an H ∪ I and an O ∪ Fx corner (the regions allow I–O edges). Elsewhere it is the rest normal,
-    // rotated on H ∪ I (docs/method.md §4i).
+    // A normal changes only where a face changes shape: around the support, and where a face joins H ∪ I
+    // (moving by T_λ) to O ∪ Fx (at rest), which the regions allow; elsewhere it is the rest normal, rotated
+    // on H ∪ I (docs/method.md §4i).
     const Mesh& rest = problem_->rest;
-    const Regions& reg = problem_->regions;
-    std::vector<int> changing = support_;
-    std::vector<unsigned char> added(static_cast<std::size_t>(rest.num_vertices()), 0);
-    for (Eigen::Index f = 0; f < rest.F.rows(); ++f) {
-      bool rigid = false, fixed = false;
-      for (int c = 0; c < 3; ++c) {
-        const Region r = reg.labels[rest.F(f, c)];
-        rigid = rigid || reg.is_rigid(rest.F(f, c));
-        fixed = fixed || r == Region::OuterBand || r == Region::Fixed;
-      }
-      if (rigid && fixed)
-        for (int c = 0; c < 3; ++c)
-          if (!added[rest.F(f, c)]) added[rest.F(f, c)] = 1, changing.push_back(rest.F(f, c));
-    }
-    normals_plan_.emplace(rest.F, rest.num_vertices(), changing);
+    std::vector<int> group(static_cast<std::size_t>(rest.num_vertices()), 0);  // O ∪ Fx
+    for (int v : support_) group[v] = -1;
+    for (int v : rigid_) group[v] = 1;
+    normals_plan_.emplace(rest.F, group);
     rest_normals_ = vertex_normals(rest.V, rest.F, normals_threads_);
   }
   const Boundaries& b = problem_->boundaries;

@@ -78,7 +78,7 @@ class VfsdFront {
   bool compute_normals_;
   bool central_supported_;
   int normals_threads_;
-  std::optional<NormalsPlan> normals_plan_;  ///< the vertices whose one-ring contains a support vertex
+  std::optional<NormalsPlan> normals_plan_;  ///< the vertices with a face that changes shape
   Positions rest_normals_;                   ///< vertex normals of the rest mesh (with compute_normals)
   std::shared_ptr<const Problem> problem_;
   std::vector<int> support_;

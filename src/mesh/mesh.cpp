@@ -45,7 +45,7 @@ double signed_volume(const Positions& V, const Faces& F) {
 
 Positions vertex_normals(const Positions& V, const Faces& F, int threads) {
   Positions N(V.rows(), 3);
-  NormalsPlan(F, static_cast<int>(V.rows())).compute(V, F, N, threads);
+  NormalsPlan(static_cast<int>(V.rows())).compute(V, F, N, threads);
   return N;
 }
 

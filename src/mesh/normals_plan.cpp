@@ -7,17 +7,18 @@
 
 namespace vfsd {
 
-NormalsPlan::NormalsPlan(const Faces& F, int num_vertices) : all_(true), num_vertices_(num_vertices) { (void)F; }
+NormalsPlan::NormalsPlan(int num_vertices) : all_(true), num_vertices_(num_vertices) {}
 
-NormalsPlan::NormalsPlan(const Faces& F, int num_vertices, const std::vector<int>& moving)
-    : all_(false), num_vertices_(num_vertices) {
-  std::vector<unsigned char> is_moving(static_cast<std::size_t>(num_vertices), 0), planned(is_moving.size(), 0);
-  for (int v : moving) is_moving[v] = 1;
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    if (is_moving[F(f, 0)] || is_moving[F(f, 1)] || is_moving[F(f, 2)])
+NormalsPlan::NormalsPlan(const Faces& F, const std::vector<int>& group)
+    : all_(false), num_vertices_(static_cast<int>(group.size())) {
+  std::vector<unsigned char> planned(group.size(), 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const int g0 = group[F(f, 0)], g1 = group[F(f, 1)], g2 = group[F(f, 2)];
+    if (g0 < 0 || g0 != g1 || g0 != g2)  // a free corner, or corners of different rigid motions
       for (int c = 0; c < 3; ++c) planned[F(f, c)] = 1;
-  slot_.assign(static_cast<std::size_t>(num_vertices), -1);
-  for (int v = 0; v < num_vertices; ++v)
+  }
+  slot_.assign(group.size(), -1);
+  for (int v = 0; v < num_vertices_; ++v)
     if (planned[v]) {
       slot_[v] = static_cast<int>(vertices_.size());
       vertices_.push_back(v);

@@ -1,9 +1,9 @@
 #pragma once
 /// \file normals_plan.h
 /// Area-weighted vertex normals of a chosen set of vertices (docs/method.md §4i). A deformation that moves
-/// only some vertices non-rigidly changes only the normals of the vertices whose one-ring contains one of
-/// them; the other normals are the rest normals, rotated where their one-ring moved rigidly. The plan lists
-/// those vertices and the faces around them once per mesh, so a frame recomputes them alone.
+/// parts of a mesh rigidly changes only the normals of the vertices with a face that changes shape; the
+/// other normals are the rest normals, rotated with their part. The plan lists those vertices and the faces
+/// around them once per mesh, so a frame recomputes them alone.
 
 #include <vector>
 
@@ -16,12 +16,14 @@ inline constexpr int kParallelNormalsVertices = 1 << 15;
 
 class NormalsPlan {
  public:
-  /// Every vertex of a mesh with `num_vertices` vertices and faces F (the plain vertex normals).
-  NormalsPlan(const Faces& F, int num_vertices);
-  /// The vertices with an incident face that contains one of `moving` (those whose normal changes when
-  /// only `moving` move, or move otherwise than their neighbours).
-  /// \pre every index in F and in `moving` is in [0, num_vertices).
-  NormalsPlan(const Faces& F, int num_vertices, const std::vector<int>& moving);
+  /// Every vertex of a mesh with `num_vertices` vertices (the plain vertex normals).
+  explicit NormalsPlan(int num_vertices);
+  /// The corners of every face that can change shape. A face keeps its shape when its three corners move
+  /// by one rigid motion: group[v] ≥ 0 names the rigid motion vertex v moves by (equal numbers, the same
+  /// motion), −1 a vertex that moves otherwise. So a face is planned when a corner is −1 or its corners'
+  /// groups differ; the normals of all other vertices are their rest normals under their group's motion.
+  /// \pre every index in F is in [0, group.size()).
+  NormalsPlan(const Faces& F, const std::vector<int>& group);
 
   /// The vertices computed, ascending (empty: every vertex).
   const std::vector<int>& vertices() const { return vertices_; }

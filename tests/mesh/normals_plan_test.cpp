@@ -1,5 +1,6 @@
 // NormalsPlan (src/mesh/normals_plan.h): the planned vertices are exactly those whose normal can change
-// when the `moving` vertices move, and their normals equal the full computation's bit for bit.
+// when the `moving` vertices move (group −1, the rest group 0), and their normals equal the full
+// computation's bit for bit.
 #include "mesh/normals_plan.h"
 
 #include <gtest/gtest.h>
@@ -33,9 +34,16 @@ Moved moved_box(int n, double z0 = 2.0, double z1 = 2.5) {
   return m;
 }
 
+// The plan's groups: −1 for the moving vertices, 0 (one motion: rest) for the others.
+std::vector<int> groups(int num_vertices, const std::vector<int>& moving) {
+  std::vector<int> g(static_cast<std::size_t>(num_vertices), 0);
+  for (int v : moving) g[v] = -1;
+  return g;
+}
+
 TEST(NormalsPlan, PlannedNormalsEqualTheFullComputationAndTheOthersDoNotChange) {
   const Moved m = moved_box(16);
-  const NormalsPlan plan(m.rest.F, m.rest.num_vertices(), m.moving);
+  const NormalsPlan plan(m.rest.F, groups(m.rest.num_vertices(), m.moving));
   ASSERT_FALSE(plan.all());
   EXPECT_GT(plan.vertices().size(), m.moving.size());  // the moving vertices and their one-rings
   EXPECT_LT(plan.vertices().size(), static_cast<std::size_t>(m.rest.num_vertices()));
@@ -58,7 +66,7 @@ TEST(NormalsPlan, PlannedNormalsEqualTheFullComputationAndTheOthersDoNotChange) 
 
 TEST(NormalsPlan, PartsAreBitIdenticalForAnyThreadCount) {
   const Moved m = moved_box(64, 0.5, 3.5);  // the plan has more than kParallelNormalsVertices vertices
-  const NormalsPlan plan(m.rest.F, m.rest.num_vertices(), m.moving);
+  const NormalsPlan plan(m.rest.F, groups(m.rest.num_vertices(), m.moving));
   ASSERT_GE(static_cast<int>(plan.vertices().size()), kParallelNormalsVertices);
   Positions one = Positions::Zero(m.rest.num_vertices(), 3);
   plan.compute(m.moved, m.rest.F, one, 1);
@@ -71,8 +79,8 @@ TEST(NormalsPlan, PartsAreBitIdenticalForAnyThreadCount) {
 
 TEST(NormalsPlan, AnEmptyMovingSetPlansAndWritesNothing) {
   const Moved m = moved_box(8);
-  EXPECT_TRUE(NormalsPlan(m.rest.F, m.rest.num_vertices()).all());
-  const NormalsPlan none(m.rest.F, m.rest.num_vertices(), {});
+  EXPECT_TRUE(NormalsPlan(m.rest.num_vertices()).all());
+  const NormalsPlan none(m.rest.F, groups(m.rest.num_vertices(), {}));
   EXPECT_FALSE(none.all());
   EXPECT_TRUE(none.vertices().empty());
   Positions Z = Positions::Constant(m.rest.num_vertices(), 3, 3.0);
