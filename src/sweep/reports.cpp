@@ -98,6 +98,12 @@ double fit_exponent(const std::vector<double>& x, const std::vector<double>& y) 
     sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly, ++n;
   }
   if (n < 2) return std::nan("");
+  // Over sizes within a factor kMinFitSpan of each other the slope is timing noise divided by a tiny log
+  // spread (two 1M rows of different meshes gave p = 3812), so there is no exponent to report.
+  double lo = INFINITY, hi = 0;
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i)
+    if (x[i] > 0 && y[i] > 0 && std::isfinite(x[i]) && std::isfinite(y[i])) lo = std::min(lo, x[i]), hi = std::max(hi, x[i]);
+  if (hi < kMinFitSpan * lo) return std::nan("");
   const double den = n * sxx - sx * sx;
   return den > 0 ? (n * sxy - sx * sy) / den : std::nan("");
 }
@@ -263,8 +269,17 @@ std::string scaling_markdown(const ExperimentSpec& spec, const std::vector<json>
     if (rows.str().empty()) continue;
     os << "## " << m.name << "\n\n| scenario | vertices | setup ms | frame ms (median [range]) | vertices/s |\n"
        << "|---|---|---|---|---|\n"
-       << rows.str() << "\nFitted exponent: setup p = " << fmt(fit_exponent(V, setup), "%.2f")
-       << ", frame p = " << fmt(fit_exponent(V, frame), "%.2f") << " (" << V.size() << " sizes).\n\n";
+       << rows.str() << "\n";
+    const double p_setup = fit_exponent(V, setup), p_frame = fit_exponent(V, frame);
+    if (std::isfinite(p_setup) || std::isfinite(p_frame)) {
+      os << "Fitted exponent: setup p = " << fmt(p_setup, "%.2f") << ", frame p = " << fmt(p_frame, "%.2f") << " ("
+         << V.size() << " sizes).\n\n";
+    } else {
+      const auto [lo, hi] = V.empty() ? std::pair<double, double>{0, 0} : std::pair{*std::min_element(V.begin(), V.end()),
+                                                                                  *std::max_element(V.begin(), V.end())};
+      os << "Fitted exponent: none (" << V.size() << " sizes, " << thousands(lo) << "–" << thousands(hi)
+         << " vertices: a fit needs two sizes at least a factor " << kMinFitSpan << " apart).\n\n";
+    }
   }
   return os.str();
 }

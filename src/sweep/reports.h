@@ -32,7 +32,11 @@ std::string table1_markdown(const ExperimentSpec& spec, const std::vector<nlohma
 /// p of t ≈ c·V^p on log-log axes.
 std::string scaling_markdown(const ExperimentSpec& spec, const std::vector<nlohmann::json>& records);
 
-/// Least-squares slope of log(y) against log(x) over the pairs with x, y > 0 (NaN for < 2 pairs).
+/// The smallest ratio of the largest to the smallest size that fit_exponent fits over.
+constexpr double kMinFitSpan = 2.0;
+
+/// Least-squares slope of log(y) against log(x) over the pairs with x, y > 0 (NaN for < 2 pairs, or when
+/// those pairs' x span less than a factor kMinFitSpan).
 double fit_exponent(const std::vector<double>& x, const std::vector<double>& y);
 
 /// Writes summary.md and every report the spec asks for; returns the paths written.

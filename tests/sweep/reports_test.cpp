@@ -85,6 +85,21 @@ TEST(Reports, FitExponentNeedsTwoPositivePairs) {
   EXPECT_NEAR(fit_exponent({1, 2, 4}, {1, 8, 64}), 3.0, 1e-12);
   EXPECT_TRUE(std::isnan(fit_exponent({1}, {1})));
   EXPECT_TRUE(std::isnan(fit_exponent({1, 0}, {1, 5})));  // zero is dropped: one pair left
+  EXPECT_NEAR(fit_exponent({10, 100}, {3, 300}), 2.0, 1e-12);
+  EXPECT_NEAR(fit_exponent({1000, 2000}, {1, 4}), 2.0, 1e-12);  // exactly kMinFitSpan apart
+}
+
+TEST(Reports, NoExponentOverSizesCloserThanAFactorTwo) {
+  // Two 1M-vertex rows of different meshes (experiments/scaling_1m.json) gave p = 3812 before.
+  EXPECT_TRUE(std::isnan(fit_exponent({1000000, 1000450}, {122.0, 22.0})));
+  EXPECT_TRUE(std::isnan(fit_exponent({1000, 1999}, {1, 4})));
+  const ExperimentSpec spec = spec_of(R"({"name":"s","scenarios":["cyl.json","leg.json"],
+      "methods":["vfsd"],"amounts":[1],"reports":["scaling"]})");
+  const std::vector<json> records = {record("cyl", "vfsd", 1000450, {123.0}, {0.1}, 80.0),
+                                               record("leg", "vfsd", 1000000, {22.0}, {0.1}, 110.0)};
+  const std::string md = scaling_markdown(spec, records);
+  EXPECT_THAT(md, HasSubstr("Fitted exponent: none (2 sizes, 1,000,000–1,000,450 vertices"));
+  EXPECT_THAT(md, Not(HasSubstr("setup p =")));
 }
 
 }  // namespace

@@ -257,11 +257,5 @@ TEST(Runner, MergedShardsEqualOneRun) {
   EXPECT_THROW(merge_shards(spec, dir / "merged", {dir / "no_such_folder"}), InvalidInput);
 }
 
-TEST(Reports, FitExponent) {
-  EXPECT_NEAR(fit_exponent({1e4, 1e5, 1e6}, {2, 20, 200}), 1.0, 1e-12);
-  EXPECT_NEAR(fit_exponent({10, 100}, {3, 300}), 2.0, 1e-12);
-  EXPECT_TRUE(std::isnan(fit_exponent({10}, {3})));
-}
-
 }  // namespace
 }  // namespace vfsd::sweep
