@@ -247,38 +247,54 @@ std::string scaling_markdown(const ExperimentSpec& spec, const std::vector<json>
   std::ostringstream os;
   os << "# Scaling: time versus vertex count\n\n";
   os << "Machine: " << describe_machine() << ". Times are medians of " << spec.repetitions
-     << " repetitions (setup is timed once per scenario and method). Exponent p: least-squares fit of "
-        "t ≈ c·V^p on log-log axes.\n\n";
+     << " repetitions (setup is timed once per scenario and method); frame: the deformation, + normals: "
+        "the sum of the deformation's and the normals' medians; vertices/s: all vertices over the frame "
+        "(VFSD integrates only the support's). Exponent p: least-squares fit of t ≈ c·V^p on log-log "
+        "axes, per amount, over the distinct sizes.\n\n";
   for (const auto& m : spec.methods) {
-    std::vector<double> V, setup, frame;
+    struct Point {
+      double amount, vertices, setup, frame;
+    };
+    std::vector<Point> points;
     std::ostringstream rows;
     for (const auto& sc : spec.scenarios)
       for (const auto& r : records) {
         if (label_of(r) != sc.label || method_of(r) != m.name) continue;
+        const double a = num(r, "cell.amount"), v = num(r, "report.vertices");
+        rows << "| " << sc.label << " | " << fmt(a, "%g") << " | " << thousands(v) << " | ";
         if (!ok(r)) {
-          rows << "| " << sc.label << " | " << thousands(num(r, "report.vertices")) << " | failed | | |\n";
+          rows << "| failed | | | |\n";
           continue;
         }
-        const double v = num(r, "report.vertices");
         const double s = num(r, "timing.setup_ms"), f = num(r, "timing.deform_ms.median");
         const double fmin = num(r, "timing.deform_ms.min"), fmax = num(r, "timing.deform_ms.max");
-        V.push_back(v), setup.push_back(s), frame.push_back(f);
-        rows << "| " << sc.label << " | " << thousands(v) << " | " << fmt(s, "%.1f") << " | " << fmt(f, "%.1f")
-             << " [" << fmt(fmin, "%.1f") << "–" << fmt(fmax, "%.1f") << "] | " << thousands(v * 1000 / f) << " |\n";
+        points.push_back({a, v, s, f});
+        rows << thousands(num(r, "report.regions.support")) << " | " << fmt(s, "%.1f") << " | " << fmt(f, "%.1f")
+             << " [" << fmt(fmin, "%.1f") << "–" << fmt(fmax, "%.1f") << "] | "
+             << fmt(f + num(r, "timing.normals_ms.median"), "%.1f") << " | " << thousands(v * 1000 / f) << " |\n";
       }
     if (rows.str().empty()) continue;
-    os << "## " << m.name << "\n\n| scenario | vertices | setup ms | frame ms (median [range]) | vertices/s |\n"
-       << "|---|---|---|---|---|\n"
+    os << "## " << m.name << "\n\n| scenario | amount | vertices | support | setup ms | frame ms (median [range]) | "
+          "+ normals ms | vertices/s |\n|---|---|---|---|---|---|---|---|\n"
        << rows.str() << "\n";
-    const double p_setup = fit_exponent(V, setup), p_frame = fit_exponent(V, frame);
-    if (std::isfinite(p_setup) || std::isfinite(p_frame)) {
-      os << "Fitted exponent: setup p = " << fmt(p_setup, "%.2f") << ", frame p = " << fmt(p_frame, "%.2f") << " ("
-         << V.size() << " sizes).\n\n";
-    } else {
-      const auto [lo, hi] = V.empty() ? std::pair<double, double>{0, 0} : std::pair{*std::min_element(V.begin(), V.end()),
-                                                                                  *std::max_element(V.begin(), V.end())};
-      os << "Fitted exponent: none (" << V.size() << " sizes, " << thousands(lo) << "–" << thousands(hi)
-         << " vertices: a fit needs two sizes at least a factor " << kMinFitSpan << " apart).\n\n";
+    for (const double amount : spec.amounts) {
+      // One point per size: the setup does not depend on the amount, and a size measured twice (two
+      // scenarios of one vertex count) would weigh double.
+      std::vector<double> V, setup, frame;
+      for (const Point& p : points)
+        if (p.amount == amount && std::find(V.begin(), V.end(), p.vertices) == V.end())
+          V.push_back(p.vertices), setup.push_back(p.setup), frame.push_back(p.frame);
+      if (V.empty()) continue;
+      os << "Fitted exponent" << (spec.amounts.size() > 1 ? " at λ = " + fmt(amount, "%g") : std::string()) << ": ";
+      const double p_setup = fit_exponent(V, setup), p_frame = fit_exponent(V, frame);
+      const auto [lo, hi] = std::minmax_element(V.begin(), V.end());
+      if (std::isfinite(p_setup) || std::isfinite(p_frame)) {
+        os << "setup p = " << fmt(p_setup, "%.2f") << ", frame p = " << fmt(p_frame, "%.2f") << " (" << V.size()
+           << " sizes).\n\n";
+      } else {
+        os << "none (" << V.size() << (V.size() == 1 ? " size, " : " sizes, ") << thousands(*lo) << "–"
+           << thousands(*hi) << " vertices: a fit needs two sizes at least a factor " << kMinFitSpan << " apart).\n\n";
+      }
     }
   }
   return os.str();

@@ -77,7 +77,8 @@ TEST(Reports, ScalingFitsTheExponent) {
   const std::string md = scaling_markdown(spec, records);
   EXPECT_THAT(md, HasSubstr("## vfsd"));
   EXPECT_THAT(md, HasSubstr("Fitted exponent: setup p = 2.00, frame p = 1.00 (3 sizes)."));
-  EXPECT_THAT(md, HasSubstr("| b | 2,000 | 4.0 | 2.0 [2.0–2.0] | 1,000,000 |"));
+  // amount, vertices, support (absent in these records), setup, frame [range], + normals, vertices/s
+  EXPECT_THAT(md, HasSubstr("| b | 1 | 2,000 | – | 4.0 | 2.0 [2.0–2.0] | 2.1 | 1,000,000 |"));
 }
 
 TEST(Reports, FitExponentNeedsTwoPositivePairs) {
@@ -100,6 +101,25 @@ TEST(Reports, NoExponentOverSizesCloserThanAFactorTwo) {
   const std::string md = scaling_markdown(spec, records);
   EXPECT_THAT(md, HasSubstr("Fitted exponent: none (2 sizes, 1,000,000–1,000,450 vertices"));
   EXPECT_THAT(md, Not(HasSubstr("setup p =")));
+}
+
+TEST(Reports, ScalingFitsEachAmountOverDistinctSizes) {
+  const ExperimentSpec spec = spec_of(R"({"name":"s","scenarios":["a.json","a2.json","b.json"],
+      "methods":["vfsd"],"amounts":[0.5,1],"reports":["scaling"]})");
+  std::vector<json> records;
+  // a and a2 have the same size: one point. Frame ∝ V at λ = 1 and ∝ V² at λ = 0.5.
+  for (const auto& [label, v] : std::vector<std::pair<std::string, double>>{{"a", 1000}, {"a2", 1000}, {"b", 4000}})
+    for (const double amount : {0.5, 1.0}) {
+      const double f = amount == 1.0 ? v / 1000 : (v / 1000) * (v / 1000);
+      json r = record(label, "vfsd", v, {f}, {0.1}, 1.0);
+      r["cell"]["amount"] = amount;
+      r["report"]["regions"] = {{"support", v / 4}};
+      records.push_back(r);
+    }
+  const std::string md = scaling_markdown(spec, records);
+  EXPECT_THAT(md, HasSubstr("Fitted exponent at λ = 0.5: setup p = 0.00, frame p = 2.00 (2 sizes)."));
+  EXPECT_THAT(md, HasSubstr("Fitted exponent at λ = 1: setup p = 0.00, frame p = 1.00 (2 sizes)."));
+  EXPECT_THAT(md, HasSubstr("| b | 0.5 | 4,000 | 1,000 | 1.0 | 16.0 [16.0–16.0] | 16.1 | 250,000 |"));
 }
 
 }  // namespace
