@@ -190,6 +190,12 @@ Command add_deform_command(CLI::App& root) {
             require_known_metrics(metrics, "--metrics");
             if (opt->field_distortion) metrics.push_back("field_distortion");
             Scenario scenario = load_scenario(opt->scenario);
+            require_distinct_paths({{"scenario", opt->scenario}, {"the scenario's mesh", scenario.mesh}},
+                                   {{"--output", opt->output},
+                                    {"--report", opt->report},
+                                    {"--ply-quantities", opt->ply_quantities},
+                                    {"--export-vdb", opt->export_vdb},
+                                    {"--export-normals", opt->export_normals}});
             const std::string placement = resolve_central(scenario, opt->central, opt->scenario);
             auto problem = build_problem(scenario);
             if (placement == "auto") {  // the same stages, with the placement the report names

@@ -79,6 +79,11 @@ Command add_metrics_command(CLI::App& root) {
                          opt->export_ply, "': must end in .ply");
             require_ply_extension(opt->ply_quantities, "--ply-quantities");
             require_vdb_export(opt->export_vdb, "--export-vdb");
+            require_distinct_paths({{"rest", opt->rest}, {"deformed", opt->deformed}, {"--scenario", opt->scenario}},
+                                   {{"--json", opt->json},
+                                    {"--export-intersections", opt->export_ply},
+                                    {"--ply-quantities", opt->ply_quantities},
+                                    {"--export-vdb", opt->export_vdb}});
             const Mesh rest = load_mesh(opt->rest);
             const Mesh deformed = load_mesh(opt->deformed);
             VFSD_CHECK(deformed.num_vertices() == rest.num_vertices(), opt->deformed, ": ", deformed.num_vertices(),

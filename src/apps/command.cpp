@@ -43,6 +43,26 @@ void require_vdb_export(const std::string& path, const std::string& option) {
   VFSD_CHECK(vdb_export_supported(), option, " '", path, "': this build has no OpenVDB (no .vdb output)");
 }
 
+void require_distinct_paths(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs) {
+  namespace fs = std::filesystem;
+  const auto key = [](const std::string& path) {
+    std::error_code ec;
+    const fs::path p = fs::weakly_canonical(fs::absolute(path), ec);
+    return ec ? fs::absolute(path).lexically_normal().string() : p.string();
+  };
+  std::vector<std::pair<NamedPath, std::string>> seen;  // (option and path, key) of the inputs and outputs so far
+  for (const auto& in : inputs)
+    if (!in.second.empty() && in.second.rfind("builtin:", 0) != 0) seen.push_back({in, key(in.second)});
+  for (const auto& out : outputs) {
+    if (out.second.empty()) continue;
+    const std::string k = key(out.second);
+    for (const auto& [other, other_key] : seen)
+      VFSD_CHECK(other_key != k, out.first, " '", out.second, "': the same file as ", other.first, " '", other.second,
+                 "' (it would be overwritten)");
+    seen.push_back({out, k});
+  }
+}
+
 void print_ply_quantities_line(std::ostream& os, const std::string& path, const std::vector<std::string>& left_out) {
   os << "  ply quantities  " << path;
   if (!left_out.empty()) {

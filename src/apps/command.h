@@ -7,6 +7,7 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace vfsd::app {
@@ -28,6 +29,13 @@ void require_ply_extension(const std::string& path, const std::string& option);
 /// `--export-vdb` (deform, metrics): \throw InvalidInput naming `option` unless `path` is empty or ends in
 /// .vdb (any case) and this build has OpenVDB.
 void require_vdb_export(const std::string& path, const std::string& option);
+/// A file named by an option: (option, path); an empty path is no file.
+using NamedPath = std::pair<std::string, std::string>;
+/// \throw InvalidInput unless every output names another file than every input and every other output
+/// (compared as absolute, normalised paths, through symbolic links where they exist): writing the deformed
+/// mesh over the rest mesh, or the report over the mesh, would lose a file and exit 0. "builtin:..." inputs
+/// are no files.
+void require_distinct_paths(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs);
 /// The summary line after writing a quantities PLY: its path and the quantities left out, with why.
 void print_ply_quantities_line(std::ostream& os, const std::string& path, const std::vector<std::string>& left_out);
 

@@ -273,6 +273,38 @@ TEST(Cli, BadOutputExtensionAndUnknownMethodExitTwo) {
   EXPECT_THAT(r.out, HasSubstr("nosuch"));
 }
 
+TEST(Cli, OutputsOverAnInputOrEachOtherExitTwoAndWriteNothing) {
+  // The rest mesh as a file (the identity writes it), and a scenario that reads it.
+  const fs::path rest = temp_dir() / "rest_of_own.off";
+  fs::remove(rest);
+  ASSERT_EQ(run_vfsd("deform " + write("own_builtin.json", cylinder(3.4, 0.6)).string() + " -a 0 -q -o " +
+                     rest.string()).code, 0);
+  std::string text = cylinder(3.4, 0.6);
+  const auto at = text.find("\"mesh\"");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, text.find(',', at) - at, "\"mesh\": \"" + rest.string() + "\"");
+  const fs::path s = write("own_file.json", text);
+  const auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string before = bytes(rest);
+  CliRun r = run_vfsd("deform " + s.string() + " -o " + rest.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("the same file as the scenario's mesh"));
+  EXPECT_EQ(bytes(rest), before);  // the rest mesh is not overwritten
+  const fs::path same = temp_dir() / "same_out.off";
+  fs::remove(same);
+  r = run_vfsd("deform " + s.string() + " -o " + same.string() + " -r " + (temp_dir() / "." / "same_out.off").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("--report"));
+  EXPECT_FALSE(fs::exists(same));
+  r = run_vfsd("metrics " + rest.string() + " " + rest.string() + " -o " + rest.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("--json"));
+  EXPECT_EQ(bytes(rest), before);
+}
+
 TEST(Cli, StepsReachTheKelvinletAndBadStepsExitTwo) {
   const std::string s = scenario_dir() + "box_bend90.json";
   const fs::path report = temp_dir() / "kelvinlet.json";
