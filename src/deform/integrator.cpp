@@ -19,10 +19,11 @@ std::string path_line_failure(PathLineFailure kind, const PathLineFailurePoint& 
       return detail::concat("DOPRI5: non-finite state at t = ", at.t, vertex, " (field singular? tubes touching?)");
     case PathLineFailure::StepBelowHmin:
       return detail::concat("DOPRI5: step ", at.step, " below h_min ", s.h_min, " at t = ", at.t, vertex, " (atol ",
-                            s.atol, "): the field is too steep here (tubes nearly touching?)");
+                            s.atol, "): the field is too steep here (tubes nearly touching?), or atol is below what double "
+                            "precision resolves at these coordinates (raise integration.tolerance)");
     case PathLineFailure::TooManySteps:
       return detail::concat("DOPRI5: more than ", s.max_steps, " steps before t = ", at.t_end, vertex,
-                            " (stuck at t = ", at.t, ", atol ", s.atol, ")");
+                            " (stuck at t = ", at.t, ", atol ", s.atol, "; a looser integration.tolerance needs fewer steps)");
   }
   return detail::concat("DOPRI5: unknown failure ", static_cast<int>(kind), " at t = ", at.t, vertex);
 }

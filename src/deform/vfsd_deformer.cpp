@@ -56,7 +56,8 @@ std::string integrate_vfsd_path_lines(const Problem& P, const RigidMotion& motio
   const std::vector<int>& support = rows;
   const bool batched = settings.vectorized && is.method == Integrator::Dopri5 && FieldKernel::supports(field);
   std::optional<FieldKernel> kernel;
-  if (batched) kernel.emplace(field, settings.kernel);
+  const bool tight = is.atol < kSingleMinTolerance * P.bbox_diagonal;
+  if (batched) kernel.emplace(field, tight && settings.kernel == KernelPath::Fastest ? KernelPath::Double : settings.kernel);
   std::string code = batched ? kernel->code_name() : "scalar";
   auto work = [&](const tbb::blocked_range<int>& range) {
     if (batched) {

@@ -26,6 +26,13 @@ struct VfsdSettings {
   KernelPath kernel = KernelPath::Fastest;
 };
 
+/// The tightest scenario tolerance (atol / bbox diagonal) at which KernelPath::Fastest may still sum in
+/// single precision; tighter tolerances run the double code. The float velocity's rounding enters
+/// DOPRI5's error estimate: on the 90° cylinder bend, accepted steps per path line grow 17.3 → 29.9 from
+/// tolerance 1e-9 to 1e-10 (×1.58 is the fifth-order rate), then 29.9 → 108 at 1e-11 and 843 at 1e-12,
+/// and at 1e-13 path lines exceed max_steps (docs/method.md §4h).
+inline constexpr double kSingleMinTolerance = 1e-10;
+
 class VfsdDeformer final : public Deformer {
  public:
   explicit VfsdDeformer(VfsdSettings settings = {});

@@ -179,6 +179,11 @@ IntegrationSpec parse_integration(const Reader& r, const json& j) {
   if (const json* tol = r.optional(j, "tolerance")) {
     if (s.method != IntegratorType::Dopri5) r.fail("integration.tolerance", "only used by method 'dopri5'");
     s.tolerance = r.positive(*tol, "integration.tolerance");
+    // Relative to the diagonal; positions round at about 1.1e-16 of their magnitude, so tighter
+    // tolerances shrink steps below h_min (the 90° cylinder bend fails at 3e-16, docs/design.md).
+    if (s.tolerance < kMinTolerance)
+      r.fail("integration.tolerance", detail::concat("must be at least ", kMinTolerance,
+                                                     " (double precision resolves no less), got ", s.tolerance));
   }
   if (const json* steps = r.optional(j, "steps")) {
     if (s.method != IntegratorType::Rk4) r.fail("integration.steps", "only used by method 'rk4'");

@@ -34,6 +34,9 @@ struct MotionSpec {
 
 enum class IntegratorType { Dopri5, Rk4 };
 
+/// The smallest "integration.tolerance" a scenario may ask for (relative to the diagonal).
+inline constexpr double kMinTolerance = 1e-15;
+
 struct IntegrationSpec {
   IntegratorType method = IntegratorType::Dopri5;
   double tolerance = 1e-7;   ///< DOPRI5 absolute tolerance relative to the bbox diagonal

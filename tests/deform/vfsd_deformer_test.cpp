@@ -84,6 +84,20 @@ TEST(VfsdDeformer, ScenarioStepLimitsReachTheIntegrator) {
   EXPECT_LT((a.positions - b.positions).rowwise().norm().maxCoeff(), 1e-4 * P->bbox_diagonal);
 }
 
+TEST(VfsdDeformer, TolerancesBelowTheFloatReachRunTheDoubleKernel) {
+  // kSingleMinTolerance: the float velocity's rounding entered DOPRI5's estimate, 843 accepted steps per path
+  // line at tolerance 1e-12 on this bend (65 in double, 30 at 1e-10 in float).
+  for (const auto& [text, tol] : {std::pair<std::string, double>{"1e-10", 1e-10}, {"1e-12", 1e-12}}) {
+    const auto P = test::cylinder_problem({.integration = R"({"method":"dopri5","tolerance":)" + text + "}"});
+    VfsdDeformer d;
+    d.prepare(P);
+    const DeformResult r = d.deform(1.0);
+    const std::string code = d.backend_info().at(0).second;
+    EXPECT_EQ(code.find("-single") != std::string::npos, tol >= kSingleMinTolerance && code != "portable") << code;
+    EXPECT_LT(r.integration->steps_mean, 100.0) << "tolerance " << tol << ", kernel " << code;
+  }
+}
+
 TEST(VfsdDeformer, VolumeOnClosedCylinderIsSecondOrderInEdgeLength) {
   // docs/method.md §8.23. Measured (this implementation, DOPRI5 1e-7): 60° bend +5.5e-4 (32×40) and
   // +1.3e-4 (64×80); translation +6.1e-4 and +1.5e-4: ratios ≈ 4, the O(h²) of docs/method.md §0.5.

@@ -306,6 +306,10 @@ TEST(ScenarioTest, IntegrationStepLimits) {
   expect_invalid(j, "integration.h_max", "must be > 0");
   j["integration"] = {{"method", "rk4"}, {"h_initial", 0.2}};
   expect_invalid(j, "integration.h_initial", "only used by method 'dopri5'");
+  j["integration"] = {{"method", "dopri5"}, {"tolerance", kMinTolerance}};
+  EXPECT_EQ(parse_scenario(j.dump(), "cases/s.json").integration.tolerance, kMinTolerance);
+  j["integration"]["tolerance"] = 1e-30;  // accepted before, then every path line stopped below h_min
+  expect_invalid(j, "integration.tolerance", "must be at least 1e-15");
 }
 
 TEST(ScenarioErrors, NonFiniteNumber) {
