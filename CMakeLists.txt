@@ -22,6 +22,7 @@ option(VFSD_BUILD_BENCH "Build the Google Benchmark suites" ${VFSD_IS_TOP_LEVEL}
 option(VFSD_BUILD_PYTHON "Build the vfsd Python module into build/python (pybind11; put that folder on PYTHONPATH)" OFF)
 option(VFSD_INSTALL "Install headers, libraries, the tool and the vfsd CMake package (cmake --install)" ON)
 option(VFSD_WITH_GL "Build the GLSL backend and the renderer (OSMesa / EGL)" ON)
+option(VFSD_GL_OSMESA "Offer OSMesa as a GL provider (off: EGL only, and no link to Mesa's LLVM; scripts/gpu_bundle.sh)" ON)
 option(VFSD_STRICT "Treat warnings as errors" OFF)
 set(VFSD_SKIP_MODULES "" CACHE STRING "Modules (src/ folder names) to leave out of the build, e.g. \"render;gpu\"")
 option(VFSD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

@@ -42,8 +42,15 @@ Parity compare(const std::shared_ptr<Problem>& P, const GlslSettings& s, double 
   return p;
 }
 
+// The source tree: the build's, or $VFSD_SOURCE_DIR where scripts/gpu_check.sh runs the binary of a GPU
+// bundle (scripts/gpu_bundle.sh) in another checkout.
+std::string source_dir() {
+  const char* env = std::getenv("VFSD_SOURCE_DIR");
+  return env != nullptr && *env != '\0' ? env : VFSD_SOURCE_DIR;
+}
+
 std::shared_ptr<Problem> box_problem() {
-  return build_problem(load_scenario(std::string(VFSD_SOURCE_DIR) + "/experiments/scenarios/box_bend90.json"));
+  return build_problem(load_scenario(source_dir() + "/experiments/scenarios/box_bend90.json"));
 }
 
 struct ParityCase {
