@@ -126,15 +126,13 @@ PreflightReport preflight_tubes(const PolygonDistance& inner, const PolygonDista
   }
   const double step_len = 0.25 * std::min(rep.inner_radius, rep.outer_radius);
   const int samples = std::clamp(static_cast<int>(std::ceil(travel / step_len)), 16, 4096);
-  const double slack = 0.5 * travel / samples;
-  rep.time_samples = samples + 1;
   rep.min_gap = std::numeric_limits<double>::infinity();
   const auto& ip = inner.points();
   const auto& op = outer.points();
   const int ni = static_cast<int>(ip.size()), no = static_cast<int>(op.size());
   // A pair of segments is no closer than |midpoint distance| − both half lengths; pairs whose bound
-  // cannot beat the smallest gap so far are skipped (the margin covers the bound's rounding; ties are
-  // still evaluated). The finger stand-in's check took 0.24 ms, a fifth of its deformation.
+  // cannot beat the sample's smallest gap so far are skipped (the margin covers the bound's rounding; ties
+  // are still evaluated). The finger stand-in's check took 0.24 ms, a fifth of its deformation.
   std::vector<Eigen::Vector3d> moved(ni), outer_mid(no);
   std::vector<double> inner_half(ni), outer_half(no);
   for (int j = 0; j < ni; ++j) inner_half[j] = 0.5 * (ip[(j + 1) % ni] - ip[j]).norm();
@@ -145,35 +143,71 @@ PreflightReport preflight_tubes(const PolygonDistance& inner, const PolygonDista
     outer_mid[m] = 0.5 * (op[m] + op[(m + 1) % no]);
     outer_half[m] = 0.5 * (op[(m + 1) % no] - op[m]).norm();
   }
-  // From t = 1 down: bends bring the polygons closest at the end, so the bound prunes from the start.
-  for (int k = samples; k >= 0; --k) {
-    const double t = static_cast<double>(k) / samples;
+  // The polygons' distance at time t; updates the report's smallest gap (ties: the earliest t).
+  const auto gap_at = [&](double t) {
     const Eigen::Matrix3d R = motion.rotation_at(t);  // T_t(x) = R_t x + T_t(0): one rotation per sample
     const Eigen::Vector3d shift = motion.apply(Eigen::Vector3d::Zero(), t);
     for (int j = 0; j < ni; ++j) moved[j] = R * ip[j] + shift;
+    double best = std::numeric_limits<double>::infinity();
     for (int j = 0; j < ni; ++j) {
       const Eigen::Vector3d mid = 0.5 * (moved[j] + moved[(j + 1) % ni]);
       for (int m = 0; m < no; ++m) {
         const double bound = (mid - outer_mid[m]).norm() - inner_half[j] - outer_half[m];
-        if (bound - rep.min_gap > 1e-9 * (rep.min_gap + scale)) continue;
+        if (bound - best > 1e-9 * (best + scale)) continue;  // by this sample's best only: g must be exact
         Eigen::Vector3d cp;
         const double g = segment_segment_distance(moved[j], moved[(j + 1) % ni], op[m], op[(m + 1) % no], &cp);
-        if (g < rep.min_gap || (g == rep.min_gap && t < rep.time_of_min_gap)) {  // ties: the earliest t
+        best = std::min(best, g);
+        if (g < rep.min_gap || (g == rep.min_gap && t < rep.time_of_min_gap)) {
           rep.min_gap = g;
           rep.time_of_min_gap = t;
           rep.where = cp;
         }
       }
     }
+    return best;
+  };
+  // Every point of the moved inner polygon has speed ≤ travel, so the gap is travel-Lipschitz in t and its
+  // minimum over [a, b] is at least (g_a + g_b − travel·(b − a))/2. Samples from t = 1 down (bends bring
+  // the polygons closest at the end, so the pruning bound is tight from the start); an interval that this
+  // bound cannot clear of r_i + r_o is bisected, so a long motion is not refused for its sampling alone.
+  const double needed = rep.inner_radius + rep.outer_radius;
+  std::vector<double> g(static_cast<std::size_t>(samples) + 1);
+  for (int k = samples; k >= 0; --k) g[k] = gap_at(static_cast<double>(k) / samples);
+  int evaluations = samples + 1;
+  constexpr int kMaxEvaluations = 1 << 16;
+  const double finest = 1e-6 * needed;  // an interval whose travel is below this counts as touching
+  bool certified = rep.min_gap > needed;
+  for (int k = 0; k < samples && certified; ++k) {
+    struct Interval { double a, ga, b, gb; };
+    std::vector<Interval> open{{static_cast<double>(k) / samples, g[k], static_cast<double>(k + 1) / samples, g[k + 1]}};
+    while (!open.empty() && certified) {
+      const Interval i = open.back();
+      open.pop_back();
+      const double sweep = travel * (i.b - i.a);
+      if (0.5 * (i.ga + i.gb - sweep) > needed) continue;
+      if (sweep < finest || evaluations >= kMaxEvaluations) {
+        certified = false;
+        break;
+      }
+      const double m = 0.5 * (i.a + i.b), gm = gap_at(m);
+      ++evaluations;
+      if (gm <= needed) certified = false;
+      open.push_back({i.a, i.ga, m, gm});
+      open.push_back({m, gm, i.b, i.gb});
+    }
   }
-  const double needed = rep.inner_radius + rep.outer_radius + slack;
-  if (rep.min_gap <= needed) {
+  rep.time_samples = evaluations;
+  if (!certified) {
     rep.ok = false;
-    rep.message = detail::concat(
-        "the inner and outer tubes touch during the motion: at t = ", rep.time_of_min_gap, " near (",
-        rep.where.x(), ", ", rep.where.y(), ", ", rep.where.z(), ") the polygons are ", rep.min_gap,
-        " apart, less than the tube radii ", rep.inner_radius, " + ", rep.outer_radius,
-        "; move the boundaries apart, thin the tubes or reduce the motion");
+    rep.message = rep.min_gap <= needed
+        ? detail::concat("the inner and outer tubes touch during the motion: at t = ", rep.time_of_min_gap, " near (",
+                         rep.where.x(), ", ", rep.where.y(), ", ", rep.where.z(), ") the polygons are ", rep.min_gap,
+                         " apart, less than the tube radii ", rep.inner_radius, " + ", rep.outer_radius,
+                         "; move the boundaries apart, thin the tubes or reduce the motion")
+        : detail::concat("the inner and outer tubes may touch during the motion: the polygons come within ", rep.min_gap,
+                         " of each other (at t = ", rep.time_of_min_gap, ", tube radii ", rep.inner_radius, " + ",
+                         rep.outer_radius, ") and ", evaluations, " time samples could not show a clearance between "
+                         "samples; move the boundaries apart, thin the tubes or reduce the motion");
   }
   return rep;
 }

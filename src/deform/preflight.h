@@ -29,7 +29,7 @@ struct PreflightReport {
   double min_gap = 0.0;           ///< smallest polygon–polygon distance over the motion
   double time_of_min_gap = 0.0;   ///< t at which it occurs
   Eigen::Vector3d where = Eigen::Vector3d::Zero();  ///< point on the moved inner polygon closest to the outer one
-  int time_samples = 0;
+  int time_samples = 0;           ///< polygon distances evaluated (uniform samples + bisections)
   std::string message;            ///< empty when ok; else one line saying where and when
 };
 
@@ -40,8 +40,11 @@ struct TubeRadii {
 };
 TubeRadii tube_radii(const PolygonDistance& inner, double t_inner, const PolygonDistance& outer, double t_outer);
 
-/// Samples t ∈ [0,1] finely enough that the inner polygon moves less than a quarter tube radius per
-/// sample, and requires dist(T_t(inner polygon), outer polygon) > r_i + r_o + (motion per sample)/2.
+/// Requires dist(T_t(inner polygon), outer polygon) > r_i + r_o for every t ∈ [0,1]: samples t finely
+/// enough that the inner polygon moves less than a quarter tube radius per sample (at most 4097 samples),
+/// and bisects each interval whose gaps g_a, g_b do not show (g_a + g_b − travel·(b − a))/2 > r_i + r_o
+/// (the gap is travel-Lipschitz in t), until it does; refuses where a sample is within r_i + r_o or an
+/// interval cannot be cleared (its travel below 1e-6·(r_i + r_o), or 65,536 samples in all).
 PreflightReport preflight_tubes(const PolygonDistance& inner, double t_inner, const PolygonDistance& outer,
                                 double t_outer, const RigidMotion& motion);
 /// Same with radii from tube_radii().

@@ -68,6 +68,32 @@ TEST(Preflight, AcceptsSeparatedRingsAndRefusesTouchingOnes) {
   EXPECT_GT(bad.time_of_min_gap, 0.5);  // they meet late in the motion, not at rest
 }
 
+TEST(Preflight, LongMotionsAreJudgedBetweenSamplesNotRefusedForTheirSampling) {
+  // A translation by 30,000 straight away from the outer ring (2.8 apart at rest, radii 0.148 each) was
+  // refused: half a sample's travel (3.7) was added to the radii. Now the gap's Lipschitz bound clears it.
+  const PolygonDistance inner(ring(3.4), 2), outer(ring(0.6), 2);
+  const PreflightReport away = preflight_tubes(inner, 0.1, outer, 0.1, RigidMotion::translation(Eigen::Vector3d(0, 0, 30000), Eigen::Vector3d(0, 0, 3.4)));
+  EXPECT_TRUE(away.ok) << away.message;
+  EXPECT_NEAR(away.min_gap, 2.8, 1e-9);
+  // Passing over the outer ring 0.5 above it, 10,000 along x: the closest approach falls between the 4,097
+  // uniform samples (2.44 of travel apart), so clearing it needs bisected intervals.
+  std::vector<Eigen::Vector3d> start = ring(1.1);
+  for (auto& p : start) p.x() -= 5000;
+  const PreflightReport pass = preflight_tubes(PolygonDistance(start, 2), 0.1, outer, 0.1,
+                                               RigidMotion::translation(Eigen::Vector3d(10000, 0, 0), Eigen::Vector3d(-5000, 0, 1.1)));
+  EXPECT_TRUE(pass.ok) << pass.message;
+  EXPECT_GT(pass.time_samples, 4097);
+  EXPECT_NEAR(pass.min_gap, 0.5, 2.44);  // a sample's gap: within a sample's travel of the true 0.5
+  // The same pass 0.2 above the ring comes within the radii (0.296): refused, naming the touch.
+  for (auto& p : start) p.z() -= 0.3;
+  const PreflightReport low = preflight_tubes(PolygonDistance(start, 2), 0.1, outer, 0.1,
+                                              RigidMotion::translation(Eigen::Vector3d(10000, 0, 0), Eigen::Vector3d(-5000, 0, 0.8)));
+  EXPECT_FALSE(low.ok);
+  EXPECT_THAT(low.message, ::testing::HasSubstr("touch"));
+  EXPECT_LE(low.min_gap, low.inner_radius + low.outer_radius);
+  EXPECT_NEAR(low.time_of_min_gap, 0.5, 1e-3);
+}
+
 TEST(Preflight, PrunedSearchFindsTheBruteForceMinimum) {
   // preflight_tubes skips segment pairs whose bounding-sphere bound cannot beat the gap so far; the gap,
   // its time and place must be those of the full search over the same time samples.
