@@ -146,6 +146,8 @@ Command add_compare_command(CLI::App& root) {
               if (&problem != &prepared) write_mesh(dir / (method + "_rest.off"), problem.rest);
             };
             rs.build_type = sweep::compiled_build_type();
+            // --steps changes kelvinlet's results: a --resume with other steps must not reuse the cells.
+            rs.method_settings = {{"steps", opt->steps}};
             // The cell count and ETA on a terminal only; the table below is the command's output.
             if (progress_on_terminal()) {
               rs.log = &std::cerr;

@@ -7,11 +7,13 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "core/atomic_file.h"
@@ -20,6 +22,7 @@
 #include "core/progress.h"
 #include "core/statistics.h"
 #include "core/timer.h"
+#include "mesh/builtin.h"
 #include "sweep/deformation_report.h"
 #include "metrics/metric_registry.h"
 #include "scenario/problem_builder.h"
@@ -229,6 +232,92 @@ Loaded load(const ScenarioEntry& entry) {
   return l;
 }
 
+/// FNV-1a 64 of a file's bytes, "fnv1a64:<16 hex>" (change detection, not security); nullopt when
+/// the file cannot be read (an optional scenario missing here).
+std::optional<std::string> file_hash(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::uint64_t h = 14695981039346656037ull;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buf[i]);
+      h *= 1099511628211ull;
+    }
+  }
+  char out[32];
+  std::snprintf(out, sizeof out, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
+  return std::string(out);
+}
+
+/// What determines the results of an experiment's cells (runner.h, "inputs"): the scenario files are
+/// hashed once, every cell's inputs are then these plus its method and amount.
+class CellInputs {
+ public:
+  CellInputs(const ExperimentSpec& spec, json method_settings) : spec_(spec), method_settings_(std::move(method_settings)) {
+    const fs::path base = spec.source.has_parent_path() ? spec.source.parent_path() : fs::path();
+    for (const ScenarioEntry& e : spec.scenarios) {
+      hashes_.push_back(file_hash(e.file));
+      // The override as the experiment file writes it (relative to its folder), so that the same
+      // experiment run from another working directory or checkout has the same inputs.
+      json mesh = nullptr;
+      if (e.mesh) {
+        mesh = *e.mesh;
+        const fs::path rel = is_builtin_spec(*e.mesh) ? fs::path() : fs::path(*e.mesh).lexically_relative(base);
+        if (!base.empty() && !rel.empty()) mesh = rel.generic_string();
+      }
+      meshes_.push_back(mesh);
+    }
+  }
+
+  json of(const Cell& c) const {
+    const ScenarioEntry& e = spec_.scenarios[static_cast<std::size_t>(c.scenario)];
+    const auto s = static_cast<std::size_t>(c.scenario);
+    return {{"experiment", spec_.name},
+            {"scenario", hashes_[s] ? json(*hashes_[s]) : json(nullptr)},
+            {"mesh", meshes_[s]},
+            {"tolerance", e.tolerance ? json(*e.tolerance) : json(nullptr)},
+            {"inner_weight", e.inner_weight ? json(*e.inner_weight) : json(nullptr)},
+            {"method", spec_.methods[static_cast<std::size_t>(c.method)].name},
+            {"method_settings", method_settings_},
+            {"amount", c.amount},
+            {"metrics", spec_.metrics},
+            {"space_map", spec_.space_map},
+            {"repetitions", spec_.repetitions}};
+  }
+
+  /// Why `record` may not be reused for `c` ("" when its inputs are this run's).
+  std::string mismatch(const json& record, const Cell& c) const {
+    const json* have = record.is_object() && record.contains("inputs") ? &record["inputs"] : nullptr;
+    if (!have || !have->is_object())
+      return "recorded without \"inputs\" (by an older vfsd), so whether it is stale cannot be checked";
+    const json want = of(c);
+    for (const auto& [key, value] : want.items()) {
+      // An optional scenario missing here: its records cannot be checked against the file.
+      if (key == "scenario" && value.is_null()) continue;
+      const json got = have->contains(key) ? (*have)[key] : json(nullptr);
+      if (got == value) continue;
+      if (key == "experiment")
+        return detail::concat("recorded by experiment ", got.dump(), ", not by ", value.dump());
+      if (key == "scenario") return "scenario file changed since it was recorded";
+      return detail::concat(key, " changed since it was recorded (", got.dump(), " then, ", value.dump(), " now)");
+    }
+    return "";
+  }
+
+ private:
+  const ExperimentSpec& spec_;
+  json method_settings_;
+  std::vector<std::optional<std::string>> hashes_;
+  std::vector<json> meshes_;
+};
+
+/// The one-line refusal of a record whose inputs differ.
+[[noreturn]] void refuse_record(const fs::path& path, const std::string& why, std::size_t others) {
+  VFSD_THROW(InvalidInput, path.string(), ": ", why, " (pass a fresh -o folder or delete the record",
+             others > 0 ? detail::concat("; ", others, " more records there differ too") : std::string(), ")");
+}
+
 }  // namespace
 
 const std::vector<std::string>& csv_columns() {
@@ -306,24 +395,42 @@ int available_cell_count(const ExperimentSpec& spec, const MethodFactory& make_m
   return n;
 }
 
-MergeResult merge_shards(const ExperimentSpec& spec, const fs::path& dir, const std::vector<fs::path>& sources) {
-  std::error_code ec;
-  fs::create_directories(dir / "cells", ec);
-  if (ec) VFSD_THROW(IoError, (dir / "cells").string(), ": cannot create folder: ", ec.message());
+MergeResult merge_shards(const ExperimentSpec& spec, const fs::path& dir, const std::vector<fs::path>& sources,
+                         const json& method_settings) {
   for (const fs::path& src : sources)
     VFSD_CHECK(fs::is_directory(src / "cells"), "--merge '", src.string(), "': not an experiment output folder (no cells/)");
+  const CellInputs inputs(spec, method_settings);
+  const std::vector<Cell> cells = enumerate_cells(spec);
+  std::error_code ec;
+  // Every record is checked before anything is copied: a stale or foreign one refuses the merge.
+  std::vector<fs::path> folders = {dir};
+  for (const fs::path& src : sources)
+    if (!fs::equivalent(src, dir, ec)) folders.push_back(src);
+  std::vector<std::map<int, json>> found(folders.size());
+  std::optional<std::pair<fs::path, std::string>> first_bad;
+  std::size_t bad = 0;
+  for (std::size_t f = 0; f < folders.size(); ++f)
+    for (const Cell& c : cells) {
+      json r = read_complete_record(folders[f], c);
+      if (r.is_null()) continue;
+      const std::string why = inputs.mismatch(r, c);
+      if (!why.empty() && bad++ == 0) first_bad.emplace(record_path(folders[f], c), why);
+      found[f].emplace(c.index, std::move(r));
+    }
+  if (first_bad) refuse_record(first_bad->first, first_bad->second, bad - 1);
+  fs::create_directories(dir / "cells", ec);
+  if (ec) VFSD_THROW(IoError, (dir / "cells").string(), ": cannot create folder: ", ec.message());
   MergeResult out;
   std::map<int, json> finished;
-  for (const Cell& c : enumerate_cells(spec)) {
-    json have = read_complete_record(dir, c);
+  for (const Cell& c : cells) {
+    json have = found[0].count(c.index) ? found[0][c.index] : json(nullptr);
     if (!have.is_null()) ++out.kept;
-    for (const fs::path& src : sources) {
-      if (fs::equivalent(src, dir, ec)) continue;
-      json r = read_complete_record(src, c);
-      if (r.is_null()) continue;
+    for (std::size_t f = 1; f < folders.size(); ++f) {
+      const auto r = found[f].find(c.index);
+      if (r == found[f].end()) continue;
       if (have.is_null()) {
-        write_text_atomically(record_path(dir, c), r.dump(1) + "\n");
-        have = std::move(r);
+        write_text_atomically(record_path(dir, c), r->second.dump(1) + "\n");
+        have = r->second;
         ++out.copied;
       } else {
         ++out.duplicates;  // the same cell ran twice (overlapping shards): the first record stays
@@ -342,7 +449,8 @@ namespace {
 /// built once), method by method (prepare() once), cell by cell (timed repetitions, report, record).
 class Sweep {
  public:
-  Sweep(const ExperimentSpec& spec, const RunnerSettings& settings) : spec_(spec), settings_(settings) {}
+  Sweep(const ExperimentSpec& spec, const RunnerSettings& settings)
+      : spec_(spec), settings_(settings), inputs_(spec, settings.method_settings) {}
 
   RunResult run() {
     open_folder();
@@ -399,15 +507,24 @@ class Sweep {
     const std::vector<Cell> all = enumerate_cells(spec_);
     cells_ = shard_cells(all, settings_.shard);
     csv_ = dir_ / "cells.csv";
-    // Which cells are finished: every cell of the full enumeration (shards may share DIR).
+    // Which cells are finished: every cell of the full enumeration (shards may share DIR). A record
+    // whose inputs differ from this run's (stale, or another experiment's) refuses the whole run
+    // before anything is written: reusing it would mix results, deleting it would lose one.
+    std::optional<std::pair<fs::path, std::string>> first_bad;
+    std::size_t bad = 0;
     for (const auto& c : all) {
       json r = read_complete_record(dir_, c);
-      if (!r.is_null()) finished_.emplace(c.index, std::move(r));
+      if (r.is_null()) continue;
+      const std::string why = inputs_.mismatch(r, c);
+      if (!why.empty() && bad++ == 0) first_bad.emplace(record_path(dir_, c), why);
+      finished_.emplace(c.index, std::move(r));
     }
     if (!settings_.resume && !finished_.empty())
-      VFSD_THROW(InvalidInput, dir_.string(), ": already holds ", finished_.size(),
-                 " finished cell records of this experiment; pass --resume to continue the sweep or choose another "
-                 "folder");
+      VFSD_THROW(InvalidInput, dir_.string(), ": already holds ", finished_.size(), " finished cell records",
+                 bad == 0 ? std::string(" of this experiment; pass --resume to continue the sweep or choose another folder")
+                          : detail::concat(", ", bad, " of them not of this experiment's inputs (", first_bad->first.string(),
+                                           ": ", first_bad->second, "); choose another folder"));
+    if (first_bad) refuse_record(first_bad->first, first_bad->second, bad - 1);
     // cells.csv is rebuilt from the records: rows of cells that finished, in cell order, so a row
     // whose cell was interrupted between its record and its row is neither lost nor duplicated.
     write_csv(csv_, finished_);
@@ -492,6 +609,7 @@ class Sweep {
     record["format"] = kRecordFormat;
     record["experiment"] = spec_.name;
     record["build_type"] = settings_.build_type;
+    record["inputs"] = inputs_.of(cell);
     record["cell"] = {{"index", cell.index},         {"id", cell.id},
                       {"scenario", entry.label},      {"scenario_file", entry.file.string()},
                       {"method", method.name},        {"amount_index", cell.amount_index},
@@ -585,6 +703,7 @@ class Sweep {
 
   const ExperimentSpec& spec_;
   const RunnerSettings& settings_;
+  const CellInputs inputs_;
   fs::path dir_, csv_;
   std::vector<Cell> cells_;
   std::map<int, json> finished_;

@@ -7,6 +7,17 @@
 /// `resume` skips cells whose record is complete and rebuilds cells.csv from the records, so a
 /// resumed sweep ends with exactly the rows of an uninterrupted one.
 ///
+/// Every record holds "inputs", the fingerprint of what determines the cell's result: {experiment
+/// (its name), scenario (FNV-1a 64 hash of the scenario file's bytes, "fnv1a64:<16 hex>"), mesh,
+/// tolerance, inner_weight (the entry's overrides or null; a mesh path relative to the experiment
+/// file's folder), method, method_settings (RunnerSettings::method_settings), amount, metrics,
+/// space_map, repetitions}. Resume and merge reuse a record only when its inputs equal this run's: one
+/// that differs, or an older record without "inputs", refuses the whole run (InvalidInput naming the
+/// record and what differs) before anything is written, so nothing is lost and no summary mixes
+/// results of different inputs. Not fingerprinted: the content of a mesh file (its path is, through
+/// the scenario or the override), threads and the build. A record of an optional scenario whose file
+/// is missing here is compared without the scenario hash.
+///
 /// Methods come from the caller's factory (the `vfsd` tool passes the method registry's make_deformer,
 /// tests pass fakes); reports and their metrics from deformation_report.h and the metric registry, so
 /// the CSV columns are the registry's. A cell whose result fails the one policy (result_failure: a
@@ -52,6 +63,9 @@ struct RunnerSettings {
   std::ostream* log = nullptr;           ///< progress and warnings (nullptr: silent)
   bool tty_progress = false;             ///< one '\r'-updated line instead of a line per cell
   std::string build_type;                ///< recorded in every record (e.g. "Release")
+  /// The factory's settings that change results (e.g. `vfsd compare --steps`: {"steps": 8}); part of
+  /// every record's "inputs", so a resume with other settings is refused. Default {} (none).
+  nlohmann::json method_settings = nlohmann::json::object();
 };
 
 struct RunResult {
@@ -65,8 +79,9 @@ struct RunResult {
 };
 
 /// Runs the shard's cells. \throw InvalidInput for a DIR that already holds records without
-/// `resume`, a missing required scenario file, IoError when DIR cannot be written. A cell that fails
-/// (bad scenario, solver failure, NaN) is recorded with its error and the sweep continues.
+/// `resume`, a record whose "inputs" differ from this run's (with or without `resume`), a missing
+/// required scenario file, IoError when DIR cannot be written. A cell that fails (bad scenario, solver
+/// failure, NaN) is recorded with its error and the sweep continues.
 RunResult run_experiment(const ExperimentSpec& spec, const RunnerSettings& settings);
 
 /// The cells a full run records: every cell except those of an optional scenario whose file is
@@ -84,9 +99,12 @@ struct MergeResult {
 /// Gathers the complete records of shard output folders (`--shard i/n` runs on other machines) into
 /// DIR/cells and rebuilds DIR/cells.csv from all of DIR's records in cell order; then the reports
 /// can be written as after one run. Incomplete records are ignored, a cell DIR already holds is
-/// kept. 	hrow InvalidInput for a source without cells/, IoError when DIR cannot be written.
+/// kept. \throw InvalidInput for a source without cells/, for a record (in DIR or a source) whose
+/// "inputs" differ from `spec`'s with `method_settings` (then nothing is copied), IoError when DIR
+/// cannot be written.
 MergeResult merge_shards(const ExperimentSpec& spec, const std::filesystem::path& dir,
-                         const std::vector<std::filesystem::path>& sources);
+                         const std::vector<std::filesystem::path>& sources,
+                         const nlohmann::json& method_settings = nlohmann::json::object());
 
 /// Column names of cells.csv, in order.
 const std::vector<std::string>& csv_columns();

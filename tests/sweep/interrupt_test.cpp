@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -156,6 +157,49 @@ TEST(Cli, MergedShardsGiveTheWholeSweep) {
   ASSERT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / "whole").string(), "--report-only"}, dir), 0);
   EXPECT_EQ(slurp(dir / "whole" / "summary.md").find("**Partial:**"), std::string::npos);
   EXPECT_EQ(run_vfsd({"experiment", file.string(), "-o", (dir / "m").string(), "--merge", (dir / "nope").string()}, dir), 2);
+}
+
+/// Runs vfsd with `args`, returning its exit code and its stderr + stdout.
+std::pair<int, std::string> run_vfsd_output(const std::string& args) {
+  const std::string cmd = std::string(VFSD_BINARY) + " " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  for (size_t n; p && (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+  const int status = p ? ::pclose(p) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// A shard run, the scenario's motion changed, then --resume: exit 2 naming the stale record (the old
+// cells are not mixed with new ones). Another experiment's folder: --merge refuses it the same way.
+TEST(Cli, ResumeAndMergeRefuseStaleOrForeignRecords) {
+  const fs::path dir = fresh_dir("stale");
+  const fs::path file = write_experiment(dir);
+  const std::string out = (dir / "o").string();
+  ASSERT_EQ(run_vfsd({"experiment", file.string(), "-o", out, "--shard", "0/12", "--allow-debug", "-q"}, dir / "o"), 0);
+  test::CylinderCase c;
+  c.segments = 16;
+  c.rings = 20;
+  c.motion = R"({"type":"rotate","axis":[1,0,0],"angle_deg":45})";
+  std::ofstream(dir / "a.json") << test::cylinder_json(c);
+  const auto [code, msg] =
+      run_vfsd_output("experiment " + file.string() + " -o " + out + " --shard 1/12 --resume --allow-debug -q");
+  EXPECT_EQ(code, 2) << msg;
+  EXPECT_THAT(msg, ::testing::HasSubstr("cells/0000-a-vfsd-a0.1250.json: scenario file changed since it was recorded"));
+  EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;
+
+  std::ofstream(dir / "other.json") << R"({"name":"other","scenarios":["b.json"],"methods":["vfsd"],"amounts":[1],
+      "repetitions":1,"metrics":["volume"]})";
+  const fs::path theirs = dir / "theirs";
+  ASSERT_EQ(run_vfsd({"experiment", (dir / "other.json").string(), "-o", theirs.string(), "--allow-debug", "-q"}, theirs), 0);
+  std::ofstream(dir / "mine.json") << R"({"name":"mine","scenarios":["b.json"],"methods":["vfsd"],"amounts":[1],
+      "repetitions":1,"metrics":["volume"]})";
+  const auto [mcode, mmsg] =
+      run_vfsd_output("experiment " + (dir / "mine.json").string() + " -o " + (dir / "m").string() + " --merge " +
+                      theirs.string());
+  EXPECT_EQ(mcode, 2) << mmsg;
+  EXPECT_THAT(mmsg, ::testing::HasSubstr("recorded by experiment \"other\", not by \"mine\""));
+  EXPECT_FALSE(fs::exists(dir / "m" / "cells" / "0000-b-vfsd-a1.0000.json"));
 }
 
 // The accuracy gate of issue 8: "reference_error" gives VFSD cells their RK4 deviation (relative to the

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "core/errors.h"
@@ -255,6 +256,124 @@ TEST(Runner, MergedShardsEqualOneRun) {
   // The expected count leaves out the missing optional scenario and the unknown optional method.
   EXPECT_EQ(available_cell_count(spec, settings_for(dir).make_method), 8);
   EXPECT_THROW(merge_shards(spec, dir / "merged", {dir / "no_such_folder"}), InvalidInput);
+}
+
+/// The message of the InvalidInput that `f` throws ("" when it throws none).
+template <class F>
+std::string invalid_input_of(F&& f) {
+  try {
+    f();
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// Every record file's bytes under DIR/cells (to show a refused run changed nothing).
+std::map<std::string, std::string> record_files(const fs::path& out) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::directory_iterator(out / "cells")) {
+    std::ifstream in(e.path(), std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    m[e.path().filename().string()] = ss.str();
+  }
+  return m;
+}
+
+// A shard run, then the scenario's motion changed: resuming would mix cells of the old and the new
+// angle in one summary. The run is refused naming the record and the cause; nothing is written.
+TEST(Runner, ResumeRefusesRecordsOfAChangedScenario) {
+  const fs::path dir = fresh_dir("stale_scenario");
+  const ExperimentSpec spec = tiny_spec(dir, R"(["rest"])");
+  RunnerSettings s = settings_for(dir / "out");
+  s.shard = {1, 2};
+  ASSERT_EQ(run_experiment(spec, s).ran, 2);
+  const json rec = read_complete_record(dir / "out", enumerate_cells(spec)[1]);
+  ASSERT_TRUE(rec.contains("inputs")) << rec.dump();
+  EXPECT_EQ(rec["inputs"]["experiment"], "tiny");
+  EXPECT_THAT(rec["inputs"]["scenario"].get<std::string>(), HasSubstr("fnv1a64:"));
+  // Unchanged inputs resume as before.
+  RunnerSettings r = settings_for(dir / "out");
+  r.resume = true;
+  r.shard = {1, 2};
+  EXPECT_EQ(run_experiment(spec, r).resumed, 2);
+
+  test::CylinderCase c;
+  c.segments = 16;
+  c.rings = 20;
+  c.motion = R"({"type":"rotate","axis":[1,0,0],"angle_deg":45})";
+  std::ofstream(dir / "cyl.json") << test::cylinder_json(c);
+  const auto before = record_files(dir / "out");
+  r.shard = {0, 2};
+  const std::string msg = invalid_input_of([&] { run_experiment(spec, r); });
+  EXPECT_THAT(msg, HasSubstr((dir / "out" / "cells" / (enumerate_cells(spec)[1].id + ".json")).string() +
+                             ": scenario file changed since it was recorded (pass a fresh -o folder or delete the record"));
+  EXPECT_EQ(record_files(dir / "out"), before);
+  // Without --resume the refusal says the records are not of this experiment's inputs.
+  EXPECT_THAT(invalid_input_of([&] { run_experiment(spec, settings_for(dir / "out")); }),
+              HasSubstr("already holds 2 finished cell records, 1 of them not of this experiment's inputs"));
+}
+
+// The entry's mesh override, the repetitions or the metrics changed: refused too, naming the key.
+TEST(Runner, ResumeRefusesRecordsOfOtherInputs) {
+  const fs::path dir = fresh_dir("stale_inputs");
+  tiny_spec(dir, R"(["rest"])");
+  const auto spec_with = [&](const std::string& mesh, int reps) {
+    std::ofstream(dir / "m.json") << R"({"name":"m","scenarios":[{"file":"cyl.json","mesh":")" << mesh
+                                  << R"("}],"methods":["rest"],"amounts":[1],"repetitions":)" << reps << "}";
+    return load_experiment(dir / "m.json");
+  };
+  const ExperimentSpec first = spec_with("builtin:cylinder?segments=16&rings=20", 1);
+  run_experiment(first, settings_for(dir / "out"));
+  RunnerSettings r = settings_for(dir / "out");
+  r.resume = true;
+  EXPECT_EQ(run_experiment(first, r).resumed, 1);
+  EXPECT_THAT(invalid_input_of([&] { run_experiment(spec_with("builtin:cylinder?segments=24&rings=20", 1), r); }),
+              HasSubstr("mesh changed since it was recorded"));
+  EXPECT_THAT(invalid_input_of([&] { run_experiment(spec_with("builtin:cylinder?segments=16&rings=20", 2), r); }),
+              HasSubstr("repetitions changed since it was recorded (1 then, 2 now)"));
+  RunnerSettings steps = r;
+  steps.method_settings = {{"steps", 8}};
+  EXPECT_THAT(invalid_input_of([&] { run_experiment(first, steps); }), HasSubstr("method_settings changed"));
+}
+
+// Another experiment's folder copied and resumed into, or merged: its records are refused, not imported.
+TEST(Runner, ForeignRecordsAreRefusedByResumeAndMerge) {
+  const fs::path dir = fresh_dir("foreign");
+  const ExperimentSpec spec = tiny_spec(dir, R"(["rest"])");
+  std::string text = R"({"name":"other","scenarios":["cyl.json","cyl_y.json"],"methods":["rest"],"amounts":[0.5,1],
+      "repetitions":2,"metrics":["volume"]})";
+  std::ofstream(dir / "other.json") << text;
+  const ExperimentSpec other = load_experiment(dir / "other.json");
+  run_experiment(other, settings_for(dir / "theirs"));
+  fs::copy(dir / "theirs", dir / "copy", fs::copy_options::recursive);
+  RunnerSettings r = settings_for(dir / "copy");
+  r.resume = true;
+  EXPECT_THAT(invalid_input_of([&] { run_experiment(spec, r); }),
+              HasSubstr("recorded by experiment \"other\", not by \"tiny\" (pass a fresh -o folder or delete the "
+                        "record; 3 more records there differ too)"));
+  EXPECT_THAT(invalid_input_of([&] { run_experiment(spec, settings_for(dir / "copy")); }),
+              HasSubstr("4 of them not of this experiment's inputs"));
+  EXPECT_THAT(invalid_input_of([&] { merge_shards(spec, dir / "merged", {dir / "theirs"}); }),
+              HasSubstr("recorded by experiment \"other\""));
+  EXPECT_FALSE(fs::exists(dir / "merged" / "cells"));  // nothing copied
+}
+
+// A record written before records held their inputs cannot be checked: refused, saying so.
+TEST(Runner, RecordsWithoutInputsAreRefused) {
+  const fs::path dir = fresh_dir("no_inputs");
+  const ExperimentSpec spec = tiny_spec(dir, R"(["rest"])");
+  run_experiment(spec, settings_for(dir / "out"));
+  const Cell c = enumerate_cells(spec)[0];
+  json rec = read_complete_record(dir / "out", c);
+  rec.erase("inputs");
+  std::ofstream(record_path(dir / "out", c)) << rec.dump();
+  RunnerSettings r = settings_for(dir / "out");
+  r.resume = true;
+  EXPECT_THAT(invalid_input_of([&] { run_experiment(spec, r); }), HasSubstr("recorded without \"inputs\""));
+  EXPECT_THAT(invalid_input_of([&] { merge_shards(spec, dir / "merged", {dir / "out"}); }),
+              HasSubstr(record_path(dir / "out", c).string() + ": recorded without \"inputs\""));
 }
 
 }  // namespace
