@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <type_traits>
 
 #include "apps/command.h"
 #include "core/errors.h"
@@ -50,6 +51,24 @@ std::string cell_text(const nlohmann::json* v) {
   else
     std::snprintf(buf, sizeof buf, "%.4g", v->get<double>());
   return buf;
+}
+
+/// Refuses what the experiment parser refuses in a list: an empty value (CLI11 reads `--amounts ''`
+/// as 0) and a repeated one (its cells would run twice and overwrite each other's mesh).
+template <class T>
+void require_distinct(const CLI::Option* option, const std::vector<T>& values, const char* what) {
+  const std::string name = option->get_name();
+  for (const std::string& raw : option->results())
+    VFSD_CHECK(raw.find_first_not_of(" \t") != std::string::npos, name, ": empty value (give at least one ", what,
+               ")");
+  for (std::size_t i = 0; i < values.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (values[i] == values[k]) {
+        if constexpr (std::is_same_v<T, std::string>)
+          VFSD_THROW(InvalidInput, name, ": duplicate ", what, " '", values[i], "'");
+        else
+          VFSD_THROW(InvalidInput, name, ": duplicate ", what, " ", values[i]);
+      }
 }
 
 /// The one-scenario experiment of the options.
@@ -109,10 +128,11 @@ Command add_compare_command(CLI::App& root) {
   auto opt = std::make_shared<CompareOptions>();
   CLI::App* app = root.add_subcommand("compare", "Run every method on one scenario and compare them in one table");
   app->add_option("scenario", opt->scenario, "scenario JSON file")->required();
-  app->add_option("--methods", opt->methods, "comma-separated methods (default: all of this build)")->delimiter(',');
-  app->add_option("--amounts", opt->amounts, "comma-separated amounts λ of the motion")
-      ->delimiter(',')
-      ->capture_default_str();
+  CLI::Option* methods =
+      app->add_option("--methods", opt->methods, "comma-separated methods (default: all of this build)")->delimiter(',');
+  CLI::Option* amounts = app->add_option("--amounts", opt->amounts, "comma-separated amounts λ of the motion")
+                             ->delimiter(',')
+                             ->capture_default_str();
   app->add_option("--metrics", opt->metrics, "comma-separated metrics (registry names)")
       ->delimiter(',')
       ->capture_default_str();
@@ -122,7 +142,9 @@ Command add_compare_command(CLI::App& root) {
       ->check(CLI::NonNegativeNumber);
   app->add_option("--output,-o", opt->output, "output folder (created if missing)")->required();
   app->add_flag("--resume", opt->resume, "keep the cells DIR already holds and run the rest");
-  return {app, [opt] {
+  return {app, [opt, methods, amounts] {
+            require_distinct(amounts, opt->amounts, "amount");
+            require_distinct(methods, opt->methods, "method");
             VFSD_CHECK(!opt->amounts.empty(), "--amounts: at least one amount");
             for (double a : opt->amounts) VFSD_CHECK(std::isfinite(a), "--amounts: must be finite, got ", a);
             require_known_metrics(opt->metrics, "--metrics");

@@ -435,6 +435,23 @@ TEST(Cli, CompareRefusesBadInputBeforeAnyWork) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
+// Lists the experiment parser refuses: a repeated amount or method (their cells would overwrite each
+// other's mesh or run twice) and an empty list (`--amounts ''` was read as λ = 0), before any work.
+TEST(Cli, CompareRefusesDuplicateAndEmptyLists) {
+  const fs::path s = write("compare_dup.json", cylinder(3.4, 0.6));
+  const fs::path dir = temp_dir() / "compare_dup_out";
+  CliRun r = run_vfsd("compare " + s.string() + " --methods rigid-handle --amounts 0.5,0.5 -o " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("--amounts: duplicate amount 0.5"));
+  r = run_vfsd("compare " + s.string() + " --methods vfsd,vfsd --amounts 1 -o " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("--methods: duplicate method 'vfsd'"));
+  r = run_vfsd("compare " + s.string() + " --methods rigid-handle --amounts '' -o " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("--amounts: empty value"));
+  EXPECT_FALSE(fs::exists(dir));
+}
+
 // A failing cell (tubes that touch during the motion) is a row with its error and exit code 1.
 TEST(Cli, CompareReportsFailedCellsAndExitsOne) {
   const fs::path s = write("compare_touch.json", cylinder(3.0, 1.0));
