@@ -369,7 +369,10 @@ int parse_int(std::string_view text, const std::string& spec, std::string_view k
 
 }  // namespace
 
-Mesh make_builtin_mesh(const std::string& spec) {
+namespace {
+
+/// Parses and checks `spec`; builds the mesh only when `build` (check_builtin_spec() builds none).
+Mesh builtin_mesh(const std::string& spec, bool build) {
   VFSD_CHECK(is_builtin_spec(spec), spec, ": not a builtin mesh spec (must start with 'builtin:')");
   const std::string_view body = std::string_view(spec).substr(8);
   const auto q = body.find('?');
@@ -437,18 +440,24 @@ Mesh make_builtin_mesh(const std::string& spec) {
 
   if (name == "cylinder") {
     check_cylinder(cyl, spec);
-    return make_cylinder(cyl);
+    return build ? make_cylinder(cyl) : Mesh{};
   }
   if (name == "capsule") {
     check_capsule(cap, spec);
-    return make_capsule(cap);
+    return build ? make_capsule(cap) : Mesh{};
   }
   if (name == "comb") {
     check_comb(comb, spec);
-    return make_comb(comb);
+    return build ? make_comb(comb) : Mesh{};
   }
   check_box(box, spec);
-  return make_box(box);
+  return build ? make_box(box) : Mesh{};
 }
+
+}  // namespace
+
+Mesh make_builtin_mesh(const std::string& spec) { return builtin_mesh(spec, true); }
+
+void check_builtin_spec(const std::string& spec) { builtin_mesh(spec, false); }
 
 }  // namespace vfsd

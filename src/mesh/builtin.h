@@ -61,4 +61,8 @@ bool is_builtin_spec(const std::string& spec);
 /// \throw InvalidInput naming the spec for an unknown name, an unknown key or a bad value.
 Mesh make_builtin_mesh(const std::string& spec);
 
+/// The checks of make_builtin_mesh (name, keys, values, size limit) without building the mesh, so a
+/// sweep can refuse a bad spec up front at no cost. \throw InvalidInput as make_builtin_mesh.
+void check_builtin_spec(const std::string& spec);
+
 }  // namespace vfsd

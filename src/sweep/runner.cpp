@@ -372,6 +372,36 @@ void write_csv(const fs::path& csv, const std::map<int, json>& finished) {
 }
 }  // namespace
 
+void check_scenarios(const ExperimentSpec& spec) {
+  for (const ScenarioEntry& e : spec.scenarios) {
+    if (!fs::exists(e.file)) {
+      if (e.optional) continue;  // its cells are skipped with a warning
+      VFSD_THROW(InvalidInput, spec.source.string(), ": scenario '", e.label, "': file '", e.file.string(),
+                 "' not found (mark the entry \"optional\": true to skip it when missing)");
+    }
+    Scenario s = load_scenario(e.file);  // names the file and the key
+    if (e.mesh) s.mesh = *e.mesh;
+    const std::string mesh_key = e.mesh ? detail::concat(spec.source.string(), ": scenario '", e.label, "': key 'mesh'")
+                                        : e.file.string() + ": key 'mesh'";
+    try {
+      // The spec only: building the mesh here would build every mesh (up to 1M vertices) twice.
+      if (is_builtin_spec(s.mesh)) check_builtin_spec(s.mesh);
+      else VFSD_CHECK(fs::is_regular_file(s.mesh), "mesh file '", s.mesh, "' not found");
+    } catch (const InvalidInput& err) {
+      VFSD_THROW(InvalidInput, mesh_key, ": ", err.what());
+    }
+    try {  // what build_problem checks without the mesh
+      VFSD_CHECK(!s.central_auto, "key 'boundaries.central': 'auto' is placed by plane slicing, which only vfsd "
+                                  "deform does (--central auto); give the polygon here");
+      scenario_motion(s);
+    } catch (const InvalidInput& err) {
+      const std::string what = err.what();
+      if (what.rfind(e.file.string() + ": ", 0) == 0) throw;
+      VFSD_THROW(InvalidInput, e.file.string(), ": ", what);
+    }
+  }
+}
+
 int available_cell_count(const ExperimentSpec& spec, const MethodFactory& make_method) {
   std::vector<char> method_ok(spec.methods.size(), 1);
   for (std::size_t m = 0; m < spec.methods.size(); ++m) {
@@ -489,10 +519,7 @@ class Sweep {
   /// Checks, creates and cleans DIR, reads the finished records and rebuilds cells.csv from them.
   void open_folder() {
     VFSD_CHECK(settings_.make_method, "run_experiment: no method factory");
-    for (const auto& e : spec_.scenarios)
-      if (!e.optional && !fs::exists(e.file))
-        VFSD_THROW(InvalidInput, spec_.source.string(), ": scenario '", e.label, "': file '", e.file.string(),
-                   "' not found (mark the entry \"optional\": true to skip it when missing)");
+    check_scenarios(spec_);
     dir_ = settings_.output_dir;
     VFSD_CHECK(!dir_.empty(), "run_experiment: no output folder (pass -o DIR or set \"output\" in ",
                spec_.source.string(), ")");

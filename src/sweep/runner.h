@@ -78,11 +78,19 @@ struct RunResult {
   double elapsed_s = 0.0;
 };
 
-/// Runs the shard's cells. \throw InvalidInput for a DIR that already holds records without
-/// `resume`, a record whose "inputs" differ from this run's (with or without `resume`), a missing
-/// required scenario file, IoError when DIR cannot be written. A cell that fails (bad scenario, solver
-/// failure, NaN) is recorded with its error and the sweep continues.
+/// Runs the shard's cells. \throw InvalidInput before any cell for what check_scenarios() refuses,
+/// a DIR that already holds records without `resume`, a record whose "inputs" differ from this run's
+/// (with or without `resume`); IoError when DIR cannot be written. A cell that fails (a problem its
+/// mesh cannot be built into, solver failure, NaN) is recorded with its error and the sweep continues.
 RunResult run_experiment(const ExperimentSpec& spec, const RunnerSettings& settings);
+
+/// The up-front check of run_experiment (so `experiment`, `compare` and `regress` refuse a bad
+/// scenario with exit 2 before running anything, instead of recording failed cells when the sweep
+/// reaches it): every scenario file is loaded with its entry's overrides, its motion derived, its
+/// mesh checked cheaply (a builtin: spec parsed, check_builtin_spec(), nothing built; a mesh file must
+/// exist). An optional entry whose file is missing is skipped (its cells are, as before).
+/// \throw InvalidInput naming the scenario file and key, or the experiment file, entry and 'mesh'.
+void check_scenarios(const ExperimentSpec& spec);
 
 /// The cells a full run records: every cell except those of an optional scenario whose file is
 /// missing and of an optional method the factory refuses (InvalidInput, BackendUnavailable), which

@@ -154,13 +154,15 @@ TEST_F(Regress, BadSuiteIsBadInput) {
 namespace {
 
 // `vfsd experiment` exits 1 when a cell failed and says how many (issue 19); --allow-failures keeps
-// the old exit 0. The failing scenario parses as JSON but lacks its keys: its cells fail, the others run.
+// the old exit 0. The failing entry passes the up-front checks (its mesh file exists) but its mesh
+// cannot be read: its cells fail, the others run.
 TEST(ExperimentExit, FailedCellsExitOneUnlessAllowed) {
   const fs::path dir = cli::temp_dir("vfsd_experiment_exit");
-  std::ofstream(dir / "broken.json") << R"({"name": "broken"})";
+  std::ofstream(dir / "broken.off") << "not a mesh\n";
   std::ofstream(dir / "e.json") << R"({"name": "e", "scenarios": [")" << cli::scenario_dir()
-                                << R"(box_bend90.json", "broken.json"], "methods": ["rigid-handle"], "amounts": [1],
-      "repetitions": 1, "metrics": ["volume"]})";
+                                << R"(box_bend90.json", {"file": ")" << cli::scenario_dir()
+                                << R"(box_bend90.json", "label": "broken", "mesh": "broken.off"}],
+      "methods": ["rigid-handle"], "amounts": [1], "repetitions": 1, "metrics": ["volume"]})";
   fs::remove_all(dir / "o1");
   const cli::CliRun r = vfsd("experiment " + (dir / "e.json").string() + " -o " + (dir / "o1").string());
   EXPECT_EQ(r.code, 1) << r.out;
@@ -170,6 +172,36 @@ TEST(ExperimentExit, FailedCellsExitOneUnlessAllowed) {
       vfsd("experiment " + (dir / "e.json").string() + " -o " + (dir / "o2").string() + " --allow-failures");
   EXPECT_EQ(a.code, 0) << a.out;
   EXPECT_THAT(a.out, HasSubstr("2 cells run (1 failed)"));
+}
+
+// A bad scenario (a negative threshold) or a bad mesh override is bad input before any cell runs
+// (exit 2 naming the file and key), as `vfsd regress` treats its inputs; it used to be a failed cell
+// recorded when the sweep reached it. A missing optional scenario is still skipped.
+TEST(ExperimentExit, BadScenarioIsBadInputBeforeAnyCell) {
+  const fs::path dir = cli::temp_dir("vfsd_experiment_bad_scenario");
+  std::string box = read(cli::scenario_dir() + "box_bend90.json");
+  const auto at = box.find("\"threshold\": 0.05");
+  ASSERT_NE(at, std::string::npos);
+  box.replace(at, std::string("\"threshold\": 0.05").size(), "\"threshold\": -0.1");
+  std::ofstream(dir / "negative.json") << box;
+  const std::string good = "\"" + cli::scenario_dir() + "box_bend90.json\"";
+  const auto experiment = [&](const std::string& name, const std::string& second) {
+    std::ofstream(dir / name) << R"({"name": "e", "scenarios": [)" << good << ", " << second
+                              << R"(, {"file": "absent.json", "optional": true}],
+        "methods": ["rigid-handle"], "amounts": [1], "repetitions": 1, "metrics": ["volume"]})";
+    fs::remove_all(dir / "o");
+    return vfsd("experiment " + (dir / name).string() + " -q -o " + (dir / "o").string());
+  };
+  const cli::CliRun r = experiment("threshold.json", "\"negative.json\"");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr((dir / "negative.json").string() + ": key 'boundaries.inner.threshold'"));
+  EXPECT_FALSE(fs::exists(dir / "o" / "cells" / "0000-box_bend90-rigid-handle-a1.0000.json")) << "a cell ran";
+  const cli::CliRun m = experiment("mesh.json", "{\"file\": " + good + ", \"label\": \"nope\", \"mesh\": \"builtin:nope\"}");
+  EXPECT_EQ(m.code, 2) << m.out;
+  EXPECT_THAT(m.out, HasSubstr((dir / "mesh.json").string() + ": scenario 'nope': key 'mesh': builtin:nope: unknown builtin mesh"));
+  EXPECT_FALSE(fs::exists(dir / "o" / "cells" / "0000-box_bend90-rigid-handle-a1.0000.json")) << "a cell ran";
+  const cli::CliRun ok = experiment("ok.json", "{\"file\": " + good + ", \"label\": \"again\"}");
+  EXPECT_EQ(ok.code, 0) << ok.out;
 }
 
 }  // namespace
