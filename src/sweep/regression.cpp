@@ -235,6 +235,10 @@ CaseState read_golden(const fs::path& path) {
   CaseState s;
   try {
     s.id = j.at("case").get<std::string>();
+    // The file name is the case id (cmd_regress reads CASE.json): a record naming another case was
+    // copied or renamed, and comparing with it would judge one case against another.
+    if (s.id != path.stem().string())
+      return bad("key 'case' is \"" + s.id + "\", but this is the record of case \"" + path.stem().string() + "\"");
     s.scenario = j.at("scenario").get<std::string>();
     s.method = j.at("method").get<std::string>();
     s.amount = j.at("amount").get<double>();
@@ -249,6 +253,10 @@ CaseState read_golden(const fs::path& path) {
       if (names[i] == "fingerprint") continue;
       const json& v = values.at(names[i]);
       if (!v.is_null() && !v.is_number()) return bad("key 'values." + names[i] + "' is not a number or null");
+      // Every stored value is a magnitude (|ΔV/V|, counts, errors, distances, a time ratio): a negative
+      // one can only come from an edited or damaged file, and would be judged against as if measured.
+      if (v.is_number() && v.get<double>() < 0)
+        return bad(detail::concat("key 'values.", names[i], "': ", v.get<double>(), " is negative, but it stores a magnitude"));
       if (v.is_number()) s.values[i] = v.get<double>();
     }
     const json& f = j.at("fingerprint");

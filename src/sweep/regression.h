@@ -58,7 +58,8 @@ CaseState case_state(const nlohmann::json& record, const std::string& id, std::o
                      std::optional<double> speed_ratio);
 
 /// Golden record I/O. read_golden: \throw InvalidInput "PATH: problem" for a missing, unreadable or
-/// malformed file (naming the path). write_golden writes atomically (core/atomic_file.h).
+/// malformed file (naming the path), and for one that cannot be right: its "case" is not the file's
+/// stem (the case id) or a value is negative (every property stores a magnitude). write_golden writes atomically (core/atomic_file.h).
 CaseState read_golden(const std::filesystem::path& path);
 void write_golden(const std::filesystem::path& path, const CaseState& state);
 /// The golden JSON text (diff-friendly layout; what write_golden writes).

@@ -136,6 +136,28 @@ TEST_F(Regress, CorruptOrMissingGoldenIsBadInput) {
   EXPECT_EQ(vfsd(cmd(good_, "run9")).code, 0);
 }
 
+// Golden records that parse but cannot be right: another case's record under this case's name, a
+// negative |ΔV/V|. Exit 2 naming the file and key (they were used and gave "worse", exit 1).
+TEST_F(Regress, ImpossibleGoldenIsBadInput) {
+  ASSERT_EQ(recorded_.code, 0);
+  const fs::path g = dir_ / "golden" / "cyl-vfsd-a1.0000.json";
+  const std::string saved = read(g);
+  std::string edited = saved;
+  const auto at = edited.find("\"volume\": ");
+  ASSERT_NE(at, std::string::npos);
+  edited.replace(at, edited.find_first_of(",\n", at) - at, "\"volume\": -5");
+  std::ofstream(g) << edited;
+  const cli::CliRun negative = vfsd(cmd(good_, "run11"));
+  EXPECT_EQ(negative.code, 2) << negative.out;
+  EXPECT_THAT(negative.out, HasSubstr(g.string() + ": corrupt golden record: key 'values.volume': -5 is negative"));
+  std::ofstream(g) << read(dir_ / "golden" / "cyl-membrane-a1.0000.json");
+  const cli::CliRun other = vfsd(cmd(good_, "run12"));
+  EXPECT_EQ(other.code, 2) << other.out;
+  EXPECT_THAT(other.out, HasSubstr(g.string() + ": corrupt golden record: key 'case' is \"cyl-membrane-a1.0000\""));
+  std::ofstream(g) << saved;
+  EXPECT_EQ(vfsd(cmd(good_, "run13")).code, 0);
+}
+
 // Bad suites: an unknown property names its key; --fail-on-speed must be a ratio above 1.
 TEST_F(Regress, BadSuiteIsBadInput) {
   const fs::path bad = dir_ / "bad.json";

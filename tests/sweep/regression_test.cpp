@@ -151,7 +151,8 @@ TEST(GoldenRecord, RoundTripsAndIsDiffFriendly) {
   const std::string text = golden_text(s);
   EXPECT_THAT(text, HasSubstr("\"indices\": [1,5]"));  // number arrays on one line
   EXPECT_THAT(text, HasSubstr("[0.1,0.2,0.3]"));
-  const fs::path p = fs::temp_directory_path() / ("golden_rt_" + std::to_string(::getpid())) / "g.json";
+  // Named as vfsd regress names it: the case id (read_golden checks the record's "case" against it).
+  const fs::path p = fs::temp_directory_path() / ("golden_rt_" + std::to_string(::getpid())) / (s.id + ".json");
   write_golden(p, s);
   const CaseState back = read_golden(p);
   EXPECT_EQ(back.id, s.id);
@@ -167,7 +168,7 @@ TEST(GoldenRecord, CorruptOrMissingNamesThePath) {
   const fs::path dir = fs::temp_directory_path() / ("golden_bad_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const auto fails = [&](const std::string& text, const std::string& msg) {
-    const fs::path p = dir / "g.json";
+    const fs::path p = dir / "a-vfsd-a1.0000.json";
     std::ofstream(p) << text;
     try {
       read_golden(p);
@@ -182,6 +183,12 @@ TEST(GoldenRecord, CorruptOrMissingNamesThePath) {
   fails(good.replace(good.find("\"status\": \"ok\""), 14, "\"status\": \"meh\""), "key 'status'");
   good = golden_text(state(1, 0));
   fails(good.replace(good.find("\"indices\": [1,5]"), 16, "\"indices\": [1,50]"), "key 'fingerprint.indices': 50 out of range");
+  // Records that parse but cannot be right: another case's (copied or renamed), a negative magnitude.
+  good = golden_text(state(1, 0));
+  fails(good.replace(good.find("\"case\": \"a-vfsd-a1.0000\""), 24, "\"case\": \"b-vfsd-a1.0000\""),
+        "key 'case' is \"b-vfsd-a1.0000\", but this is the record of case \"a-vfsd-a1.0000\"");
+  fails(golden_text(state(-5, 0)), "key 'values.volume': -5 is negative, but it stores a magnitude");
+  fails(golden_text(state(1, -1)), "key 'values.self_intersections': -1 is negative");
   try {
     read_golden(dir / "none.json");
     ADD_FAILURE();
