@@ -136,10 +136,10 @@ Command add_compare_command(CLI::App& root) {
   app->add_option("--metrics", opt->metrics, "comma-separated metrics (registry names)")
       ->delimiter(',')
       ->capture_default_str();
-  app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(non_negative());
   app->add_option("--steps", opt->steps, "kelvinlet: sub-steps per unit amount (0 = its default)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   app->add_option("--output,-o", opt->output, "output folder (created if missing)")->required();
   app->add_flag("--resume", opt->resume, "keep the cells DIR already holds and run the rest");
   return {app, [opt, methods, amounts] {

@@ -133,10 +133,10 @@ Command add_deform_command(CLI::App& root) {
   app->add_option("--backend", opt->backend, "vfsd backend: cpu or glsl")->capture_default_str();
   app->add_option("--precision", opt->precision, "glsl backend: float or double (needs fp64)")->capture_default_str();
   app->add_option("--amount,-a", opt->amount, "amount λ of the motion (1 = full)")->capture_default_str();
-  app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(non_negative());
   app->add_option("--steps", opt->steps, "kelvinlet: sub-steps per unit amount (0 = its default)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   app->add_option("--output,-o", opt->output, "deformed mesh (.off .ply .obj .stl), written atomically");
   app->add_option("--report,-r", opt->report, "report JSON (docs/design.md, Report (JSON) keys), written atomically");
   app->add_option("--ply-quantities", opt->ply_quantities,
@@ -146,7 +146,7 @@ Command add_deform_command(CLI::App& root) {
                   ".vdb, atomically (docs/design.md, OpenVDB outputs)");
   app->add_option("--vdb-voxel-size", opt->vdb_voxel_size,
                   "voxel size of --export-vdb in mesh units (default 0: rest bbox diagonal / 100)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   app->add_flag("--quiet,-q", opt->quiet, "print nothing on success");
   app->add_option("--metrics", opt->metrics, "comma-separated metrics of the report: " + joined(metric_names()))
       ->delimiter(',')
@@ -166,7 +166,7 @@ Command add_deform_command(CLI::App& root) {
                            ->expected(0, 1)
                            ->default_str("1e-3");
   app->add_option("--max-vertices", opt->max_vertices, "with --refine: vertex budget (default 8 x the vertices)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   app->add_flag("--jacobian-normals", opt->jacobian_normals,
                 "vfsd: also transport the rest normals by the deformation gradient and report their angle to the "
                 "mesh normals");

@@ -46,7 +46,7 @@ Command add_experiment_command(CLI::App& root) {
   app->add_option("--output,-o", opt->output, "output folder (default: the file's \"output\")");
   app->add_option("--shard", opt->shard, "run the cells with index ≡ i (mod n)")->capture_default_str();
   app->add_flag("--resume", opt->resume, "skip cells whose record is complete and finish the sweep");
-  app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(non_negative());
   app->add_flag("--report-only", opt->report_only, "only (re)write summary.md and the file's reports from the records");
   app->add_option("--merge", opt->merge,
                   "gather the records of these shard output folders into -o DIR, rebuild cells.csv and the reports")
@@ -115,7 +115,9 @@ Command add_experiment_command(CLI::App& root) {
                         << r.total + r.unavailable << " in shard " << shard.index << "/" << shard.count << " in "
                         << r.elapsed_s << " s" << (r.interrupted ? "; INTERRUPTED (run again with --resume)" : "")
                         << "\n";
-            if (r.interrupted || stop_signal() != 0) return stopped_exit_code();
+            // A signal after the last cell finished interrupted nothing: the sweep is complete (the runner
+            // says so), and 130 would contradict the line above.
+            if (r.interrupted) return stopped_exit_code();
             // Failed cells are recorded with their error; the exit code says so unless --allow-failures.
             if (r.failed > 0 && !opt->allow_failures) {
               std::cerr << "vfsd experiment: " << r.failed << " of " << r.ran

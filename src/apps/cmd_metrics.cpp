@@ -50,7 +50,7 @@ Command add_metrics_command(CLI::App& root) {
   app->add_option("--json,-o", opt->json, "write the metrics JSON here (atomically)");
   app->add_option("--vdb", opt->vdb, "write det_F.vdb, conformal.vdb and isometric.vdb into this folder");
   app->add_option("--voxel-size", opt->voxel_size, "field voxel size in mesh units (default: bbox diagonal / 100)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   app->add_option("--export-intersections", opt->export_ply,
                   "write a PLY of the deformed mesh with intersecting faces coloured: without --scenario new red, at "
                   "rest orange; with it by cause (collision red, discretisation blue, rest-adjacent orange, other "

@@ -230,7 +230,7 @@ Command add_regress_command(CLI::App& root) {
   app->add_option("--junit", opt->junit, "write JUnit XML (one testcase per case) to this file");
   app->add_option("--fail-on-speed", opt->fail_on_speed,
                   "fail a case whose time ratio to the reference cell grew by more than this factor vs golden");
-  app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(non_negative());
   app->add_flag("--quiet,-q", opt->quiet, "no progress output");
   return {app, [opt] { return run_regress(*opt); }};
 }

@@ -63,6 +63,16 @@ void require_distinct_paths(const std::vector<NamedPath>& inputs, const std::vec
   }
 }
 
+CLI::Validator non_negative() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(text, v)) return "expected a number, got '" + text + "'";
+        return v >= 0 ? std::string() : "must be >= 0, got " + text;
+      },
+      "NONNEGATIVE");
+}
+
 void print_ply_quantities_line(std::ostream& os, const std::string& path, const std::vector<std::string>& left_out) {
   os << "  ply quantities  " << path;
   if (!left_out.empty()) {

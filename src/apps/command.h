@@ -36,6 +36,9 @@ using NamedPath = std::pair<std::string, std::string>;
 /// mesh over the rest mesh, or the report over the mesh, would lose a file and exit 0. "builtin:..." inputs
 /// are no files.
 void require_distinct_paths(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs);
+/// `->check(non_negative())` for an option that must be >= 0 (threads, steps, a voxel size): "must be
+/// >= 0, got -1". CLI11's NonNegativeNumber names its range up to DBL_MAX in full (some 300 digits).
+CLI::Validator non_negative();
 /// The summary line after writing a quantities PLY: its path and the quantities left out, with why.
 void print_ply_quantities_line(std::ostream& os, const std::string& path, const std::vector<std::string>& left_out);
 

@@ -435,6 +435,18 @@ TEST(Cli, CompareRefusesBadInputBeforeAnyWork) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
+// A negative thread count is refused in one short line (CLI11's own range message printed DBL_MAX in
+// full, some 300 digits).
+TEST(Cli, NegativeThreadsAreRefusedInOneShortLine) {
+  for (const std::string& cmd : {std::string("experiment x.json -j -1"), std::string("compare x.json -o y -j -1"),
+                                 std::string("regress x.json -j -1")}) {
+    const CliRun r = run_vfsd(cmd);
+    EXPECT_EQ(r.code, 2) << cmd;
+    EXPECT_THAT(r.out, HasSubstr("--threads: must be >= 0, got -1")) << cmd;
+    EXPECT_LT(r.out.size(), 120u) << r.out;
+  }
+}
+
 // Lists the experiment parser refuses: a repeated amount or method (their cells would overwrite each
 // other's mesh or run twice) and an empty list (`--amounts ''` was read as λ = 0), before any work.
 TEST(Cli, CompareRefusesDuplicateAndEmptyLists) {

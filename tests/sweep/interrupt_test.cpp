@@ -48,8 +48,8 @@ fs::path write_experiment(const fs::path& dir) {
   return dir / "e.json";
 }
 
-/// Runs vfsd with `args`; when `signal_after` > 0, sends `sig` once that many records exist.
-int run_vfsd(const std::vector<std::string>& args, const fs::path& out, int signal_after = 0, int sig = SIGINT) {
+/// Starts vfsd with `args` (CI set: no progress line); returns its pid.
+pid_t spawn_vfsd(const std::vector<std::string>& args) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     std::vector<char*> argv;
@@ -62,6 +62,12 @@ int run_vfsd(const std::vector<std::string>& args, const fs::path& out, int sign
     ::execv(bin.c_str(), argv.data());
     ::_exit(127);
   }
+  return pid;
+}
+
+/// Runs vfsd with `args`; when `signal_after` > 0, sends `sig` once that many records exist.
+int run_vfsd(const std::vector<std::string>& args, const fs::path& out, int signal_after = 0, int sig = SIGINT) {
+  const pid_t pid = spawn_vfsd(args);
   if (signal_after > 0) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     while (std::chrono::steady_clock::now() < deadline) {
@@ -121,6 +127,36 @@ void kill_and_resume(int sig, int expected_code) {
 
 TEST(Interrupt, SigintKeepsFinishedCellsAndResumeCompletes) { kill_and_resume(SIGINT, 130); }
 TEST(Interrupt, SigtermKeepsFinishedCellsAndResumeCompletes) { kill_and_resume(SIGTERM, 143); }
+
+// SIGINT once the last cell's record exists (while its row and the reports are written): every cell
+// ran, so exit 0, as the final line says, not 130. The record is polled without sleeping so that the
+// signal lands well before the exit; a child that already exited ignores it (exit 0 either way).
+TEST(Interrupt, SignalAfterTheLastCellExitsZero) {
+  const fs::path dir = fresh_dir("late");
+  test::CylinderCase c;
+  c.segments = 16;
+  c.rings = 20;
+  std::ofstream(dir / "a.json") << test::cylinder_json(c);
+  std::ofstream(dir / "e.json") << R"({"name":"late","scenarios":["a.json"],"methods":["vfsd"],"amounts":[1],
+      "repetitions":1,"metrics":["volume"]})";
+  const fs::path out = dir / "o";
+  const fs::path last = out / "cells" / "0000-a-vfsd-a1.0000.json";
+  const pid_t pid = spawn_vfsd({"experiment", (dir / "e.json").string(), "-o", out.string(), "--allow-debug", "-q"});
+  int status = 0;
+  bool exited = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(last) && std::chrono::steady_clock::now() < deadline)
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+  ASSERT_FALSE(exited) << "vfsd exited before its record existed";
+  ::kill(pid, SIGINT);
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_FALSE(read_complete_record(out, enumerate_cells(load_experiment(dir / "e.json"))[0]).is_null());
+}
 
 TEST(Interrupt, ExistingFolderWithoutResumeIsRefused) {
   const fs::path dir = fresh_dir("refuse");
