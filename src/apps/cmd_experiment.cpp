@@ -84,6 +84,7 @@ Command add_experiment_command(CLI::App& root) {
             }
             if (opt->report_only) {
               VFSD_CHECK(std::filesystem::is_directory(dir), "-o '", dir.string(), "': no such folder");
+              require_current_records(spec, dir);
               for (const auto& p : write_reports(spec, dir, total)) std::cout << "wrote " << p.string() << "\n";
               return static_cast<int>(kOk);
             }

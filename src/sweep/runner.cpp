@@ -425,6 +425,19 @@ int available_cell_count(const ExperimentSpec& spec, const MethodFactory& make_m
   return n;
 }
 
+void require_current_records(const ExperimentSpec& spec, const fs::path& dir, const json& method_settings) {
+  const CellInputs inputs(spec, method_settings);
+  std::optional<std::pair<fs::path, std::string>> first_bad;
+  std::size_t bad = 0;
+  for (const Cell& c : enumerate_cells(spec)) {
+    const json r = read_complete_record(dir, c);
+    if (r.is_null()) continue;
+    const std::string why = inputs.mismatch(r, c);
+    if (!why.empty() && bad++ == 0) first_bad.emplace(record_path(dir, c), why);
+  }
+  if (first_bad) refuse_record(first_bad->first, first_bad->second, bad - 1);
+}
+
 MergeResult merge_shards(const ExperimentSpec& spec, const fs::path& dir, const std::vector<fs::path>& sources,
                          const json& method_settings) {
   for (const fs::path& src : sources)

@@ -97,6 +97,12 @@ void check_scenarios(const ExperimentSpec& spec);
 /// the runner skips. What summary.md counts a sweep against ("Partial: k of n").
 int available_cell_count(const ExperimentSpec& spec, const MethodFactory& make_method);
 
+/// \throw InvalidInput naming the first complete record in DIR whose "inputs" differ from `spec`'s with
+/// `method_settings` (stale, or another experiment's), as --resume refuses it: what `--report-only` checks
+/// before it reports the records.
+void require_current_records(const ExperimentSpec& spec, const std::filesystem::path& dir,
+                             const nlohmann::json& method_settings = nlohmann::json::object());
+
 struct MergeResult {
   int copied = 0;      ///< records copied into DIR
   int kept = 0;        ///< records DIR already held

@@ -223,6 +223,10 @@ TEST(Cli, ResumeAndMergeRefuseStaleOrForeignRecords) {
   EXPECT_EQ(code, 2) << msg;
   EXPECT_THAT(msg, ::testing::HasSubstr("cells/0000-a-vfsd-a0.1250.json: scenario file changed since it was recorded"));
   EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;
+  // --report-only would have reported the 90° records as this 45° scenario's.
+  const auto [rcode, rmsg] = run_vfsd_output("experiment " + file.string() + " -o " + out + " --report-only");
+  EXPECT_EQ(rcode, 2) << rmsg;
+  EXPECT_THAT(rmsg, ::testing::HasSubstr("scenario file changed since it was recorded"));
 
   std::ofstream(dir / "other.json") << R"({"name":"other","scenarios":["b.json"],"methods":["vfsd"],"amounts":[1],
       "repetitions":1,"metrics":["volume"]})";
