@@ -184,6 +184,11 @@ Command add_deform_command(CLI::App& root) {
             if (!opt->output.empty() && !is_supported_mesh_extension(opt->output))
               VFSD_THROW(InvalidInput, "--output '", opt->output, "': unknown mesh extension (use .off .ply .obj .stl)");
             VFSD_CHECK(std::isfinite(opt->amount), "--amount: must be finite, got ", opt->amount);
+            VFSD_CHECK(opt->precision == "float" || opt->precision == "double", "--precision: 'float' or 'double', got '",
+                       opt->precision, "'");
+            VFSD_CHECK(!opt->metric_options.vfsd_space_map || opt->field_distortion ||
+                           std::find(opt->metrics.begin(), opt->metrics.end(), "field_distortion") != opt->metrics.end(),
+                       "--space-map: only with --field-distortion (or --metrics field_distortion)");
             require_ply_extension(opt->ply_quantities, "--ply-quantities");
             require_vdb_export(opt->export_vdb, "--export-vdb");
             std::vector<std::string> metrics = opt->metrics;

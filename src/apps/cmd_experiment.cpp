@@ -74,6 +74,7 @@ Command add_experiment_command(CLI::App& root) {
             const int total = available_cell_count(spec, make_method);
             if (!opt->merge.empty()) {
               VFSD_CHECK(!opt->report_only, "--merge and --report-only: pick one (--merge writes the reports too)");
+              VFSD_CHECK(shard.count == 1, "--merge and --shard: pick one (--merge gathers every shard's records)");
               std::vector<std::filesystem::path> sources(opt->merge.begin(), opt->merge.end());
               const MergeResult m = merge_shards(spec, dir, sources);
               std::cout << "merged " << sources.size() << " folders into " << dir.string() << ": " << m.copied

@@ -55,7 +55,7 @@ Command add_metrics_command(CLI::App& root) {
                   "write a PLY of the deformed mesh with intersecting faces coloured: without --scenario new red, at "
                   "rest orange; with it by cause (collision red, discretisation blue, rest-adjacent orange, other "
                   "magenta, at rest only yellow)");
-  app->add_option("--metrics", opt->metrics, "comma-separated metrics (registry names)")
+  CLI::Option* metrics_option = app->add_option("--metrics", opt->metrics, "comma-separated metrics (registry names)")
       ->delimiter(',')
       ->capture_default_str();
   app->add_flag("--no-field", opt->no_field, "skip the OpenVDB field distortion");
@@ -70,7 +70,7 @@ Command add_metrics_command(CLI::App& root) {
                   "write the deformed shape's level set and, with --scenario and a VFSD --method, the velocity at "
                   "t = 0 and 1 into one .vdb, atomically (docs/design.md, OpenVDB outputs; voxel size --voxel-size)");
   app->add_flag("--quiet,-q", opt->quiet, "print nothing on success");
-  return {app, [opt] {
+  return {app, [opt, metrics_option] {
             // Path lines, normals and field samples report on a terminal's stderr only (core/progress.h).
             ProgressReporter progress(ProgressSettings{nullptr, progress_on_terminal()});
             ProgressScope progress_scope(progress);
@@ -79,6 +79,10 @@ Command add_metrics_command(CLI::App& root) {
                          opt->export_ply, "': must end in .ply");
             require_ply_extension(opt->ply_quantities, "--ply-quantities");
             require_vdb_export(opt->export_vdb, "--export-vdb");
+            // The default list holds field_distortion, which --no-field drops; asked for by name, it is a contradiction.
+            VFSD_CHECK(!opt->no_field || metrics_option->count() == 0 ||
+                           std::find(opt->metrics.begin(), opt->metrics.end(), "field_distortion") == opt->metrics.end(),
+                       "--no-field and --metrics field_distortion: pick one");
             require_distinct_paths({{"rest", opt->rest}, {"deformed", opt->deformed}, {"--scenario", opt->scenario}},
                                    {{"--json", opt->json},
                                     {"--export-intersections", opt->export_ply},

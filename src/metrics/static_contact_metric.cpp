@@ -27,7 +27,7 @@ void compute_static_contact(const MetricInput& in, const MetricOptions& o, nlohm
   m["contact_rest_pairs"] = checker.rest_contacts();
   m["contact_pairs_at_amount"] = static_cast<long long>(checker.contacts(*in.deformed).size());
   if (!in.positions_at || !in.amount) {
-    m["contact_null_reason"] = "no motion to sample (no method): only the deformed mesh was checked";
+    m["contact_null_reason"] = "no motion to sample (a deformed mesh, not a deformer to run at other amounts): only the deformed mesh was checked";
     return;
   }
   const ContactSearch s = search_first_contact(checker, in.positions_at, *in.amount, o.contact);

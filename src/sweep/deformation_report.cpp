@@ -126,7 +126,8 @@ std::string result_failure(const DeformResult& result, const std::string& method
   }
   if (result.integration && result.integration->band_violations > 0)
     return detail::concat(result.integration->band_violations,
-                          " support vertices ended inside a tube (the tubes nearly touch)");
+                          " support vertices ended inside a tube (the tubes nearly touch, or the path lines are "
+                          "integrated too coarsely: a tighter integration.tolerance or more rk4 steps)");
   return "";
 }
 

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/errors.h"
+#include "methods/method_registry.h"
 
 namespace vfsd::sweep {
 
@@ -218,9 +219,12 @@ ExperimentSpec parse_experiment(const std::string& json_text, const std::filesys
       if (jm[i].contains("optional")) m.optional = r.boolean(jm[i]["optional"], Reader::join(key, "optional"));
     }
     if (!is_safe_label(m.name)) r.fail(key, "method name '" + m.name + "' must be 1-80 characters of [A-Za-z0-9_.+-]");
-    if (std::find(method_names.begin(), method_names.end(), m.name) != method_names.end())
-      r.fail(key, "duplicate method '" + m.name + "'");
-    method_names.push_back(m.name);
+    // An alias names the same method ("kelvinlets" is "kelvinlet"): compared by the registered name.
+    const MethodInfo* info = find_method(m.name);
+    const std::string canonical = info != nullptr ? info->name : m.name;
+    if (std::find(method_names.begin(), method_names.end(), canonical) != method_names.end())
+      r.fail(key, "duplicate method '" + m.name + "'" + (canonical != m.name ? " (an alias of '" + canonical + "')" : ""));
+    method_names.push_back(canonical);
     s.methods.push_back(m);
   }
 

@@ -305,6 +305,27 @@ TEST(Cli, OutputsOverAnInputOrEachOtherExitTwoAndWriteNothing) {
   EXPECT_EQ(bytes(rest), before);
 }
 
+TEST(Cli, ContradictoryOrIgnoredOptionsExitTwo) {
+  // Each was accepted with exit 0 and did nothing, or not what it said.
+  const std::string s = scenario_dir() + "box_bend90.json";
+  CliRun r = run_vfsd("deform " + s + " --precision half");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("--precision"));
+  r = run_vfsd("deform " + s + " --space-map");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("--space-map: only with --field-distortion"));
+  const std::string mesh = "'builtin:cylinder?segments=8&rings=4'";
+  r = run_vfsd("metrics " + mesh + " " + mesh + " --no-field --metrics volume,field_distortion");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("--no-field and --metrics field_distortion"));
+  const fs::path out = temp_dir() / "merge_and_shard";
+  r = run_vfsd("experiment " + std::string(VFSD_SOURCE_DIR) + "/experiments/comparison.json -o " + out.string() +
+               " --merge " + (temp_dir() / "some_shard").string() + " --shard 1/2");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("--merge and --shard"));
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(Cli, StepsReachTheKelvinletAndBadStepsExitTwo) {
   const std::string s = scenario_dir() + "box_bend90.json";
   const fs::path report = temp_dir() / "kelvinlet.json";

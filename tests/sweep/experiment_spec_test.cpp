@@ -104,6 +104,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{R"({"name":"n","scenarios":["a.json"],"amounts":[1]})", "methods"},
                       BadCase{R"({"name":"n","scenarios":["a.json"],"methods":[],"amounts":[1]})", "methods"},
                       BadCase{R"({"name":"n","scenarios":["a.json"],"methods":["vfsd","vfsd"],"amounts":[1]})", "methods[1]"},
+                      // an alias of a method already listed runs every cell twice
+                      BadCase{R"({"name":"n","scenarios":["a.json"],"methods":["kelvinlet","kelvinlets"],"amounts":[1]})", "methods[1]"},
                       BadCase{R"({"name":"n","scenarios":["a.json"],"methods":[{"name":"vfsd","x":1}],"amounts":[1]})", "methods[0].x"},
                       BadCase{R"({"name":"n","scenarios":["a.json"],"methods":[{"optional":true}],"amounts":[1]})", "methods[0].name"},
                       BadCase{R"({"name":"n","scenarios":["a.json"],"methods":["vfsd"]})", "amounts"},
