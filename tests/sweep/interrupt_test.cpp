@@ -33,11 +33,24 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-/// 3 tiny cylinders × vfsd × 8 amounts, 2 repetitions: ~24 cells of a few tens of ms each.
-fs::path write_experiment(const fs::path& dir) {
+/// The tiny cylinder (16 × 20) of these tests' scenarios.
+test::CylinderCase tiny_cylinder() {
   test::CylinderCase c;
   c.segments = 16;
   c.rings = 20;
+  return c;
+}
+
+/// DIR/a.json (the tiny cylinder) and DIR/e.json (`experiment`, which names a.json); returns e.json.
+fs::path write_tiny_experiment(const fs::path& dir, const std::string& experiment) {
+  std::ofstream(dir / "a.json") << test::cylinder_json(tiny_cylinder());
+  std::ofstream(dir / "e.json") << experiment;
+  return dir / "e.json";
+}
+
+/// 3 tiny cylinders × vfsd × 8 amounts, 2 repetitions: ~24 cells of a few tens of ms each.
+fs::path write_experiment(const fs::path& dir) {
+  test::CylinderCase c = tiny_cylinder();
   std::ofstream(dir / "a.json") << test::cylinder_json(c);
   c.motion = R"({"type":"rotate","axis":[0,1,0],"angle_deg":60})";
   std::ofstream(dir / "b.json") << test::cylinder_json(c);
@@ -133,12 +146,8 @@ TEST(Interrupt, SigtermKeepsFinishedCellsAndResumeCompletes) { kill_and_resume(S
 // signal lands well before the exit; a child that already exited ignores it (exit 0 either way).
 TEST(Interrupt, SignalAfterTheLastCellExitsZero) {
   const fs::path dir = fresh_dir("late");
-  test::CylinderCase c;
-  c.segments = 16;
-  c.rings = 20;
-  std::ofstream(dir / "a.json") << test::cylinder_json(c);
-  std::ofstream(dir / "e.json") << R"({"name":"late","scenarios":["a.json"],"methods":["vfsd"],"amounts":[1],
-      "repetitions":1,"metrics":["volume"]})";
+  write_tiny_experiment(dir, R"({"name":"late","scenarios":["a.json"],"methods":["vfsd"],"amounts":[1],
+      "repetitions":1,"metrics":["volume"]})");
   const fs::path out = dir / "o";
   const fs::path last = out / "cells" / "0000-a-vfsd-a1.0000.json";
   const pid_t pid = spawn_vfsd({"experiment", (dir / "e.json").string(), "-o", out.string(), "--allow-debug", "-q"});
@@ -213,9 +222,7 @@ TEST(Cli, ResumeAndMergeRefuseStaleOrForeignRecords) {
   const fs::path file = write_experiment(dir);
   const std::string out = (dir / "o").string();
   ASSERT_EQ(run_vfsd({"experiment", file.string(), "-o", out, "--shard", "0/12", "--allow-debug", "-q"}, dir / "o"), 0);
-  test::CylinderCase c;
-  c.segments = 16;
-  c.rings = 20;
+  test::CylinderCase c = tiny_cylinder();
   c.motion = R"({"type":"rotate","axis":[1,0,0],"angle_deg":45})";
   std::ofstream(dir / "a.json") << test::cylinder_json(c);
   const auto [code, msg] =
@@ -246,13 +253,9 @@ TEST(Cli, ResumeAndMergeRefuseStaleOrForeignRecords) {
 // diagonal) and leaves the column empty for a baseline.
 TEST(Cli, ReferenceErrorColumn) {
   const fs::path dir = fresh_dir("reference_error");
-  test::CylinderCase c;
-  c.segments = 16;
-  c.rings = 20;
-  std::ofstream(dir / "a.json") << test::cylinder_json(c);
-  std::ofstream(dir / "e.json") << R"({"name":"acc","scenarios":["a.json"],
+  write_tiny_experiment(dir, R"({"name":"acc","scenarios":["a.json"],
       "methods":["vfsd",{"name":"membrane","optional":true}],"amounts":[1],"repetitions":1,
-      "metrics":["volume","reference_error"]})";
+      "metrics":["volume","reference_error"]})");
   ASSERT_EQ(run_vfsd({"experiment", (dir / "e.json").string(), "-o", (dir / "out").string(), "--allow-debug", "-q"},
                      dir / "out"), 0);
   std::ifstream in(dir / "out" / "cells.csv");
