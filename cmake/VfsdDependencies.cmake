@@ -24,6 +24,8 @@ find_package(PkgConfig REQUIRED)
 if(VFSD_WITH_GL)
   if(VFSD_GL_OSMESA)
     pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+  else()
+    set(OSMESA_FOUND FALSE)  # a build folder configured with it before keeps pkg-config's cached result
   endif()
   pkg_check_modules(EGL IMPORTED_TARGET egl)
   if(NOT OSMESA_FOUND AND NOT EGL_FOUND)

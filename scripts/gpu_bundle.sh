@@ -56,7 +56,12 @@ for exe in bin/vfsd bin/vfsd_bench bin/vfsd_datasets tests/vfsd_gpu_test; do cp 
 
 # The library closure as this machine's loader resolves it; glibc's compatibility stubs too, because the
 # driver's libraries may ask for them and must not get the other machine's glibc.
-libs="$(for exe in "$b"/bin/*; do ldd "$exe"; done | awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}' | sort -u)"
+ldd_out="$(for exe in "$b"/bin/*; do ldd "$exe"; done)"
+if grep -q 'not found' <<< "$ldd_out"; then
+  echo "gpu_bundle: libraries not found: $(grep 'not found' <<< "$ldd_out" | awk '{print $1}' | sort -u | tr '\n' ' ')" >&2
+  exit 1
+fi
+libs="$(awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}' <<< "$ldd_out" | sort -u)"
 multiarch="$(dirname "$(ldd "$b/bin/vfsd" | awk '$1 == "libc.so.6" {print $3}')")"
 for stub in libdl.so.2 libpthread.so.0 librt.so.1 libutil.so.1 libresolv.so.2; do
   [ -e "$multiarch/$stub" ] && libs+=$'\n'"$multiarch/$stub"
@@ -101,8 +106,17 @@ if [ "$check" = 1 ]; then
   mkdir -p "$jail/tmp" "$jail/proc" "$jail/dev" "$jail/repo/experiments"
   tar -C "$jail/tmp" -xJf "$archive"
   cp -r "$root/experiments/scenarios" "$jail/repo/experiments/"
-  # Unmounted before anything is removed, and the removal stays on this file system either way.
-  trap 'umount "$jail/proc" "$jail/dev" 2>/dev/null; rm -rf --one-file-system "$stage"' EXIT
+  # The staging folder is removed only once neither bind mount is left in it; else it stays (and says so).
+  cleanup() {
+    umount "$jail/proc" 2>/dev/null || true
+    umount "$jail/dev" 2>/dev/null || true
+    if mountpoint -q "$jail/proc" || mountpoint -q "$jail/dev"; then
+      echo "gpu_bundle: could not unmount the binds in $jail; remove it by hand after unmounting" >&2
+    else
+      rm -rf --one-file-system "$stage"
+    fi
+  }
+  trap cleanup EXIT
   mount --bind /proc "$jail/proc" && mount --bind /dev "$jail/dev"
   rc=0
   chroot "$jail" "$prefix/bin/vfsd" deform /repo/experiments/scenarios/cylinder_bend90.json --metrics volume \

@@ -3,7 +3,7 @@
 # none: the GPU-vs-CPU parity tests, one report through the CLI, the GLSL benchmarks, and then Table 1 (real
 # meshes and cylinder stand-ins) and the scaling sweep for both VFSD backends, as experiments whose reports
 # (table1.md, table1_synthetic.md, scaling_gpu.md) say the speed against the paper's GPU. Each step has a
-# time limit so the whole check ends within 9 minutes (the steps' limits add up to 520 s); a step that fails or runs out is reported and the
+# time limit so the whole check ends within 9 minutes (the steps' limits add up to 470 s, and each gets 10 s more to stop); a step that fails or runs out is reported and the
 # others still run.
 #
 #   scripts/gpu_check.sh                    # build in build-gpu-check (needs scripts/setup.sh's packages)
@@ -24,8 +24,9 @@ cd "$ROOT"
 BUNDLE=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --bundle) [[ $# -ge 2 ]] || { echo "gpu_check: --bundle needs a file" >&2; exit 2; }; BUNDLE="$2"; shift 2 ;;
-    -h|--help) sed -n '2,19p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    --bundle) [[ $# -ge 2 ]] || { echo "gpu_check: --bundle needs a file" >&2; exit 2; }
+              BUNDLE="$(realpath -m -- "$2")"; shift 2 ;;
+    -h|--help) sed -n '2,20p' "${BASH_SOURCE[0]}"; exit 0 ;;
     *) echo "gpu_check: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -38,7 +39,8 @@ BENCH_MIN_TIME="${BENCH_MIN_TIME:-0.2}"
 STEPS=" ${GPU_CHECK_STEPS:-parity cli bench table1 table1_synthetic scaling} "
 mkdir -p "$OUT_DIR"
 START=$(date +%s)
-LOG="$WORK/gpu_check.log"
+LOG="$OUT_DIR/gpu_check.log"  # written as it goes: a run killed at the machine's limit keeps it
+: >"$LOG"
 stamp() { echo "[gpu_check +$(( $(date +%s) - START ))s] $*" | tee -a "$LOG"; }
 want() { [[ "$STEPS" == *" $1 "* ]]; }
 status=0
@@ -46,14 +48,17 @@ status=0
 if [[ -n "$BUNDLE" ]]; then
   [[ -f "$BUNDLE" ]] || { echo "gpu_check: bundle '$BUNDLE' not found (make it with scripts/gpu_bundle.sh)" >&2; exit 2; }
   [[ "$VFSD_GL" == egl ]] || { echo "gpu_check: a bundle is EGL only, VFSD_GL='$VFSD_GL'" >&2; exit 2; }
+  command -v xz >/dev/null || { echo "gpu_check: the bundle is a .tar.xz and this machine has no xz" >&2; exit 2; }
   B=/tmp/vfsd_gpu_bundle  # the bundled binaries' interpreter is there (scripts/gpu_bundle.sh)
   stamp "unpack $BUNDLE to $B"
   rm -rf "$B" && mkdir -p /tmp && tar -C /tmp -xJf "$BUNDLE"
   [[ -x "$B/bin/vfsd" ]] || { echo "gpu_check: $BUNDLE holds no vfsd_gpu_bundle/bin/vfsd" >&2; exit 2; }
   VFSD="$B/bin/vfsd" BENCH="$B/bin/vfsd_bench" GPU_TEST="$B/bin/vfsd_gpu_test"
   export VFSD_SOURCE_DIR="$ROOT"  # where the test binary finds experiments/scenarios
-  # The Table 1 meshes travel in the bundle; a datasets/ already here is kept.
-  mkdir -p "$ROOT/datasets" && cp -rn "$B/datasets/." "$ROOT/datasets/"
+  # The Table 1 meshes travel in the bundle; files of a datasets/ already here are kept (tar, not cp -n:
+  # coreutils 9.2-9.4 exit 1 when cp -n skips a file).
+  mkdir -p "$ROOT/datasets"
+  tar -C "$B" -cf - datasets | tar -C "$ROOT" --skip-old-files -xf -
   # glvnd's libEGL (bundled) loads the driver's EGL vendor library: its JSON, and the folder of the library
   # for the loader (the bundle's RPATH comes first, so the driver's folder can't shadow bundled libraries).
   if [[ -z "${__EGL_VENDOR_LIBRARY_FILENAMES:-}" ]]; then
@@ -62,9 +67,15 @@ if [[ -n "$BUNDLE" ]]; then
       [[ -f "$j" ]] && { export __EGL_VENDOR_LIBRARY_FILENAMES="$j"; break; }
     done
   fi
-  nvidia_lib="$( (ldconfig -p 2>/dev/null | awk '/libEGL_nvidia\.so\.0/ {print $NF; exit}') || true)"
+  nvidia_lib="$( (ldconfig -p 2>/dev/null | awk '/libEGL_nvidia\.so\.0 .*x86-64/ {print $NF; exit}') || true)"
   [[ -n "$nvidia_lib" ]] || nvidia_lib="$(find /usr/local/nvidia /usr/lib/x86_64-linux-gnu /usr/lib64 -name 'libEGL_nvidia.so.0' 2>/dev/null | head -1 || true)"
   [[ -n "$nvidia_lib" ]] && export LD_LIBRARY_PATH="$(dirname "$nvidia_lib")${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+  # Container images often get the driver's compute libraries only (NVIDIA_DRIVER_CAPABILITIES without
+  # "graphics"): then there is no EGL, and the GLSL rows can only be unavailable.
+  if [[ -z "$nvidia_lib" ]]; then
+    NO_EGL_WARNING="WARNING: no libEGL_nvidia.so.0 on this machine (NVIDIA_DRIVER_CAPABILITIES='${NVIDIA_DRIVER_CAPABILITIES:-unset}'; EGL needs 'graphics'): the GLSL steps cannot run on the GPU"
+    echo "gpu_check: $NO_EGL_WARNING" >&2
+  fi
 else
   BUILD_DIR="${BUILD_DIR:-$ROOT/build-gpu-check}"
   if [[ "${SKIP_BUILD:-0}" != 1 ]]; then
@@ -84,7 +95,9 @@ fi
   echo "git: $(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)"
   echo "VFSD_GL: $VFSD_GL"
   echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), $(nproc) logical cores"
-  [[ -n "$BUNDLE" ]] && { echo "bundle: $BUNDLE"; sed 's/^/  /' "$B/BUNDLE.txt"; echo "egl vendor: ${__EGL_VENDOR_LIBRARY_FILENAMES:-glvnd default}"; }
+  [[ -n "$BUNDLE" ]] && { echo "bundle: $BUNDLE"; sed 's/^/  /' "$B/BUNDLE.txt"; echo "egl vendor: ${__EGL_VENDOR_LIBRARY_FILENAMES:-glvnd default}"
+                          echo "libEGL_nvidia: ${nvidia_lib:-not found}"; echo "NVIDIA_DRIVER_CAPABILITIES: ${NVIDIA_DRIVER_CAPABILITIES:-unset}"
+                          [[ -n "${NO_EGL_WARNING:-}" ]] && echo "$NO_EGL_WARNING"; }
   command -v nvidia-smi >/dev/null && nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv || true
 } >"$OUT_DIR/device.txt"
 cat "$OUT_DIR/device.txt" >>"$LOG"
@@ -95,14 +108,15 @@ run_step() {
   shift 2
   stamp "$name (limit ${limit}s)"
   local rc=0
-  timeout "$limit" "$@" >"$WORK/$name.log" 2>&1 || rc=$?
-  [[ $rc -eq 124 ]] && stamp "$name: ran out of its ${limit}s"
+  # SIGTERM lets an experiment finish its repetition and write its record; KILL 10 s later bounds it.
+  timeout -k 10 "$limit" "$@" >"$WORK/$name.log" 2>&1 || rc=$?
+  [[ $rc -eq 124 || $rc -eq 137 ]] && stamp "$name: ran out of its ${limit}s"
   [[ $rc -ne 0 ]] && { stamp "$name: failed (exit $rc), last lines:"; tail -15 "$WORK/$name.log" | tee -a "$LOG"; status=1; }
   return 0
 }
 
 if want parity; then
-  run_step parity 100 "$GPU_TEST" --gtest_output="json:$OUT_DIR/gpu_test.json"
+  run_step parity 90 "$GPU_TEST" --gtest_output="json:$OUT_DIR/gpu_test.json"
   grep -E '^\[(parity|context|chunking|providers)\]|^\[  (PASSED|FAILED|SKIPPED) |FAILED' "$WORK/parity.log" | tee -a "$LOG" || true
 fi
 if want cli; then
@@ -120,18 +134,17 @@ experiment() {
   [[ -f "$WORK/$name/$report.md" ]] && sed -n '/^|/p' "$WORK/$name/$report.md" | tee -a "$LOG"
   return 0
 }
-want table1 && experiment table1 140 table1
-want scaling && experiment scaling_gpu 110 scaling
-want table1_synthetic && experiment table1_synthetic 80 table1
+want table1 && experiment table1 130 table1
+want scaling && experiment scaling_gpu 100 scaling
+want table1_synthetic && experiment table1_synthetic 70 table1
 if want bench; then
-  run_step bench 60 "$BENCH" --benchmark_filter="$BENCH_FILTER" --benchmark_min_time="$BENCH_MIN_TIME" \
+  run_step bench 50 "$BENCH" --benchmark_filter="$BENCH_FILTER" --benchmark_min_time="$BENCH_MIN_TIME" \
     --benchmark_out="$OUT_DIR/gpu_bench.json" --benchmark_out_format=json \
     --benchmark_context=vfsd_gl="$VFSD_GL" --benchmark_counters_tabular=true
   grep -E '^BM_' "$WORK/bench.log" | tee -a "$LOG" || true
 fi
 
 stamp "done (status $status); results in $OUT_DIR"
-cp "$LOG" "$OUT_DIR/gpu_check.log"
 tar -C "$WORK" -czf "$OUT_DIR/gpu_check_all.tar.gz" .
 rm -rf "$WORK"
 ls -l "$OUT_DIR"

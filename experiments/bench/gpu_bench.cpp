@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/source_tree.h"
 #include "deform/vfsd_deformer.h"
 #include "gpu/glsl_deformer.h"
 #include "scenario/problem_builder.h"
@@ -39,7 +40,7 @@ std::shared_ptr<Problem> problem_for(const ScenarioCase& c) {
   static std::map<std::string, std::shared_ptr<Problem>> cache;
   auto& p = cache[c.name];
   if (!p) {
-    const std::string path = std::string(VFSD_SOURCE_DIR) + "/experiments/scenarios/" + c.file;
+    const std::string path = source_tree(VFSD_SOURCE_DIR) + "/experiments/scenarios/" + c.file;
     Scenario s = load_scenario(path);
     if (c.motion) {
       // Re-parse with the motion replaced, so the scenario parser validates it.

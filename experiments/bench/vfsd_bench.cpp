@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/source_tree.h"
 #include "deform/integrator.h"
 #include "deform/vfsd_deformer.h"
 #include "field/deformation_field.h"
@@ -115,7 +116,7 @@ BENCHMARK(BM_PathLine)->Arg(8)->Arg(23)->Unit(benchmark::kMicrosecond);
 std::shared_ptr<Problem> scenario_problem(const std::string& name) {
   static std::map<std::string, std::shared_ptr<Problem>> cache;
   auto& p = cache[name];
-  if (!p) p = build_problem(load_scenario(std::filesystem::path(VFSD_SOURCE_DIR) / "experiments/scenarios" / (name + ".json")));
+  if (!p) p = build_problem(load_scenario(std::filesystem::path(source_tree(VFSD_SOURCE_DIR)) / "experiments/scenarios" / (name + ".json")));
   return p;
 }
 

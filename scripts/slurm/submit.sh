@@ -60,8 +60,8 @@ if [ -z "$vfsd" ]; then
 fi
 [ -x "$vfsd" ] || die "--vfsd '$vfsd': not an executable (build the tool with scripts/build.sh or pass --vfsd PATH)"
 vfsd="$(cd "$(dirname "$vfsd")" && pwd)/$(basename "$vfsd")"
-# Bad experiment files fail here, not in N queued tasks: --report-only reads and checks the file only
-# when the folder exists, so check it against an empty scratch folder.
+# Bad experiment files and scenarios fail here, not in N queued tasks: --report-only checks the file and
+# every scenario (when the folder exists), so check them against an empty scratch folder.
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 "$vfsd" experiment "$experiment" -o "$scratch" --report-only > /dev/null 2> "$scratch.err" \

@@ -144,7 +144,10 @@ Command add_compare_command(CLI::App& root) {
   app->add_flag("--resume", opt->resume, "keep the cells DIR already holds and run the rest");
   return {app, [opt, methods, amounts] {
             require_distinct(amounts, opt->amounts, "amount");
-            require_distinct(methods, opt->methods, "method");
+            // By registered name: an alias ("kelvinlets") is the same method.
+            std::vector<std::string> canonical;
+            for (const auto& m : opt->methods) canonical.push_back(sweep::canonical_method_name(m));
+            require_distinct(methods, canonical, "method");
             VFSD_CHECK(!opt->amounts.empty(), "--amounts: at least one amount");
             for (double a : opt->amounts) VFSD_CHECK(std::isfinite(a), "--amounts: must be finite, got ", a);
             require_known_metrics(opt->metrics, "--metrics");

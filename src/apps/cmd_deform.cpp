@@ -130,8 +130,10 @@ Command add_deform_command(CLI::App& root) {
   CLI::App* app = root.add_subcommand("deform", "Deform a scenario's mesh with one method");
   app->add_option("scenario", opt->scenario, "scenario JSON file")->required();
   app->add_option("--method,-m", opt->method, "method: " + joined(method_names()))->capture_default_str();
-  app->add_option("--backend", opt->backend, "vfsd backend: cpu or glsl")->capture_default_str();
-  app->add_option("--precision", opt->precision, "glsl backend: float or double (needs fp64)")->capture_default_str();
+  CLI::Option* backend_option =
+      app->add_option("--backend", opt->backend, "vfsd backend: cpu or glsl")->capture_default_str();
+  CLI::Option* precision_option =
+      app->add_option("--precision", opt->precision, "glsl backend: float or double (needs fp64)")->capture_default_str();
   app->add_option("--amount,-a", opt->amount, "amount λ of the motion (1 = full)")->capture_default_str();
   app->add_option("--threads,-j", opt->threads, "worker threads (0 = all)")->capture_default_str()->check(non_negative());
   app->add_option("--steps", opt->steps, "kelvinlet: sub-steps per unit amount (0 = its default)")
@@ -177,7 +179,7 @@ Command add_deform_command(CLI::App& root) {
       ->capture_default_str();
   app->add_option("--export-normals", opt->export_normals,
                   "vfsd: write mesh and Jacobian normals per vertex as CSV (implies --jacobian-normals)");
-  return {app, [opt, refine] {
+  return {app, [opt, refine, backend_option, precision_option] {
             // Path lines, normals and field samples report on a terminal's stderr only (core/progress.h).
             ProgressReporter progress(ProgressSettings{nullptr, progress_on_terminal()});
             ProgressScope progress_scope(progress);
@@ -186,6 +188,17 @@ Command add_deform_command(CLI::App& root) {
             VFSD_CHECK(std::isfinite(opt->amount), "--amount: must be finite, got ", opt->amount);
             VFSD_CHECK(opt->precision == "float" || opt->precision == "double", "--precision: 'float' or 'double', got '",
                        opt->precision, "'");
+            // Options the method would ignore (an unknown method is named by make_deformer below).
+            if (const MethodInfo* info = find_method(opt->method)) {
+              const auto takes = [info](const char* o) {
+                return std::find(info->options.begin(), info->options.end(), o) != info->options.end();
+              };
+              VFSD_CHECK(backend_option->count() == 0 || takes("backend"), "--backend: method '", opt->method,
+                         "' has no backend to choose");
+              VFSD_CHECK(precision_option->count() == 0 || (takes("precision") && (info->name == "vfsd-glsl" ||
+                                                                                    opt->backend == "glsl")),
+                         "--precision: only for the glsl backend (--backend glsl or -m vfsd-glsl)");
+            }
             VFSD_CHECK(!opt->metric_options.vfsd_space_map || opt->field_distortion ||
                            std::find(opt->metrics.begin(), opt->metrics.end(), "field_distortion") != opt->metrics.end(),
                        "--space-map: only with --field-distortion (or --metrics field_distortion)");

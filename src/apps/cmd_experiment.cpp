@@ -85,7 +85,10 @@ Command add_experiment_command(CLI::App& root) {
             }
             if (opt->report_only) {
               VFSD_CHECK(std::filesystem::is_directory(dir), "-o '", dir.string(), "': no such folder");
-              require_current_records(spec, dir);
+              check_scenarios(spec);  // scripts/slurm/submit.sh checks an experiment this way before queueing it
+              if (const int unchecked = require_current_records(spec, dir); unchecked > 0)
+                std::cerr << "vfsd experiment: warning: " << unchecked << " records in " << dir.string()
+                          << " predate record inputs; they are reported unchecked\n";
               for (const auto& p : write_reports(spec, dir, total)) std::cout << "wrote " << p.string() << "\n";
               return static_cast<int>(kOk);
             }

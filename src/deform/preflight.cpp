@@ -125,7 +125,8 @@ PreflightReport preflight_tubes(const PolygonDistance& inner, const PolygonDista
                                   : motion.offset.norm());
   }
   const double step_len = 0.25 * std::min(rep.inner_radius, rep.outer_radius);
-  const int samples = std::clamp(static_cast<int>(std::ceil(travel / step_len)), 16, 4096);
+  // Clamped in double: travel / step_len may exceed int's range (a huge motion, a tiny radius).
+  const int samples = static_cast<int>(std::clamp(std::ceil(travel / step_len), 16.0, 4096.0));
   rep.min_gap = std::numeric_limits<double>::infinity();
   const auto& ip = inner.points();
   const auto& op = outer.points();
@@ -167,9 +168,9 @@ PreflightReport preflight_tubes(const PolygonDistance& inner, const PolygonDista
     return best;
   };
   // Every point of the moved inner polygon has speed ≤ travel, so the gap is travel-Lipschitz in t and its
-  // minimum over [a, b] is at least (g_a + g_b − travel·(b − a))/2. Samples from t = 1 down (bends bring
-  // the polygons closest at the end, so the pruning bound is tight from the start); an interval that this
-  // bound cannot clear of r_i + r_o is bisected, so a long motion is not refused for its sampling alone.
+  // minimum over [a, b] is at least (g_a + g_b − travel·(b − a))/2. An interval that this bound cannot
+  // clear of r_i + r_o is bisected, so a long motion is not refused for its sampling alone. (From t = 1
+  // down; of equal gaps gap_at keeps the earliest t.)
   const double needed = rep.inner_radius + rep.outer_radius;
   std::vector<double> g(static_cast<std::size_t>(samples) + 1);
   for (int k = samples; k >= 0; --k) g[k] = gap_at(static_cast<double>(k) / samples);
@@ -196,6 +197,7 @@ PreflightReport preflight_tubes(const PolygonDistance& inner, const PolygonDista
       open.push_back({m, gm, i.b, i.gb});
     }
   }
+  rep.uniform_samples = samples + 1;
   rep.time_samples = evaluations;
   if (!certified) {
     rep.ok = false;

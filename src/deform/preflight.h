@@ -29,6 +29,7 @@ struct PreflightReport {
   double min_gap = 0.0;           ///< smallest polygon–polygon distance over the motion
   double time_of_min_gap = 0.0;   ///< t at which it occurs
   Eigen::Vector3d where = Eigen::Vector3d::Zero();  ///< point on the moved inner polygon closest to the outer one
+  int uniform_samples = 0;        ///< the uniform time samples t = k / (uniform_samples − 1)
   int time_samples = 0;           ///< polygon distances evaluated (uniform samples + bisections)
   std::string message;            ///< empty when ok; else one line saying where and when
 };

@@ -8,6 +8,7 @@
 #include "core/errors.h"
 #include "core/timer.h"
 #include "deform/problem_field.h"
+#include "deform/vfsd_deformer.h"
 #include "field/motion_fields.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_program.h"
@@ -253,6 +254,11 @@ void GlslDeformer::prepare(std::shared_ptr<const Problem> problem) {
   const GlFunctions& gl = context_->gl();
   const GlInfo& info = context_->info();
   const Problem& P = front_.problem();
+  // Float path lines at a tolerance float cannot resolve: 300 steps per path line at 1e-11 on the 90°
+  // cylinder bend (43 at 1e-10, 17.9 at 1e-9), the CPU's float kernel likewise (kSingleMinTolerance).
+  if (!use_double_ && P.integration.method == Integrator::Dopri5 && P.integration.atol < kSingleMinTolerance * P.bbox_diagonal)
+    VFSD_THROW(InvalidInput, "glsl: tolerance ", P.integration.atol / P.bbox_diagonal, " (relative to the diagonal) is "
+               "below what float path lines resolve (", kSingleMinTolerance, "); use --precision double");
   const std::vector<int>& support = front_.support();
   timing_ = {};
   frame_ = ShaderFrame::of(P.boundaries);

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/errors.h"
-#include "methods/method_registry.h"
+#include "scenario/scenario.h"
 
 namespace vfsd::sweep {
 
@@ -122,6 +122,9 @@ ScenarioEntry parse_scenario_entry(const Reader& r, const json& j, const std::st
       const std::string tk = Reader::join(key, "tolerance");
       e.tolerance = r.number(j["tolerance"], tk);
       if (!(*e.tolerance > 0.0)) r.fail(tk, detail::concat("must be > 0, got ", *e.tolerance));
+      if (*e.tolerance < kMinTolerance)  // as the scenario's own integration.tolerance
+        r.fail(tk, detail::concat("must be at least ", kMinTolerance, " (double precision resolves no less), got ",
+                                  *e.tolerance));
     }
     if (j.contains("inner_weight")) {
       const std::string wk = Reader::join(key, "inner_weight");
@@ -220,8 +223,7 @@ ExperimentSpec parse_experiment(const std::string& json_text, const std::filesys
     }
     if (!is_safe_label(m.name)) r.fail(key, "method name '" + m.name + "' must be 1-80 characters of [A-Za-z0-9_.+-]");
     // An alias names the same method ("kelvinlets" is "kelvinlet"): compared by the registered name.
-    const MethodInfo* info = find_method(m.name);
-    const std::string canonical = info != nullptr ? info->name : m.name;
+    const std::string canonical = canonical_method_name(m.name);
     if (std::find(method_names.begin(), method_names.end(), canonical) != method_names.end())
       r.fail(key, "duplicate method '" + m.name + "'" + (canonical != m.name ? " (an alias of '" + canonical + "')" : ""));
     method_names.push_back(canonical);

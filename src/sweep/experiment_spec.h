@@ -62,6 +62,9 @@ struct MethodEntry {
 /// Defined in known_metric_names.cpp, apart from the parser, so the parser's fuzz target
 /// (tests/fuzz) can link it without the metrics.
 const std::vector<std::string>& known_metric_names();
+/// The registered name of a method name or alias ("kelvinlets" → "kelvinlet"; an unknown name is
+/// returned as given), for the duplicate check; defined in known_metric_names.cpp for the same reason.
+std::string canonical_method_name(const std::string& name_or_alias);
 /// The post-processing report names accepted in "reports".
 const std::vector<std::string>& known_report_names();
 

@@ -381,6 +381,9 @@ void check_scenarios(const ExperimentSpec& spec) {
     }
     Scenario s = load_scenario(e.file);  // names the file and the key
     if (e.mesh) s.mesh = *e.mesh;
+    // An optional entry whose mesh file is missing (datasets/ partly generated): its cells fail with the
+    // loader's message, as before, instead of refusing the whole sweep.
+    if (e.optional && !is_builtin_spec(s.mesh) && !fs::exists(s.mesh)) continue;
     const std::string mesh_key = e.mesh ? detail::concat(spec.source.string(), ": scenario '", e.label, "': key 'mesh'")
                                         : e.file.string() + ": key 'mesh'";
     try {
@@ -425,17 +428,23 @@ int available_cell_count(const ExperimentSpec& spec, const MethodFactory& make_m
   return n;
 }
 
-void require_current_records(const ExperimentSpec& spec, const fs::path& dir, const json& method_settings) {
+int require_current_records(const ExperimentSpec& spec, const fs::path& dir, const json& method_settings) {
   const CellInputs inputs(spec, method_settings);
   std::optional<std::pair<fs::path, std::string>> first_bad;
   std::size_t bad = 0;
+  int unchecked = 0;
   for (const Cell& c : enumerate_cells(spec)) {
     const json r = read_complete_record(dir, c);
     if (r.is_null()) continue;
+    if (!r.contains("inputs")) {  // written before records held their inputs: reported, as before
+      ++unchecked;
+      continue;
+    }
     const std::string why = inputs.mismatch(r, c);
     if (!why.empty() && bad++ == 0) first_bad.emplace(record_path(dir, c), why);
   }
   if (first_bad) refuse_record(first_bad->first, first_bad->second, bad - 1);
+  return unchecked;
 }
 
 MergeResult merge_shards(const ExperimentSpec& spec, const fs::path& dir, const std::vector<fs::path>& sources,

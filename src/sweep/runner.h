@@ -99,8 +99,9 @@ int available_cell_count(const ExperimentSpec& spec, const MethodFactory& make_m
 
 /// \throw InvalidInput naming the first complete record in DIR whose "inputs" differ from `spec`'s with
 /// `method_settings` (stale, or another experiment's), as --resume refuses it: what `--report-only` checks
-/// before it reports the records.
-void require_current_records(const ExperimentSpec& spec, const std::filesystem::path& dir,
+/// before it reports the records. Returns how many records hold no "inputs" (written by an older vfsd):
+/// those cannot be checked, and are reported all the same (the caller warns).
+int require_current_records(const ExperimentSpec& spec, const std::filesystem::path& dir,
                              const nlohmann::json& method_settings = nlohmann::json::object());
 
 struct MergeResult {

@@ -311,6 +311,12 @@ TEST(Cli, ContradictoryOrIgnoredOptionsExitTwo) {
   CliRun r = run_vfsd("deform " + s + " --precision half");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_THAT(r.out, HasSubstr("--precision"));
+  r = run_vfsd("deform " + s + " --precision double");  // the CPU backend is double anyway
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("--precision: only for the glsl backend"));
+  r = run_vfsd("deform " + s + " -m membrane --backend glsl");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("--backend: method 'membrane' has no backend"));
   r = run_vfsd("deform " + s + " --space-map");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_THAT(r.out, HasSubstr("--space-map: only with --field-distortion"));
@@ -479,6 +485,9 @@ TEST(Cli, CompareRefusesDuplicateAndEmptyLists) {
   r = run_vfsd("compare " + s.string() + " --methods vfsd,vfsd --amounts 1 -o " + dir.string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_THAT(r.out, HasSubstr("--methods: duplicate method 'vfsd'"));
+  r = run_vfsd("compare " + s.string() + " --methods kelvinlet,kelvinlets --amounts 1 -o " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.out;  // an alias is the same method
+  EXPECT_THAT(r.out, HasSubstr("--methods: duplicate method 'kelvinlet'"));
   r = run_vfsd("compare " + s.string() + " --methods rigid-handle --amounts '' -o " + dir.string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_THAT(r.out, HasSubstr("--amounts: empty value"));

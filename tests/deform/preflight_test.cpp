@@ -83,7 +83,8 @@ TEST(Preflight, LongMotionsAreJudgedBetweenSamplesNotRefusedForTheirSampling) {
                                                RigidMotion::translation(Eigen::Vector3d(10000, 0, 0), Eigen::Vector3d(-5000, 0, 1.1)));
   EXPECT_TRUE(pass.ok) << pass.message;
   EXPECT_GT(pass.time_samples, 4097);
-  EXPECT_NEAR(pass.min_gap, 0.5, 2.44);  // a sample's gap: within a sample's travel of the true 0.5
+  EXPECT_GE(pass.min_gap, 0.5 - 1e-9);  // the true closest approach is 0.5 (ring above ring)
+  EXPECT_LT(pass.min_gap, 0.5 + 0.5 * 2.44);  // a sample within half the uniform spacing of it
   // The same pass 0.2 above the ring comes within the radii (0.296): refused, naming the touch.
   for (auto& p : start) p.z() -= 0.3;
   const PreflightReport low = preflight_tubes(PolygonDistance(start, 2), 0.1, outer, 0.1,
@@ -125,7 +126,8 @@ TEST(Preflight, PrunedSearchFindsTheBruteForceMinimum) {
     const PreflightReport rep = preflight_tubes(PolygonDistance(ip, 2), 0.1, PolygonDistance(op, 2), 0.1, motion);
     double when = -1;
     Eigen::Vector3d where;
-    const double gap = brute(ip, op, motion, rep.time_samples - 1, &when, &where);
+    ASSERT_EQ(rep.time_samples, rep.uniform_samples);  // no bisection: the samples are the uniform ones
+    const double gap = brute(ip, op, motion, rep.uniform_samples - 1, &when, &where);
     EXPECT_EQ(rep.min_gap, gap);
     EXPECT_EQ(rep.time_of_min_gap, when);
     EXPECT_EQ(rep.where, where);

@@ -10,6 +10,7 @@
 #include <cstdlib>
 
 #include "core/errors.h"
+#include "core/source_tree.h"
 #include "core/timer.h"
 #include "deform/vfsd_deformer.h"
 #include "gpu/gl_context.h"
@@ -42,15 +43,8 @@ Parity compare(const std::shared_ptr<Problem>& P, const GlslSettings& s, double 
   return p;
 }
 
-// The source tree: the build's, or $VFSD_SOURCE_DIR where scripts/gpu_check.sh runs the binary of a GPU
-// bundle (scripts/gpu_bundle.sh) in another checkout.
-std::string source_dir() {
-  const char* env = std::getenv("VFSD_SOURCE_DIR");
-  return env != nullptr && *env != '\0' ? env : VFSD_SOURCE_DIR;
-}
-
 std::shared_ptr<Problem> box_problem() {
-  return build_problem(load_scenario(source_dir() + "/experiments/scenarios/box_bend90.json"));
+  return build_problem(load_scenario(source_tree(VFSD_SOURCE_DIR) + "/experiments/scenarios/box_bend90.json"));
 }
 
 struct ParityCase {
@@ -283,6 +277,21 @@ TEST(GlslDeformerTest, IdentityAmountLeavesTheMeshAlone) {
   const DeformResult r = gpu.deform(0.0);
   EXPECT_TRUE((r.positions.array() == P->rest.V.array()).all());
   EXPECT_EQ(r.integration->evaluations, 0);
+}
+
+TEST(GlslDeformerTest, FloatRefusesTolerancesBelowItsReach) {
+  // kSingleMinTolerance: float path lines took 300 steps each at 1e-11 on this bend (17.9 at 1e-9).
+  REQUIRE_GL();
+  const auto P = test::cylinder_problem({.integration = R"({"method":"dopri5","tolerance":1e-11})"});
+  GlslDeformer gpu;  // float
+  try {
+    gpu.prepare(P);
+    FAIL() << "no exception";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("use --precision double"), std::string::npos) << e.what();
+  }
+  GlslDeformer at_reach;
+  EXPECT_NO_THROW(at_reach.prepare(test::cylinder_problem({.integration = R"({"method":"dopri5","tolerance":1e-10})"})));
 }
 
 TEST(GlslDeformerTest, StepBudgetFailureIsSolverFailure) {
