@@ -517,6 +517,12 @@ class Sweep {
       const ScenarioEntry& entry = spec_.scenarios[static_cast<std::size_t>(cells_[i].scenario)];
       i = end;
       if (pending.empty()) continue;
+      // A missing optional scenario is skipped before the stop check: a signal after the last cell that
+      // ran must not count its cells as interrupted work (exit 130 for a complete sweep).
+      if (entry.optional && !fs::exists(entry.file)) {
+        run_scenario(entry, pending);  // warns and skips
+        continue;
+      }
       if (cancelled()) {
         result_.interrupted = true;
         break;

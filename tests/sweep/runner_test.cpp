@@ -193,6 +193,26 @@ TEST(Runner, InterruptedThenResumedEqualsUninterrupted) {
   EXPECT_EQ(rows_without_timings(dir / "split" / "cells.csv"), rows_without_timings(dir / "whole" / "cells.csv"));
 }
 
+TEST(Runner, ACancelAfterTheLastCellInterruptsNothing) {
+  // What `vfsd experiment` exits with (0, not 130) when a signal arrives once every cell is recorded; the
+  // CLI test of that (Interrupt.SignalAfterTheLastCellExitsZero) depends on when the signal lands. The
+  // missing optional scenario's cells come last here: they were taken for interrupted work.
+  const fs::path dir = fresh_dir("late_cancel");
+  const ExperimentSpec spec = tiny_spec(dir, R"(["vfsd","rest"])");
+  RunnerSettings s = settings_for(dir / "out");
+  int polls_after_all = 0;
+  s.cancelled = [&] {
+    const auto n = std::distance(fs::directory_iterator(dir / "out" / "cells"), fs::directory_iterator{});
+    polls_after_all += n >= 8 ? 1 : 0;
+    return n >= 8;
+  };
+  const RunResult r = run_experiment(spec, s);
+  EXPECT_FALSE(r.interrupted);
+  EXPECT_EQ(r.ran, 8);
+  EXPECT_EQ(read_lines(dir / "out" / "cells.csv").size(), 9u);
+  EXPECT_GT(polls_after_all, 0);  // the stop was asked for after the last cell
+}
+
 TEST(Runner, ResumeRebuildsTheCsvAndIgnoresIncompleteRecords) {
   const fs::path dir = fresh_dir("rebuild");
   const ExperimentSpec spec = tiny_spec(dir, R"(["rest"])");
