@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "core/errors.h"
+#include "mesh/builtin.h"
 #include "metrics/vdb_export.h"
 
 namespace vfsd::app {
@@ -52,7 +53,7 @@ void require_distinct_paths(const std::vector<NamedPath>& inputs, const std::vec
   };
   std::vector<std::pair<NamedPath, std::string>> seen;  // (option and path, key) of the inputs and outputs so far
   for (const auto& in : inputs)
-    if (!in.second.empty() && in.second.rfind("builtin:", 0) != 0) seen.push_back({in, key(in.second)});
+    if (!in.second.empty() && !is_builtin_spec(in.second)) seen.push_back({in, key(in.second)});
   for (const auto& out : outputs) {
     if (out.second.empty()) continue;
     const std::string k = key(out.second);

@@ -178,23 +178,24 @@ PreflightReport preflight_tubes(const PolygonDistance& inner, const PolygonDista
   constexpr int kMaxEvaluations = 1 << 16;
   const double finest = 1e-6 * needed;  // an interval whose travel is below this counts as touching
   bool certified = rep.min_gap > needed;
+  struct Interval { double a, ga, b, gb; };
+  const auto cleared = [&](const Interval& i) { return 0.5 * (i.ga + i.gb - travel * (i.b - i.a)) > needed; };
+  std::vector<Interval> open;  // intervals not cleared yet; almost always none
   for (int k = 0; k < samples && certified; ++k) {
-    struct Interval { double a, ga, b, gb; };
-    std::vector<Interval> open{{static_cast<double>(k) / samples, g[k], static_cast<double>(k + 1) / samples, g[k + 1]}};
+    const Interval first{static_cast<double>(k) / samples, g[k], static_cast<double>(k + 1) / samples, g[k + 1]};
+    if (!cleared(first)) open.push_back(first);
     while (!open.empty() && certified) {
       const Interval i = open.back();
       open.pop_back();
-      const double sweep = travel * (i.b - i.a);
-      if (0.5 * (i.ga + i.gb - sweep) > needed) continue;
-      if (sweep < finest || evaluations >= kMaxEvaluations) {
+      if (travel * (i.b - i.a) < finest || evaluations >= kMaxEvaluations) {
         certified = false;
         break;
       }
       const double m = 0.5 * (i.a + i.b), gm = gap_at(m);
       ++evaluations;
       if (gm <= needed) certified = false;
-      open.push_back({i.a, i.ga, m, gm});
-      open.push_back({m, gm, i.b, i.gb});
+      for (const Interval& half : {Interval{i.a, i.ga, m, gm}, Interval{m, gm, i.b, i.gb}})
+        if (!cleared(half)) open.push_back(half);
     }
   }
   rep.uniform_samples = samples + 1;

@@ -56,8 +56,9 @@ std::string integrate_vfsd_path_lines(const Problem& P, const RigidMotion& motio
   const std::vector<int>& support = rows;
   const bool batched = settings.vectorized && is.method == Integrator::Dopri5 && FieldKernel::supports(field);
   std::optional<FieldKernel> kernel;
-  const bool tight = is.atol < kSingleMinTolerance * P.bbox_diagonal;
-  if (batched) kernel.emplace(field, tight && settings.kernel == KernelPath::Fastest ? KernelPath::Double : settings.kernel);
+  if (batched)
+    kernel.emplace(field, tolerance_below_float_reach(P) && settings.kernel == KernelPath::Fastest ? KernelPath::Double
+                                                                                                  : settings.kernel);
   std::string code = batched ? kernel->code_name() : "scalar";
   auto work = [&](const tbb::blocked_range<int>& range) {
     if (batched) {

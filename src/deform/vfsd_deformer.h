@@ -33,6 +33,12 @@ struct VfsdSettings {
 /// and at 1e-13 path lines exceed max_steps (docs/method.md §4h).
 inline constexpr double kSingleMinTolerance = 1e-10;
 
+/// Whether `P`'s DOPRI5 tolerance is below kSingleMinTolerance (float path lines cannot resolve it):
+/// the CPU kernel then runs in double, the GLSL float backend refuses.
+inline bool tolerance_below_float_reach(const Problem& P) {
+  return P.integration.method == Integrator::Dopri5 && P.integration.atol < kSingleMinTolerance * P.bbox_diagonal;
+}
+
 class VfsdDeformer final : public Deformer {
  public:
   explicit VfsdDeformer(VfsdSettings settings = {});

@@ -256,7 +256,7 @@ void GlslDeformer::prepare(std::shared_ptr<const Problem> problem) {
   const Problem& P = front_.problem();
   // Float path lines at a tolerance float cannot resolve: 300 steps per path line at 1e-11 on the 90°
   // cylinder bend (43 at 1e-10, 17.9 at 1e-9), the CPU's float kernel likewise (kSingleMinTolerance).
-  if (!use_double_ && P.integration.method == Integrator::Dopri5 && P.integration.atol < kSingleMinTolerance * P.bbox_diagonal)
+  if (!use_double_ && tolerance_below_float_reach(P))
     VFSD_THROW(InvalidInput, "glsl: tolerance ", P.integration.atol / P.bbox_diagonal, " (relative to the diagonal) is "
                "below what float path lines resolve (", kSingleMinTolerance, "); use --precision double");
   const std::vector<int>& support = front_.support();

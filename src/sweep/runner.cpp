@@ -312,11 +312,20 @@ class CellInputs {
   std::vector<json> meshes_;
 };
 
-/// The one-line refusal of a record whose inputs differ.
-[[noreturn]] void refuse_record(const fs::path& path, const std::string& why, std::size_t others) {
-  VFSD_THROW(InvalidInput, path.string(), ": ", why, " (pass a fresh -o folder or delete the record",
-             others > 0 ? detail::concat("; ", others, " more records there differ too") : std::string(), ")");
-}
+/// The records whose inputs differ from this run's, as resume, merge and --report-only meet them: the first
+/// one (path and why) and how many; refuse() throws the one-line refusal naming the first.
+struct StaleRecords {
+  std::optional<std::pair<fs::path, std::string>> first;
+  std::size_t count = 0;
+  void note(const fs::path& path, const std::string& why) {
+    if (!why.empty() && count++ == 0) first.emplace(path, why);
+  }
+  void refuse() const {
+    if (!first) return;
+    VFSD_THROW(InvalidInput, first->first.string(), ": ", first->second, " (pass a fresh -o folder or delete the record",
+               count > 1 ? detail::concat("; ", count - 1, " more records there differ too") : std::string(), ")");
+  }
+};
 
 }  // namespace
 
@@ -430,8 +439,7 @@ int available_cell_count(const ExperimentSpec& spec, const MethodFactory& make_m
 
 int require_current_records(const ExperimentSpec& spec, const fs::path& dir, const json& method_settings) {
   const CellInputs inputs(spec, method_settings);
-  std::optional<std::pair<fs::path, std::string>> first_bad;
-  std::size_t bad = 0;
+  StaleRecords stale;
   int unchecked = 0;
   for (const Cell& c : enumerate_cells(spec)) {
     const json r = read_complete_record(dir, c);
@@ -440,10 +448,9 @@ int require_current_records(const ExperimentSpec& spec, const fs::path& dir, con
       ++unchecked;
       continue;
     }
-    const std::string why = inputs.mismatch(r, c);
-    if (!why.empty() && bad++ == 0) first_bad.emplace(record_path(dir, c), why);
+    stale.note(record_path(dir, c), inputs.mismatch(r, c));
   }
-  if (first_bad) refuse_record(first_bad->first, first_bad->second, bad - 1);
+  stale.refuse();
   return unchecked;
 }
 
@@ -459,17 +466,15 @@ MergeResult merge_shards(const ExperimentSpec& spec, const fs::path& dir, const 
   for (const fs::path& src : sources)
     if (!fs::equivalent(src, dir, ec)) folders.push_back(src);
   std::vector<std::map<int, json>> found(folders.size());
-  std::optional<std::pair<fs::path, std::string>> first_bad;
-  std::size_t bad = 0;
+  StaleRecords stale;
   for (std::size_t f = 0; f < folders.size(); ++f)
     for (const Cell& c : cells) {
       json r = read_complete_record(folders[f], c);
       if (r.is_null()) continue;
-      const std::string why = inputs.mismatch(r, c);
-      if (!why.empty() && bad++ == 0) first_bad.emplace(record_path(folders[f], c), why);
+      stale.note(record_path(folders[f], c), inputs.mismatch(r, c));
       found[f].emplace(c.index, std::move(r));
     }
-  if (first_bad) refuse_record(first_bad->first, first_bad->second, bad - 1);
+  stale.refuse();
   fs::create_directories(dir / "cells", ec);
   if (ec) VFSD_THROW(IoError, (dir / "cells").string(), ": cannot create folder: ", ec.message());
   MergeResult out;
@@ -565,21 +570,20 @@ class Sweep {
     // Which cells are finished: every cell of the full enumeration (shards may share DIR). A record
     // whose inputs differ from this run's (stale, or another experiment's) refuses the whole run
     // before anything is written: reusing it would mix results, deleting it would lose one.
-    std::optional<std::pair<fs::path, std::string>> first_bad;
-    std::size_t bad = 0;
+    StaleRecords stale;
     for (const auto& c : all) {
       json r = read_complete_record(dir_, c);
       if (r.is_null()) continue;
-      const std::string why = inputs_.mismatch(r, c);
-      if (!why.empty() && bad++ == 0) first_bad.emplace(record_path(dir_, c), why);
+      stale.note(record_path(dir_, c), inputs_.mismatch(r, c));
       finished_.emplace(c.index, std::move(r));
     }
     if (!settings_.resume && !finished_.empty())
       VFSD_THROW(InvalidInput, dir_.string(), ": already holds ", finished_.size(), " finished cell records",
-                 bad == 0 ? std::string(" of this experiment; pass --resume to continue the sweep or choose another folder")
-                          : detail::concat(", ", bad, " of them not of this experiment's inputs (", first_bad->first.string(),
-                                           ": ", first_bad->second, "); choose another folder"));
-    if (first_bad) refuse_record(first_bad->first, first_bad->second, bad - 1);
+                 stale.count == 0
+                     ? std::string(" of this experiment; pass --resume to continue the sweep or choose another folder")
+                     : detail::concat(", ", stale.count, " of them not of this experiment's inputs (",
+                                      stale.first->first.string(), ": ", stale.first->second, "); choose another folder"));
+    stale.refuse();
     // cells.csv is rebuilt from the records: rows of cells that finished, in cell order, so a row
     // whose cell was interrupted between its record and its row is neither lost nor duplicated.
     write_csv(csv_, finished_);
